@@ -1,0 +1,151 @@
+"""Building blocks of ``linveh report``: tables, figures and sections.
+
+Every report section module (``linveh/report/<name>.py``) exposes
+``build(ctx) -> Section``. A :class:`Section` holds Markdown text, :class:`Table`
+objects (written as CSV and rendered as Markdown) and :class:`Figure` objects
+(PNG files already saved under ``ctx.figdir``). The index
+(:func:`linveh.report.write_report`) assembles them.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+__all__ = ["Table", "Figure", "Section", "Context", "ratio", "fmt"]
+
+
+def fmt(x, digits=4):
+    """Format a cell: floats with ``digits`` significant digits, None as ``—``."""
+    if x is None:
+        return "—"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, (int,)) and not isinstance(x, bool):
+        return str(x)
+    if isinstance(x, float):
+        if math.isnan(x):
+            return "nan"
+        if x == 0:
+            return "0"
+        if abs(x) >= 1e5 or abs(x) < 1e-3:
+            return f"{x:.{digits - 1}e}"
+        return f"{x:.{digits}g}"
+    return str(x)
+
+
+def ratio(a, b):
+    """``a / b`` or None when either is missing or b is 0."""
+    if a is None or b is None or b == 0:
+        return None
+    return a / b
+
+
+@dataclass
+class Table:
+    """A report table.
+
+    Parameters
+    ----------
+    name : str
+        File stem of the CSV (``<name>.csv``), e.g. ``"table_A4"``.
+    title : str
+        Caption, naming the seed table it reproduces, e.g. ``"Table A-4 ..."``.
+    columns : list of str
+        Column names **with units**, e.g. ``"rms_ft"``, ``"seed_rms_ft"``.
+    rows : list of list
+        Cells; numbers stay numbers (formatted on output).
+    notes : str
+        Markdown shown under the table (tolerances, disagreements and reasons).
+    """
+
+    name: str
+    title: str
+    columns: list
+    rows: list = field(default_factory=list)
+    notes: str = ""
+
+    def add(self, *cells):
+        if len(cells) != len(self.columns):
+            raise ValueError(f"table {self.name}: row has {len(cells)} cells, expected {len(self.columns)}")
+        self.rows.append(list(cells))
+
+    def write_csv(self, directory) -> Path:
+        path = Path(directory) / f"{self.name}.csv"
+        with path.open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(self.columns)
+            for r in self.rows:
+                w.writerow(["" if c is None else (repr(c) if isinstance(c, float) else c) for c in r])
+        return path
+
+    def markdown(self) -> str:
+        head = "| " + " | ".join(self.columns) + " |"
+        sep = "|" + "|".join("---" for _ in self.columns) + "|"
+        body = ["| " + " | ".join(fmt(c) for c in r) + " |" for r in self.rows]
+        return "\n".join([head, sep, *body])
+
+
+@dataclass
+class Figure:
+    """A saved PNG figure, ``path`` relative to the report folder or absolute."""
+
+    path: Path
+    caption: str
+
+
+@dataclass
+class Section:
+    """One report section: a title, Markdown paragraphs, tables and figures, in order."""
+
+    title: str
+    items: list = field(default_factory=list)
+
+    def text(self, md: str):
+        self.items.append(md)
+        return self
+
+    def table(self, t: Table):
+        self.items.append(t)
+        return t
+
+    def figure(self, f: Figure):
+        self.items.append(f)
+        return f
+
+
+@dataclass
+class Context:
+    """What a section builder gets: output folders and a progress printer."""
+
+    outdir: Path
+    quick: bool = False
+    _t0: float = field(default_factory=time.perf_counter)
+
+    @property
+    def figdir(self) -> Path:
+        p = Path(self.outdir) / "figures"
+        p.mkdir(parents=True, exist_ok=True)
+        return p
+
+    @property
+    def tabledir(self) -> Path:
+        p = Path(self.outdir) / "tables"
+        p.mkdir(parents=True, exist_ok=True)
+        return p
+
+    def progress(self, msg: str):
+        """Print ``[  12.3 s] msg`` on stderr."""
+        print(f"[{time.perf_counter() - self._t0:7.1f} s] {msg}", file=sys.stderr, flush=True)
+
+    def savefig(self, fig, name: str, caption: str) -> Figure:
+        """Save a matplotlib figure as ``figures/<name>.png`` and close it."""
+        import matplotlib.pyplot as plt
+        path = self.figdir / f"{name}.png"
+        fig.savefig(path, dpi=90, bbox_inches="tight")
+        plt.close(fig)
+        return Figure(path=Path("figures") / path.name, caption=caption)
