@@ -1,0 +1,6 @@
+"""``python -m linveh`` = the ``linveh`` command."""
+import sys
+
+from linveh.cli import main
+
+sys.exit(main())

@@ -1,0 +1,49 @@
+"""The command line: help, version, argument errors, and the report's refusal to overwrite."""
+import subprocess
+import sys
+
+import pytest
+
+from linveh import __version__
+from linveh.cli import main
+from linveh.report import write_report, MARKER
+
+
+def test_version_and_help(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0
+    assert __version__ in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    out = capsys.readouterr().out
+    for cmd in ("report", "predict", "simulate", "diagnose", "modes"):
+        assert cmd in out
+
+
+def test_console_script_runs():
+    r = subprocess.run([sys.executable, "-m", "linveh", "--version"], capture_output=True, text=True)
+    assert r.returncode == 0 and __version__ in r.stdout
+
+
+def test_bad_numbers_are_named(capsys):
+    with pytest.raises(SystemExit):
+        main(["predict", "--C", "-1", "--speed", "3"])
+    assert "--C must be > 0" in capsys.readouterr().err
+
+
+def test_report_refuses_foreign_folder(tmp_path):
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("user data")
+    with pytest.raises(FileExistsError, match="refusing to overwrite"):
+        write_report(foreign, sections=[])
+    assert (foreign / "notes.txt").read_text() == "user data"
+    assert main(["report", "--out", str(foreign), "--sections", "terrain"]) == 2
+
+
+def test_report_rewrites_its_own_folder(tmp_path):
+    out = tmp_path / "rep"
+    write_report(out, sections=[])
+    assert (out / MARKER).exists() and (out / "index.md").exists()
+    write_report(out, sections=[])  # its own folder: allowed without --force
