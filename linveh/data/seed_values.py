@@ -164,3 +164,18 @@ TABLE_E3_ACTUAL = {
 }
 #: Table 5 prints the soft random wheel value as "706" where Tables 4 and E-3 give .796.
 TABLE_5_NOTE = "Table 5 prints the soft/random wheel RMS as '706'; Tables 4 and E-3 give .796."
+
+#: Table 3: measured truck wheel weights, lb (unloaded): tire -> lb (fl = left front, ...).
+TABLE_3 = {"fl": 1690.0, "fr": 1650.0, "rl": 1380.0, "rr": 1250.0}
+#: Section 3 text: unloaded trailer 279.5 lb on the tire and 13.5 lb at the hitch, plus 430 lb
+#: of ballast placed over the tire patch; Appendix C: trailer G.V.W. 800 lb.
+TRAILER_WEIGHTS = dict(unloaded_tire_lb=279.5, unloaded_hitch_lb=13.5, ballast_lb=430.0, gvw_lb=800.0)
+#: Appendix D: effect of the truck-trailer coupling on the predicted values, "less than 1%".
+COUPLING_EFFECT_MAX_FRACTION = 0.01
+
+#: Section 5.2 (shake tests): trailer on one shaker, 90 inputs at four constant peak-to-peak
+#: displacements starting at 0.5 cps, held at "the one g level" once reached; truck on four
+#: shakers, right front and right rear wheel inputs at 0.1 g and 0.3 g peak to peak.
+SHAKE_TESTS = dict(trailer_disp_pp_in=(0.1, 0.25, 0.5, 1.2), trailer_n_inputs=90,
+                   trailer_f_start_hz=0.5, trailer_ceiling_g=1.0,
+                   truck_accel_pp_g=(0.1, 0.3), truck_inputs=("rf", "rr"))
