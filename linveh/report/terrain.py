@@ -1,0 +1,394 @@
+"""Report section: terrain (NASA CR-1399 Appendix A, Tables A-1, A-2, A-4, A-5, 1; Figures A-2..A-6).
+
+Every table puts linveh's value beside the seed's (from
+:mod:`linveh.data.seed_values`) with their ratio. linveh's default filter is the
+direct convolution with the two-sided exponential kernel renormalized at the ends
+(:mod:`linveh.terrain.detrend`, ``method="kernel"``), λ = 16.4040 ft; the
+discrete variants appear only in the filter-investigation table.
+
+Decisions (documented here and in the notes):
+
+* "every 3rd point" rows: ``Profile.decimate(3, offset=2)`` (N//3 points, as the
+  seed's 320 and 240 points);
+* "center 300'" rows: filter the 400 ft trace, then keep ``[50, 350)`` ft
+  (240 points at 15 in, 720 at 5 in);
+* Table A-5 (row labels lost in the OCR): the rows are read as
+  (left-T, right-T, left-right), T being the trailer lane (hard: the trailer
+  lane, close to the left lane; soft: the centre lane, which is the trailer
+  lane). The two adjacent pairs keep the order of the columns of Tables
+  A-14/A-15 (CO-LR, CO-LT, CO-RT) with the outer left-right pair -- the least
+  correlated -- last. Each pair uses 15 in traces on the same positions (the soft
+  centre lane decimated from index 0), detrended; the hard traces are trimmed to
+  the centre 300 ft after filtering, as the seed states. ρ is the zero-lag
+  Pearson correlation coefficient.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from linveh import terrain as T
+from linveh.data import seed_values as S
+from .core import Section, Table, ratio
+
+__all__ = ["build", "a4_profile", "table_a5_pairs", "correlation"]
+
+TOL = dict(rms=0.06, aa=0.06, ratio=0.05, C=0.12, rho=0.07)
+
+
+def a4_profile(row):
+    """The raw profile of a Table A-4 row (decimated for the "every 3rd point" rows)."""
+    p = T.seed_profile(row["surface"], row["lane"])
+    if row["decimate"] > 1:
+        p = p.decimate(row["decimate"], offset=2)
+    return p
+
+
+def _a4_label(row):
+    lab = f"{row['surface']} {row['lane']}"
+    if row["trim_ft"]:
+        lab += " (center 300 ft)"
+    if row["decimate"] > 1:
+        lab += " (every 3rd point)"
+    return lab
+
+
+def table_a5_pairs(surface):
+    """Lane pairs of the three Table A-5 rows for ``surface`` (see the module docstring)."""
+    t = "trailer" if surface == "hard" else "center"
+    return [("left", t), ("right", t), ("left", "right")]
+
+
+def _a5_trace(surface, lane, method="kernel"):
+    p = T.seed_profile(surface, lane)
+    y = T.detrend(p, method=method)
+    if y.spacing_ft < 1.0:  # 5 in trace -> 15 in, aligned with the truck lanes (x = 0, 1.25, ...)
+        y = y.decimate(3, offset=0)
+    if surface == "hard":
+        y = y.trim(50.0)
+    return y
+
+
+def correlation(surface, lane_a, lane_b, method="kernel"):
+    """Correlation coefficient of two detrended seed lanes as used for Table A-5."""
+    return T.cross_spectrum(_a5_trace(surface, lane_a, method), _a5_trace(surface, lane_b, method)).rho
+
+
+def _within(a, b, rel=None, abs_=None):
+    if rel is not None:
+        return abs(a / b - 1) <= rel
+    return abs(a - b) <= abs_
+
+
+def _hard_diagnostics():
+    """Live numbers for the hard-course note: 50 ft window RMS, low-frequency RMS, extra detrending."""
+    win_break, win_other, low, tot, extra = [], [], [], [], []
+    for row in S.TABLE_A4:
+        if row["surface"] != "hard" or not row["trim_ft"]:
+            continue
+        p = a4_profile(row)
+        y = T.detrend(p)
+        x = y.x_ft
+        for a in range(50, 350, 50):
+            m = (x >= a) & (x < a + 50)
+            (win_break if 150 <= a < 250 else win_other).append(float(np.sqrt(np.mean(y.z_ft[m] ** 2))))
+        c = y.trim(row["trim_ft"])
+        sp = T.psd(c)
+        low.append(sp.rms((0, 0.02)))
+        tot.append(sp.rms())
+        again = T.detrend(c).z_ft
+        quad = c.z_ft - np.polyval(np.polyfit(c.x_ft, c.z_ft, 2), c.x_ft)
+        extra += [float(np.sqrt(np.mean(v ** 2))) / row["rms_ft"] for v in (again, quad)]
+    return dict(win_break=(min(win_break), max(win_break)), win_other=(min(win_other), max(win_other)),
+                low=(min(low), max(low)), tot=(min(tot), max(tot)), extra=(min(extra), max(extra)))
+
+
+def _soft_center_despike_diagnostic(threshold_ft=0.15):
+    """Diagnostic only (not adopted): replace single-point jumps (|second difference| > threshold)
+    of the soft centre trace by their neighbours' mean; RMS ratio to Table A-2 over λ."""
+    p = T.seed_profile("soft", "center")
+    z = p.z_ft.copy()
+    idx = np.flatnonzero(np.abs(z[1:-1] - 0.5 * (z[:-2] + z[2:])) > threshold_ft) + 1
+    z[idx] = 0.5 * (p.z_ft[idx - 1] + p.z_ft[idx + 1])
+    q = p.with_heights(z)
+    r = [T.roughness(q, lf).rms_ft / rms for lf, rms, *_ in S.TABLE_A2.values()]
+    return idx.size, min(r), max(r)
+
+
+def _table_a4(ctx):
+    t = Table("table_A4", "Table A-4: summary of surface roughness (λ = 16.4040 ft)",
+              ["trace", "n_points", "seed_n_points", "rms_ft", "seed_rms_ft", "rms_ratio",
+               "aa_ft", "seed_aa_ft", "aa_ratio", "rms_over_aa", "seed_rms_over_aa",
+               "C_ft", "seed_C_ft", "C_ratio", "within_tolerance"])
+    res = []
+    for row in S.TABLE_A4:
+        r = T.roughness(a4_profile(row), trim_ft=row["trim_ft"])
+        ok = (_within(r.rms_ft, row["rms_ft"], TOL["rms"]) and _within(r.aa_ft, row["aa_ft"], TOL["aa"])
+              and _within(r.ratio, row["ratio"], abs_=TOL["ratio"]) and _within(r.C_ft, row["C_ft"], TOL["C"]))
+        t.add(_a4_label(row), r.n_points, row["n_points"], r.rms_ft, row["rms_ft"], ratio(r.rms_ft, row["rms_ft"]),
+              r.aa_ft, row["aa_ft"], ratio(r.aa_ft, row["aa_ft"]), r.ratio, row["ratio"],
+              r.C_ft, row["C_ft"], ratio(r.C_ft, row["C_ft"]), ok)
+        res.append((row, r, ok))
+    hd = _hard_diagnostics()
+    soft_ok = sum(ok for row, _, ok in res if row["surface"] == "soft")
+    hard_ok = sum(ok for row, _, ok in res if row["surface"] == "hard")
+    t.notes = (
+        f"Tolerances: RMS and AA within {TOL['rms']:.0%}, RMS/AA within {TOL['ratio']}, C within "
+        f"{TOL['C']:.0%}. Within tolerance: soft {soft_ok}/4 rows, hard {hard_ok}/9 rows.\n\n"
+        "**Soft course.** On the 15 in lanes linveh's RMS and AA are 4-5 % above the seed's with the "
+        "RMS/AA ratio right; the 5 in centre lane is further off in AA (see the filter-investigation "
+        "table for the causes examined). **Hard course: linveh disagrees with the seed.** The hard "
+        "traces run down a hill whose grade changes from about −0.056 to −0.003 ft/ft between x ≈ 150 "
+        "and 250 ft. Any zero-phase filter with Equation 2's response and λ = 16.4 ft leaves that grade "
+        "break as a slow residual of about −0.1 ft there (50 ft windows of the centre 300 ft: RMS "
+        f"{hd['win_break'][0]:.3f}-{hd['win_break'][1]:.3f} ft at 150-250 ft, {hd['win_other'][0]:.3f}-"
+        f"{hd['win_other'][1]:.3f} ft elsewhere), so linveh's centre-300 ft RMS is about twice the seed's and the 400 ft "
+        "RMS about 1.5 times. The RMS/AA ratio of the centre 300 ft is right (1.23-1.31 against 1.20-1.32). "
+        "The seed's numbers imply that its detrended hard traces did not contain that residual: either "
+        "its filter (Reference I, not available) removes a grade break better than Equation 2's filter, "
+        "or its data differ from the printed Tables A-7..A-10. In the centre 300 ft, "
+        f"wavelengths above 50 ft (Ω < 0.02 cycle/ft) carry {hd['low'][0]:.3f}-{hd['low'][1]:.3f} ft RMS of "
+        f"the {hd['tot'][0]:.3f}-{hd['tot'][1]:.3f} ft (about the mean), so "
+        "the excess is at low frequency and common to all four lanes, not in single digitized values. "
+        "Removing more low-frequency content after trimming (filtering the 300 ft again, or a quadratic "
+        f"fit) gives {hd['extra'][0]:.2f}-{hd['extra'][1]:.2f} times the seed's values: consistent with the seed's residual lacking those "
+        "wavelengths, but which step (if any) the seed used cannot be told from the text.")
+    return t, res
+
+
+def _table_a2():
+    p = T.seed_profile("soft", "center")
+    nsp, dlo, dhi = _soft_center_despike_diagnostic()
+    t = Table("table_A2", "Table A-2: effect of λ on the estimate of C (soft centre lane, 5 in)",
+              ["lambda_m", "lambda_ft", "rms_ft", "seed_rms_ft", "rms_ratio", "aa_ft", "seed_aa_ft",
+               "rms_over_aa", "seed_rms_over_aa", "C_ft", "seed_C_ft", "C_ratio",
+               "rms_ratio_average_form", "within_tolerance"])
+    for m, (lf, rms, aa, rat, C) in S.TABLE_A2.items():
+        r = T.roughness(p, lf)
+        ra = T.roughness(p, lf, method="average")
+        ok = (_within(r.rms_ft, rms, TOL["rms"]) and _within(r.aa_ft, aa, TOL["aa"])
+              and _within(r.ratio, rat, abs_=TOL["ratio"]) and _within(r.C_ft, C, TOL["C"]))
+        t.add(m, lf, r.rms_ft, rms, ratio(r.rms_ft, rms), r.aa_ft, aa, r.ratio, rat, r.C_ft, C,
+              ratio(r.C_ft, C), ratio(ra.rms_ft, rms), ok)
+    t.notes = ("Same tolerances as Table A-4. `rms_ratio_average_form` is the RMS ratio with the "
+               "`average` discrete form (investigation only). linveh's RMS excess over the seed grows as λ "
+               "shrinks (about 16 % at 1 m, 3 % at 5-8 m) and the AA is 6-12 % high at every λ. "
+               "Short-wavelength content adds most at small λ: the digitized 5 in trace has single-point "
+               f"jumps of 0.3-0.5 ft (for diagnosis only, replacing the {nsp} points whose second difference "
+               f"exceeds 0.15 ft by their neighbours' mean brings the RMS to {dlo:.2f}-{dhi:.2f} of the seed's "
+               "at every λ; not adopted). The seed's discrete filter form acts in the same direction (the "
+               "`average` form scales the trace by (1+e^(−Δ/λ))/2, 0.94 at λ = 1 m).")
+    return t
+
+
+def _table_1(a4res):
+    t = Table("table_1", "Table 1: surface roughness coefficients C (λ = 5 m)",
+              ["surface", "lane", "C_ft", "seed_C_ft", "C_ratio"])
+    look = {(row["surface"], row["lane"], row["trim_ft"], row["decimate"]): r for row, r, _ in a4res}
+    for surface, key, trim in (("soft", "soft", 0.0), ("hard", "hard", 0.0), ("hard", "hard_center300", 50.0)):
+        vals = []
+        for lane in ("left", "center", "right"):
+            seed = S.TABLE_1[key][lane]
+            # Table 1's "center" is the trailer lane on the hard course (its values equal Table A-4's trailer rows)
+            ln = "trailer" if (surface == "hard" and lane == "center") else lane
+            r = look[(surface, ln, trim, 1)]
+            vals.append(r.C_ft)
+            t.add(key, ln, r.C_ft, seed, ratio(r.C_ft, seed))
+        avg = float(np.mean(vals))
+        t.add(key, "average", avg, S.TABLE_1[key]["average"], ratio(avg, S.TABLE_1[key]["average"]))
+    t.notes = ("Table 1's hard 'center' column equals Table A-4's trailer-lane rows (.000149), so it is "
+               "compared with the trailer lane. The seed's Table 1 assigns the centre-portion values to "
+               "lanes differently from Table A-4 (Table 1: left .000019, right .000012; Table A-4: left "
+               ".000012, right .000019); the comparison here follows the lane names of Table 1 and so "
+               "inherits that inconsistency. The hard values disagree for the reason given under Table A-4.")
+    return t
+
+
+def _table_a5():
+    t = Table("table_A5", "Table A-5: correlation coefficients between profile lanes",
+              ["surface", "row", "pair", "rho", "seed_rho", "difference", "within_tolerance"])
+    for surface in ("hard", "soft"):
+        for i, (pair, seed) in enumerate(zip(table_a5_pairs(surface), S.TABLE_A5[surface])):
+            rho = correlation(surface, *pair)
+            t.add(surface, i + 1, f"{pair[0]}-{pair[1]}", rho, seed, rho - seed, abs(rho - seed) <= TOL["rho"])
+    extra = {(s, a, b): correlation(s, a, b) for s, a, b in
+             (("hard", "left", "center"), ("hard", "right", "center"))}
+    t.notes = (f"Tolerance ±{TOL['rho']}. Pairing (labels lost in the OCR): rows = (left-T, right-T, "
+               "left-right) with T the trailer lane (hard) or the centre = trailer lane (soft), the "
+               "adjacent pairs in the column order of Tables A-14/A-15; decided before comparing and "
+               "not changed. 15 in traces on common positions; hard: centre 300 ft after filtering. "
+               "The hard-course left-right value is far above the seed's because the grade-break residual "
+               "(see Table A-4) is common to all lanes. The soft right-centre value misses by about "
+               f"0.07. For information, the hard 5 in centre lane (decimated) correlates "
+               f"{extra[('hard', 'left', 'center')]:.3f} with the left and "
+               f"{extra[('hard', 'right', 'center')]:.3f} with the right lane.")
+    return t
+
+
+def _padded_kernel(p, mode):
+    """Diagnostic only: kernel detrend of ``p`` after padding 10λ with numpy.pad ``mode``."""
+    npad = int(10 * T.LAMBDA_SEED_FT / p.spacing_ft)
+    kw = dict(reflect_type="odd") if mode == "odd" else {}
+    zp = np.pad(p.z_ft, npad, mode={"constant": "edge", "even": "reflect", "odd": "reflect"}[mode], **kw)
+    return T.detrend_heights(zp, p.spacing_ft, T.LAMBDA_SEED_FT, "kernel")[npad:-npad]
+
+
+def _table_filter():
+    t = Table("table_filter_forms", "Detrending filter: discrete forms, end handling and statistics "
+              "against Table A-4 (soft course; RMS ratios linveh/seed)",
+              ["trace", "seed_rms_ft", "kernel", "cascade", "average", "pad_constant", "pad_even",
+               "pad_odd", "kernel_std_N_minus_1", "average_rms_over_aa", "seed_rms_over_aa", "c_average"])
+    for row in S.TABLE_A4:
+        if row["surface"] != "soft":
+            continue
+        p = a4_profile(row)
+        rs = {m: T.roughness(p, trim_ft=row["trim_ft"], method=m) for m in ("kernel", "cascade", "average")}
+        pads = [float(np.sqrt(np.mean(_padded_kernel(p, m) ** 2))) / row["rms_ft"] for m in ("constant", "even", "odd")]
+        yk = T.detrend(p).z_ft
+        c = 0.5 * (1 + np.exp(-p.spacing_ft / T.LAMBDA_SEED_FT))
+        t.add(_a4_label(row), row["rms_ft"], ratio(rs["kernel"].rms_ft, row["rms_ft"]),
+              ratio(rs["cascade"].rms_ft, row["rms_ft"]), ratio(rs["average"].rms_ft, row["rms_ft"]),
+              *pads, float(np.std(yk, ddof=1)) / row["rms_ft"], rs["average"].ratio, row["ratio"], c)
+    sc = T.seed_profile("soft", "center")
+    offs = [T.roughness(sc.decimate(3, offset=o)).rms_ft for o in range(3)]
+    sr = T.detrend(T.seed_profile("soft", "right"))
+    x = sr.x_ft
+    ends = float(np.sum(sr.z_ft[(x < 2 * T.LAMBDA_SEED_FT) | (x > sr.length_ft - 2 * T.LAMBDA_SEED_FT)] ** 2)
+                 / np.sum(sr.z_ft ** 2))
+    t.notes = (
+        "The ~5 % question. `kernel` (default; direct convolution, kernel renormalized over the "
+        "available samples) and `cascade` (forward then backward first-order smoother) have the same "
+        "interior response, the one Equation 2 assumes; they put the soft RMS 3-5 % above the seed's "
+        "(soft right: 0.137 ft against 0.1317 ft) with the RMS/AA ratio right on the 15 in lanes.\n\n"
+        "* *Statistics*: RMS about zero (Equation A-1) and the standard deviation with N or N−1 differ by "
+        "< 0.3 % (the detrended mean is about −0.002 ft): not the cause.\n"
+        "* *End handling*: padding the trace with its end values, an even or an odd reflection instead "
+        "of renormalizing the kernel raises the soft RMS by a further 0.5-5 %, never down to the seed's. "
+        f"The first and last 2λ hold {ends:.0%} of the soft right lane's mean square, mostly a real rise "
+        "of the terrain over the last 30 ft (the odd reflection, which preserves trends, raises it).\n"
+        "* *Discrete form*: `average` -- the mean of a forward and a backward first-order smoother "
+        "f_i = a f_(i−1) + (1−a) z_i, a = e^(−Δ/λ), each started at its end value -- is also zero-phase "
+        "and 6 dB/octave per pass, but its discrete kernel counts the centre sample twice, so its "
+        "detrended trace is exactly c = (1+a)/2 times the kernel one in the interior: 0.963 at 15 in, "
+        "0.987 at 5 in. It brings the soft 15 in lanes to +1 to +2 % with the ratio right, and predicts "
+        "part of the seed's drop from the 5 in soft centre lane (.1389) to every 3rd point (.1338): "
+        "c₁₅/c₅ = 0.975 against the seed's 0.963 (the kernel form predicts none). This is linveh's "
+        "most likely reading of the seed's discrete filter; it is reported, not adopted: with it "
+        "Equation 2 underestimates C by c² (7 % at 15 in).\n"
+        "* *Data*: the 5 in soft centre trace keeps an excess (AA +6 %, RMS/AA 1.40 against 1.45) that "
+        "grows at small λ (Table A-2). Its largest single-point jumps (0.3-0.5 ft within 5 in, at "
+        "x ≈ 88.3-88.8, 100.8, 215.4, 230.0 and 283.8-284.2 ft) are literal, unflagged readings; they "
+        "also make the every-3rd-point row depend on the starting index: "
+        f"{offs[0]:.4f} / {offs[1]:.4f} / {offs[2]:.4f} ft for offsets 0 / 1 / 2 (linveh uses 2, "
+        "decided before comparing; the seed: .1338).")
+    return t
+
+
+def _table_random(ctx):
+    C, nseed = 2.32e-4, (8 if ctx.quick else 20)
+    est = [T.roughness(T.random_profile(C, 2000.0, 0.5, seed=s)).C_ft / C for s in range(nseed)]
+    t = Table("table_random_profile", "random_profile: C re-estimated and two-track coherence",
+              ["check", "value", "target", "tolerance"])
+    t.add(f"mean C_est/C over {nseed} seeds (2000 ft, 0.5 ft spacing)", float(np.mean(est)), 1.0, 0.05)
+    t.add("spread of C_est/C (1 std, single 2000 ft trace)", float(np.std(est)), None, None)
+    for g in (0.6, -0.4):
+        rh = []
+        for s in range(nseed):
+            a, b = T.random_profile(C, 2000.0, 0.5, seed=s, coherence=g)
+            rh.append(T.cross_spectrum(T.detrend(a), T.detrend(b)).rho)
+        t.add(f"mean ρ of detrended tracks, coherence {g:+.1f}", float(np.mean(rh)), g, 0.05)
+    t.notes = "Random walk with σ = π·sqrt(2CΔ) (sampled Brownian motion, P(Ω) = CΩ⁻²); see linveh.terrain.random."
+    return t
+
+
+def _table_iso():
+    t = Table("table_iso8608", "ISO 8608 class of the seed's surfaces",
+              ["surface", "C_ft", "Gd_n0_m3", "iso8608_class"])
+    for name, C in (("soft (Table 1 average)", S.TABLE_1["soft"]["average"]),
+                    ("hard, centre 300 ft (Table 1 average)", S.TABLE_1["hard_center300"]["average"]),
+                    ("hard, 400 ft (Table 1 average)", S.TABLE_1["hard"]["average"])):
+        t.add(name, C, T.C_to_Gd(C), T.iso8608_class(C))
+    t.notes = "Gd(n₀) = 0.3048·C_ft / n₀², n₀ = 0.1 cycle/m, w = 2 (linveh.terrain.iso8608)."
+    return t
+
+
+def _figures(ctx, sec):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    hc = T.detrend(T.seed_profile("hard", "center")).trim(50.0)
+    sc = T.detrend(T.seed_profile("soft", "center"))
+    C_soft = T.roughness(T.seed_profile("soft", "center")).C_ft
+
+    for num, window, cap in (("A-2", "hamming", "Hamming window"),
+                             ("A-3", "exponential", "exponential spectral window")):
+        fig, ax = plt.subplots(figsize=(6.5, 4.2))
+        T.psd(hc, window=window).plot(ax, lw=0.8, label="hard centre lane, centre 300 ft, 5 in")
+        for f0 in (0.25, 0.5, 0.75):
+            ax.axvline(f0, color="r", ls=":", lw=0.8)
+        ax.set_xlabel("spatial frequency Ω (cycle/ft)")
+        ax.set_ylabel("PSD (ft²/(cycle/ft))")
+        ax.set_title(f"Figure {num}: PSD of the hard surface centre lane ({cap})", fontsize=9)
+        ax.legend(fontsize=8)
+        sec.figure(ctx.savefig(fig, f"figure_{num.replace('-', '')}_psd_hard_center_{window}",
+                               f"Figure {num}: PSD of the detrended hard centre lane (centre 300 ft, 5 in "
+                               f"spacing, λ = 16.404 ft), {cap}; dotted: 0.25 cycle/ft (4 ft) and its "
+                               "harmonics 0.5 and 0.75 cycle/ft."))
+
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    sp = T.psd(sc)
+    sp.plot(ax, lw=0.8, label="soft centre lane, 300 ft, 5 in")
+    f = sp.f[sp.f > 0]
+    ax.loglog(f, C_soft / f ** 2, "k--", lw=0.8, label=f"CΩ⁻², C = {C_soft:.3g} ft")
+    ax.loglog(f, C_soft / f ** 2 * T.highpass_gain(f, T.LAMBDA_SEED_FT) ** 2, "g-", lw=0.8,
+              label="CΩ⁻² × |1 − W|² (detrended)")
+    ax.set_xlabel("spatial frequency Ω (cycle/ft)")
+    ax.set_ylabel("PSD (ft²/(cycle/ft))")
+    ax.set_title("Figure A-5: PSD of the soft surface centre lane", fontsize=9)
+    ax.legend(fontsize=8)
+    sec.figure(ctx.savefig(fig, "figure_A5_psd_soft_center",
+                           "Figure A-5: PSD of the detrended soft centre lane (Hamming window) with the "
+                           "CΩ⁻² line of its C and the filter's low-frequency roll-off."))
+
+    for num, prof, desc in (("A-4", hc, "hard surface, centre lane, centre 300 ft, 5 in"),
+                            ("A-6", sc, "soft surface, centre lane, 300 ft, 5 in")):
+        fig, ax = plt.subplots(figsize=(6.5, 4.2))
+        T.apd(prof).plot(ax)
+        ax.set_xlabel("level (ft)")
+        ax.set_title(f"Figure {num}: amplitude probability distribution, {desc}", fontsize=9)
+        sec.figure(ctx.savefig(fig, f"figure_{num.replace('-', '')}_apd",
+                               f"Figure {num}: APD of the detrended {desc} on normal-probability axes "
+                               "(the Gaussian with the same mean and standard deviation is the straight line)."))
+
+
+def build(ctx) -> Section:
+    """Build the terrain section (tables A-1, A-4, A-2, 1, A-5, filter forms, random profiles, ISO 8608; Figures A-2..A-6)."""
+    sec = Section("Terrain: profiles, roughness and spectra (Appendix A)")
+    sec.text("The seven digitized traces (linveh/data/profiles, see PROVENANCE.md) detrended with the "
+             "seed's exponential filter, λ = 5 m = 16.4040 ft (linveh.terrain.detrend, kernel renormalized "
+             "at the ends), and their statistics (Equations A-1, A-2, 2: RMS and AA about zero with "
+             "divisor N, C = 2·RMS²/(π²λ)).")
+    ctx.progress("terrain: Table A-1")
+    t1 = Table("table_A1", "Table A-1: summary of profile measurements",
+               ["surface", "lane", "n_points", "seed_n_points", "spacing_in", "seed_spacing_in",
+                "length_ft", "seed_length_ft", "flagged_points"])
+    for (s, ln), (L, sp_in, n) in S.TABLE_A1.items():
+        p = T.seed_profile(s, ln)
+        t1.add(s, ln, p.n, n, p.spacing_ft * 12, sp_in, p.length_ft, L, sum(1 for f in p.flags if f))
+    t1.notes = "flagged_points: values marked `repaired` or `interpolated` by the digitization (PROVENANCE.md)."
+    sec.table(t1)
+    ctx.progress("terrain: Table A-4")
+    t4, a4res = _table_a4(ctx)
+    sec.table(t4)
+    ctx.progress("terrain: Table A-2, Table 1, Table A-5")
+    sec.table(_table_a2())
+    sec.table(_table_1(a4res))
+    sec.table(_table_a5())
+    sec.table(_table_filter())
+    ctx.progress("terrain: random profiles, ISO 8608")
+    sec.table(_table_random(ctx))
+    sec.table(_table_iso())
+    ctx.progress("terrain: figures A-2..A-6")
+    _figures(ctx, sec)
+    return sec

@@ -1,0 +1,18 @@
+"""The terrain report section builds its tables (with seed columns) and figures."""
+
+from linveh.report import terrain
+from linveh.report.core import Context, Figure, Table
+
+
+def test_terrain_section_builds(tmp_path):
+    sec = terrain.build(Context(outdir=tmp_path, quick=True))
+    tables = {it.name: it for it in sec.items if isinstance(it, Table)}
+    for name in ("table_A1", "table_A4", "table_A2", "table_1", "table_A5", "table_filter_forms",
+                 "table_random_profile", "table_iso8608"):
+        assert name in tables, name
+    assert len(tables["table_A4"].rows) == 13 and len(tables["table_A2"].rows) == 10
+    assert any(c.startswith("seed_") for c in tables["table_A4"].columns)
+    figs = [it for it in sec.items if isinstance(it, Figure)]
+    assert len(figs) == 5
+    for f in figs:
+        assert (tmp_path / f.path).is_file()
