@@ -1,0 +1,222 @@
+"""Report section: shake tests (seed Section 5.2, Figures 9-18).
+
+The seed shook the trailer on one hydraulic shaker (0.1, 0.25, 0.5 and 1.2 in
+peak-to-peak displacement from 0.5 Hz upward, then a constant 1 g once reached)
+and the truck on four shakers, one wheel at a time (right front, right rear) at
+0.1 g and 0.3 g peak to peak. Its measured transfer functions exist only as
+figures (no numbers in the text), so this section shows the seed's test
+sequence **simulated** on
+
+* the linear model (Appendix D), by frequency response and by steady-state sine
+  simulation (the two must agree: the linear-equality check);
+* a model with Coulomb friction in the suspension (elasto-plastic element of
+  :mod:`linveh.nonlinear.core`, stick stiffness 100 × k_susp), the effect the
+  seed blames for the departure at small amplitude;
+* a model with a bump stop (a hardening check of the diagnostics).
+
+The friction forces (trailer 25 lb, about 4 % of its 629 lb static spring load;
+truck 100 lb per corner, 7-9 % of 1116-1451 lb) and the bump stops are
+**assumed, illustrative** values: the seed gives no friction value and its
+measured curves have no numbers, so nothing is fitted to the seed here.
+
+Decisions: the seed's "one g level" is read as 1 g **peak** (separation from
+the table happens when the downward table acceleration exceeds 1 g); the
+frequency grids are linveh's (Figure 9's grid is not legible);
+"Figure 12 equivalent" shows the constant-acceleration (1 g ceiling) part of the
+trailer sweeps.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from linveh.units import G_IN_S2
+from .core import Section, Table
+
+__all__ = ["build", "FRICTION_LB", "BUMP_STOP"]
+
+#: Assumed Coulomb friction force per suspension element, lb (illustrative, see module docstring).
+FRICTION_LB = {"trailer": 25.0, "truck": 100.0}
+#: Assumed bump stops (gap_in, k_lb_in) for the hardening check.
+BUMP_STOP = {"trailer": dict(gap_in=0.3, k_lb_in=1500.0), "truck": dict(gap_in=0.5, k_lb_in=2000.0)}
+
+
+def _ceiling_rows(res, ceiling_g_peak=1.0):
+    """Rows of a displacement sweep whose input was held at the acceleration ceiling (1 g peak)."""
+    acc = 0.5 * res.input_disp_pp_in * (2 * np.pi * res.freq_hz) ** 2 / G_IN_S2
+    idx = np.nonzero(acc >= ceiling_g_peak * (1 - 1e-6))[0]
+    sub = res._take(idx)
+    sub.level = np.array([f"{l} sweep at 1 g" for l in sub.level], dtype=object)
+    sub.level_order = tuple(f"{l} sweep at 1 g" for l in res.level_order if f"{l} sweep at 1 g" in set(sub.level))
+    return sub
+
+
+def build(ctx) -> Section:
+    import matplotlib
+    matplotlib.use("Agg")
+    from linveh.shake import seed_test_sequence, run_sequence, diagnose_amplitude, plot_shake, shake_test
+
+    sec = Section("Shake tests")
+    sec.text(
+        "Seed Section 5.2: sinusoidal shake tests of the trailer (one shaker, four peak-to-peak "
+        "displacement levels with a 1 g ceiling) and the truck (one wheel at a time, 0.1 g and 0.3 g "
+        "peak to peak). The seed's measured transfer functions (Figures 10-18) exist only as figures, so "
+        "linveh simulates the seed's test sequence on the linear model, on a model with Coulomb "
+        "friction in the suspension (the seed's explanation of the small-amplitude departure) and on a "
+        "model with a bump stop. Friction forces (trailer 25 lb, truck 100 lb per corner) and bump stops "
+        "are assumed illustrative values, not fitted to the seed. `linveh.plot_shake` draws any user "
+        "shake CSV the same way. The seed's 1 g ceiling is read as 1 g peak (a body resting on the table "
+        "separates when the table's downward acceleration exceeds 1 g).")
+    quick = bool(getattr(ctx, "quick", False))
+    lin_tab = Table("shake_linear_check", "Linear equality: sine simulation vs frequency response (seed sequence)",
+                    ["vehicle", "input", "channel", "n_dwells", "max_gain_diff_pct", "max_phase_diff_deg",
+                     "sim_time_s"],
+                    notes="Sine simulation with `linveh.nonlinear.core.run` (no friction, tire lift-off on), started "
+                          "from the linear steady state, fundamental fitted over whole periods; the frequency "
+                          "response is `linveh.transfer.elevation_response`. Tolerance of the tests: 0.5 %.")
+    flag_tab = Table("shake_flags", "Amplitude diagnostics of the simulated seed sequences",
+                     ["vehicle", "model", "flag", "homogeneous", "levels", "bounce_peak_hz_per_level",
+                      "lift_off_dwells", "sim_time_s"],
+                     notes="Flag rule (linveh.shake.diagnostics): a refitted suspension damping that falls from "
+                           "the smallest to the largest level by > 10 % and > 3 standard errors -> friction-like; "
+                           "a stiffness that rises likewise -> bump-stop-like; neither and the gains overlay "
+                           "within 5 % -> consistent with linear. The linear row is diagnosed on the frequency-"
+                           "response gains; its sim_time_s is the sine simulation of the linear check. "
+                           "lift_off_dwells: dwells in which the tire left the shaker (seed: at 1 g 'the trailer "
+                           "was close to separating').")
+    refit_tab = Table("shake_refit", "Per-level linear refit (equivalent suspension stiffness and damping, per element)",
+                      ["vehicle", "model", "level", "disp_pp_in_median", "quantity", "value", "se_ln",
+                       "at_bound", "rms_ln_resid"])
+    results = {}
+    for vehicle in ("trailer", "truck"):
+        seq = seed_test_sequence(vehicle)
+        if quick:
+            seq = type(seq)(seq.vehicle, seq.inputs, seq.levels, seq.freqs_hz[::2], seq.note)
+        ctx.progress(f"shake: {vehicle}: {seq.n_points} dwells per model")
+        lin = run_sequence(seq)
+        t0 = time.perf_counter()
+        sim = run_sequence(seq, method="simulate")          # tire lift-off on, as on the real shaker
+        t_sim = time.perf_counter() - t0
+        for inp in lin.inputs():
+            for ch in lin.channels():
+                a, b = lin.select(input=inp, channel=ch), sim.select(input=inp, channel=ch)
+                dph = (b.phase_deg - a.phase_deg + 180) % 360 - 180
+                lin_tab.add(vehicle, inp, ch, len(a), float(np.max(np.abs(b.gain / a.gain - 1)) * 100),
+                            float(np.max(np.abs(dph))), t_sim)
+        lin.meta["lift_off_dwells"] = sim.meta["lift_off_dwells"]
+        models_ = {"linear": (lin, t_sim)}
+        for name, kw in (("friction", dict(susp_friction_lb=FRICTION_LB[vehicle])),
+                         ("bump stop", dict(bump_stop=BUMP_STOP[vehicle]))):
+            t0 = time.perf_counter()
+            ctx.progress(f"shake: {vehicle}: {name} model")
+            models_[name] = (run_sequence(seq, **kw), time.perf_counter() - t0)
+        for name, (res, dt) in models_.items():
+            d = diagnose_amplitude(res, vehicle)
+            peaks = [f"{r['level']}:{r['input']}:{r['peak_freq_hz']:.2f}" for r in d.resonance_rows
+                     if r["channel"] == "bounce"]
+            flag_tab.add(vehicle, name, d.flag, d.homogeneous, " ".join(res.levels()), " ".join(peaks),
+                         len(res.meta.get("lift_off_dwells", [])), dt)
+            for r in d.refit_rows:
+                for key, val in r.items():
+                    if key.startswith(("k_", "c_")):
+                        q = key.split("_")[0]
+                        gname = key.split("_")[1]
+                        refit_tab.add(vehicle, name, r["level"], r["disp_pp_in_median"], key, val,
+                                      r[f"se_ln_{q}_{gname}"], r[f"at_bound_{q}_{gname}"], r["rms_ln_resid"])
+            results[(vehicle, name)] = (res, d)
+    sec.table(lin_tab)
+    from linveh.data import seed_values as SV
+    from linveh.shake.diagnostics import resonances
+    from linveh import models
+    st = models.structure("trailer")
+    dense = shake_test("trailer", np.geomspace(0.5, 15.0, 1500), ["1in"], channels=["bounce", "wheel"])
+    pk = {r["channel"]: r for r in resonances(dense)}
+    hi = dense._take(np.nonzero((dense.freq_hz >= 4.0) & (dense.channel == "wheel"))[0])
+    pk["wheel"] = resonances(hi)[0]            # the wheel-hop peak (above 4 Hz; the global one is the body's)
+    f_locked = float(np.sqrt(st.k_tire[0] / (st.M[0, 0] + st.M[1, 1])) / (2 * np.pi))
+    modal = models.modal_table("trailer")
+    res_tab = Table("shake_trailer_resonance", "Trailer linear model: shake-gain peaks beside Table D-4",
+                    ["mode", "linveh_gain_peak_hz", "linveh_damped_hz", "linveh_zeta", "seed_table_D4_hz",
+                     "ratio_peak_to_seed", "linveh_peak_gain"],
+                    notes="linveh_gain_peak_hz: peak of the acceleration gain (wheel: the local peak above 4 Hz); "
+                          "linveh_damped_hz and zeta from `linveh.models.modal_table`. Table D-4 gives resonant "
+                          "frequencies; the heavily damped wheel mode (zeta about 0.45) puts the wheel's gain "
+                          "peak well below its modal frequency, so the peak is not the quantity Table D-4 "
+                          "prints. Suspension locked by friction (body and wheel on the tire alone): "
+                          f"{f_locked:.2f} Hz, the frequency the friction model's small-level peak moves toward.")
+    for mode, ch in (("sprung", "bounce"), ("unsprung", "wheel")):
+        mr = modal.row(mode)
+        res_tab.add(f"{mode} ({ch})", pk[ch]["peak_freq_hz"], mr.damped_hz, mr.damping_ratio,
+                    SV.TABLE_D4[mode], pk[ch]["peak_freq_hz"] / SV.TABLE_D4[mode], pk[ch]["peak_gain"])
+    sec.table(res_tab)
+    df_tab = Table("shake_df_check", "Friction model: workbench describing function vs sine simulation (bounce)",
+                   ["vehicle", "level", "input", "max_gain_diff_pct", "median_gain_diff_pct"],
+                   notes="`linveh.effects` VehicleModel with the same suspension_friction force, "
+                         "`shake_gains` (describing-function linearization, c_eq = 4F/(π·ω·X)) against the "
+                         "elasto-plastic friction simulation of this section. The describing function keeps only "
+                         "the fundamental and adds only an equivalent damping: where the suspension sticks for "
+                         "part of the cycle (the truck's 100 lb at 0.1-0.3 g) the real element also stiffens, so "
+                         "the two part by tens of per cent there; with mostly slipping friction (the trailer) "
+                         "they agree within a few per cent.")
+    try:
+        from linveh.effects.base import VehicleModel
+    except ImportError:  # pragma: no cover - the workbench is optional here
+        VehicleModel = None
+    if VehicleModel is not None:
+        for vehicle in ("trailer", "truck"):
+            simf = results[(vehicle, "friction")][0]
+            vm = VehicleModel(vehicle).with_effect("suspension_friction", friction_lb=FRICTION_LB[vehicle])
+            df = shake_test(vehicle, np.unique(simf.freq_hz), simf.levels(), simf.inputs(), model=vm,
+                            channels=["bounce"])
+            for lev in simf.levels():
+                for inp in simf.inputs():
+                    a = df.select(level=lev, input=inp, channel="bounce").gain
+                    b = simf.select(level=lev, input=inp, channel="bounce").gain
+                    r = np.abs(a / b - 1) * 100
+                    df_tab.add(vehicle, lev, inp, float(r.max()), float(np.median(r)))
+        sec.table(df_tab)
+
+    # figures: friction model as points, linear model and friction model curves
+    tr_f = results[("trailer", "friction")][0]
+    tr_f.meta["label"] = "friction model"
+    fig = plot_shake(tr_f, model="linear", vehicle="trailer", channels=["bounce"],
+                     title="Trailer, tire patch to body bounce, constant displacement levels (Fig. 10 equivalent)")
+    sec.figure(ctx.savefig(fig, "shake_fig10_trailer_bounce",
+                           "Figure 10 equivalent: trailer tire-patch-to-body gain at 0.1/0.25/0.5/1.2 in p-p "
+                           "(1 g peak ceiling), model with 25 lb suspension friction (points) vs the linear model "
+                           "(line). Small levels: the resonance moves up toward the suspension-locked tire mode."))
+    fig = plot_shake(tr_f, model="linear", vehicle="trailer", channels=["wheel"],
+                     title="Trailer, tire patch to wheel (Fig. 11 equivalent)")
+    sec.figure(ctx.savefig(fig, "shake_fig11_trailer_wheel",
+                           "Figure 11 equivalent: trailer tire-patch-to-wheel gain, same levels and models."))
+    ceil = _ceiling_rows(tr_f)
+    ceil.meta["label"] = "friction model"
+    fig = plot_shake(ceil, model="linear", vehicle="trailer", channels=["bounce"],
+                     title="Trailer, tire patch to body at constant 1 g peak input (Fig. 12 equivalent)")
+    sec.figure(ctx.savefig(fig, "shake_fig12_trailer_const_accel",
+                           "Figure 12 equivalent: the constant-acceleration (1 g peak) part of the four sweeps; "
+                           "above each sweep's ceiling frequency the input is the same, so the sweeps coincide."))
+    tk_f = results[("truck", "friction")][0]
+    tk_f.meta["label"] = "friction model"
+    for inp, figs in (("rf", "13-15"), ("rr", "16-18")):
+        fig = plot_shake(tk_f, model="linear", vehicle="truck", inputs=[inp],
+                         title=f"Truck, {inp} input, 0.1 g and 0.3 g p-p (Figs. {figs} equivalent)")
+        sec.figure(ctx.savefig(fig, f"shake_truck_{inp}",
+                               f"Figures {figs} equivalent: truck {inp} wheel input to body bounce, pitch and roll, "
+                               f"model with 100 lb friction per corner (points) vs the linear model (line)."))
+    sec.table(flag_tab)
+    sec.table(refit_tab)
+    d_tr = results[("trailer", "friction")][1]
+    sec.text("Trailer friction model, diagnostics report:\n\n```\n" + d_tr.report() + "\n```")
+    sec.text(
+        "Comparison with the seed (qualitative: its figures carry no numbers). The seed's trailer data "
+        "depart from the linear model at small displacement and approach it as the displacement grows; "
+        "the friction model does the same: its body resonance sits near the linear model's at 1.2 in p-p "
+        "and moves toward the suspension-locked tire mode (about 3.4 Hz) at 0.1 in. For the truck the "
+        "seed reports that the vehicle vibrated 'pretty much as a rigid body' at 0.1-0.3 g; with 100 lb "
+        "friction per leaf spring the model's body resonances indeed move well above the linear model's "
+        "and the gains at the two levels differ strongly. Whether the real friction level is close to "
+        "the assumed one cannot be checked without the measured numbers.")
+    return sec

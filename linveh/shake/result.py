@@ -1,0 +1,250 @@
+"""Shake-test results and the shake CSV format.
+
+The shake CSV (the workbench's format; linveh reads and writes exactly this) has
+the columns ``level,input,freq_hz,input_disp_pp_in,channel,gain`` and optionally
+``phase_deg``:
+
+* ``level`` – text label of the test level (e.g. ``0.1in``, ``0.3g``);
+* ``input`` – ``tire`` (trailer) or one of ``rf, lf, rr, lr`` (truck);
+* ``freq_hz`` – drive frequency, Hz (> 0);
+* ``input_disp_pp_in`` – displacement actually applied at that point, in peak to peak (> 0);
+* ``channel`` – ``bounce``, ``pitch``, ``roll`` or ``wheel``;
+* ``gain`` – output acceleration amplitude (g for bounce/wheel, rad/s² for
+  pitch/roll) over input acceleration amplitude (g); > 0;
+* ``phase_deg`` – phase of the output acceleration relative to the input
+  acceleration, degrees (optional; empty cells allowed, read as NaN).
+
+Extra columns are an error (nothing is silently dropped).
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["ShakeResult", "CSV_COLUMNS", "CHANNELS", "INPUTS", "CHANNEL_UNITS"]
+
+CSV_COLUMNS = ("level", "input", "freq_hz", "input_disp_pp_in", "channel", "gain")
+OPTIONAL_COLUMNS = ("phase_deg",)
+CHANNELS = ("bounce", "pitch", "roll", "wheel")
+INPUTS = ("tire", "rf", "lf", "rr", "lr")
+#: Gain unit of each channel (output per input g).
+CHANNEL_UNITS = {"bounce": "g/g", "wheel": "g/g", "pitch": "(rad/s²)/g", "roll": "(rad/s²)/g"}
+
+
+@dataclass
+class ShakeResult:
+    """Sine-test gains, one row per (level, input, frequency, channel).
+
+    Attributes
+    ----------
+    level, input, channel : numpy.ndarray of str
+    freq_hz : numpy.ndarray
+        Drive frequency, Hz.
+    input_disp_pp_in : numpy.ndarray
+        Applied displacement, in peak to peak.
+    gain : numpy.ndarray
+        Output acceleration amplitude / input acceleration amplitude
+        (g/g for bounce and wheel, (rad/s²)/g for pitch and roll).
+    phase_deg : numpy.ndarray
+        Phase of output relative to input acceleration, degrees (NaN if unknown).
+    level_order : tuple of str
+        Level labels in increasing amplitude (see :meth:`levels`).
+    meta : dict
+        Free information (vehicle, model description, method, timings).
+    """
+
+    level: np.ndarray
+    input: np.ndarray
+    freq_hz: np.ndarray
+    input_disp_pp_in: np.ndarray
+    channel: np.ndarray
+    gain: np.ndarray
+    phase_deg: np.ndarray
+    level_order: tuple = ()
+    meta: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        n = len(self.gain)
+        for name in ("level", "input", "channel"):
+            setattr(self, name, np.asarray(getattr(self, name), dtype=object))
+        for name in ("freq_hz", "input_disp_pp_in", "gain", "phase_deg"):
+            setattr(self, name, np.asarray(getattr(self, name), dtype=float))
+        for name in ("level", "input", "freq_hz", "input_disp_pp_in", "channel", "phase_deg"):
+            if len(getattr(self, name)) != n:
+                raise ValueError(f"ShakeResult: column {name} has {len(getattr(self, name))} rows, gain has {n}")
+        if not self.level_order:
+            self.level_order = tuple(self._order_levels())
+
+    # ------------------------------------------------------------------ access
+    def __len__(self):
+        return len(self.gain)
+
+    def _order_levels(self):
+        """Levels by increasing amplitude: parsed label size when every label of one
+        kind parses (``0.1in`` < ``0.25in``, ``0.1g`` < ``0.3g``), else by the median
+        applied displacement."""
+        from linveh.shake.sequence import parse_level
+        labels = list(dict.fromkeys(self.level.tolist()))
+        try:
+            parsed = [parse_level(lab) for lab in labels]
+            if len({p.kind for p in parsed}) == 1:
+                return [lab for _, lab in sorted(zip([p.size for p in parsed], labels))]
+        except ValueError:
+            pass
+        med = [float(np.median(self.input_disp_pp_in[self.level == lab])) for lab in labels]
+        return [lab for _, lab in sorted(zip(med, labels))]
+
+    def levels(self):
+        """Level labels, increasing amplitude."""
+        return list(self.level_order)
+
+    def inputs(self):
+        """Driven inputs present (CSV names), in order of appearance."""
+        return list(dict.fromkeys(self.input.tolist()))
+
+    def channels(self):
+        """Channels present, in the order bounce, pitch, roll, wheel."""
+        present = set(self.channel.tolist())
+        return [c for c in CHANNELS if c in present]
+
+    def select(self, level=None, input=None, channel=None) -> "ShakeResult":
+        """Rows matching the given level / input / channel (None = any), sorted by level (increasing
+        amplitude), input, channel, then frequency."""
+        m = np.ones(len(self), bool)
+        for col, val in (("level", level), ("input", input), ("channel", channel)):
+            if val is not None:
+                m &= getattr(self, col) == val
+        idx = np.nonzero(m)[0]
+        lo = {l: i for i, l in enumerate(self.level_order)}
+        io = {i: k for k, i in enumerate(self.inputs())}
+        idx = np.array(sorted(idx, key=lambda i: (lo.get(self.level[i], len(lo)), io[self.input[i]],
+                                                  CHANNELS.index(self.channel[i]), self.freq_hz[i])), dtype=int)
+        return self._take(idx)
+
+    def _take(self, idx):
+        return ShakeResult(self.level[idx], self.input[idx], self.freq_hz[idx], self.input_disp_pp_in[idx],
+                           self.channel[idx], self.gain[idx], self.phase_deg[idx],
+                           level_order=tuple(l for l in self.level_order if l in set(self.level[idx].tolist())),
+                           meta=dict(self.meta))
+
+    @staticmethod
+    def concat(results) -> "ShakeResult":
+        """Join several results (level order kept from the first that has each level)."""
+        results = list(results)
+        if not results:
+            raise ValueError("results: expected at least one ShakeResult")
+        cols = {c: np.concatenate([getattr(r, c) for r in results])
+                for c in ("level", "input", "freq_hz", "input_disp_pp_in", "channel", "gain", "phase_deg")}
+        order = []
+        for r in results:
+            order += [l for l in r.level_order if l not in order]
+        return ShakeResult(**cols, level_order=tuple(order), meta=dict(results[0].meta))
+
+    # --------------------------------------------------------------------- CSV
+    def to_csv(self, path, overwrite: bool = False) -> Path:
+        """Write the shake CSV (columns :data:`CSV_COLUMNS` + ``phase_deg``).
+
+        Parameters
+        ----------
+        path : str or Path
+        overwrite : bool
+            Refuse (``FileExistsError``) to replace an existing file unless True.
+        """
+        path = Path(path)
+        if path.exists() and not overwrite:
+            raise FileExistsError(f"{path}: exists; pass overwrite=True to replace it")
+        with path.open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(list(CSV_COLUMNS) + ["phase_deg"])
+            for i in range(len(self)):
+                ph = self.phase_deg[i]
+                w.writerow([self.level[i], self.input[i], repr(float(self.freq_hz[i])),
+                            repr(float(self.input_disp_pp_in[i])), self.channel[i],
+                            repr(float(self.gain[i])), "" if np.isnan(ph) else repr(float(ph))])
+        return path
+
+    @classmethod
+    def from_csv(cls, path) -> "ShakeResult":
+        """Read a shake CSV; errors name the file, the row (1 = header) and the column."""
+        path = Path(path)
+        if not path.is_file():
+            raise ValueError(f"path: {path} is not a file")
+        with path.open(newline="") as fh:
+            rows = list(csv.reader(fh))
+        if not rows:
+            raise ValueError(f"{path}: empty file; expected a header {','.join(CSV_COLUMNS)}[,phase_deg]")
+        header = [h.strip() for h in rows[0]]
+        missing = [c for c in CSV_COLUMNS if c not in header]
+        if missing:
+            raise ValueError(f"{path}, row 1 (header): missing column(s) {', '.join(missing)}; "
+                             f"expected {','.join(CSV_COLUMNS)}[,phase_deg]")
+        extra = [c for c in header if c not in CSV_COLUMNS + OPTIONAL_COLUMNS]
+        if extra:
+            raise ValueError(f"{path}, row 1 (header): unknown column(s) {', '.join(extra)}; "
+                             f"expected only {','.join(CSV_COLUMNS + OPTIONAL_COLUMNS)}")
+        dup = [c for c in set(header) if header.count(c) > 1]
+        if dup:
+            raise ValueError(f"{path}, row 1 (header): duplicated column(s) {', '.join(dup)}")
+        col = {c: header.index(c) for c in header}
+        out = {c: [] for c in CSV_COLUMNS + OPTIONAL_COLUMNS}
+        for r, row in enumerate(rows[1:], start=2):
+            if not any(cell.strip() for cell in row):
+                continue  # blank line
+            if len(row) != len(header):
+                raise ValueError(f"{path}, row {r}: {len(row)} cells, header has {len(header)}")
+            cell = {c: row[i].strip() for c, i in col.items()}
+            for c in ("level",):
+                if not cell[c]:
+                    raise ValueError(f"{path}, row {r}, column {c}: empty; expected a level label")
+            if cell["input"] not in INPUTS:
+                raise ValueError(f"{path}, row {r}, column input: {cell['input']!r}; expected one of {INPUTS}")
+            if cell["channel"] not in CHANNELS:
+                raise ValueError(f"{path}, row {r}, column channel: {cell['channel']!r}; expected one of {CHANNELS}")
+            for c in ("freq_hz", "input_disp_pp_in", "gain"):
+                try:
+                    v = float(cell[c])
+                except ValueError:
+                    raise ValueError(f"{path}, row {r}, column {c}: {cell[c]!r} is not a number") from None
+                if not (np.isfinite(v) and v > 0):
+                    raise ValueError(f"{path}, row {r}, column {c}: {cell[c]!r}; expected a finite number > 0")
+                out[c].append(v)
+            if "phase_deg" in cell and cell["phase_deg"] != "":
+                try:
+                    ph = float(cell["phase_deg"])
+                except ValueError:
+                    raise ValueError(f"{path}, row {r}, column phase_deg: {cell['phase_deg']!r} "
+                                     f"is not a number (leave the cell empty if unknown)") from None
+                if not np.isfinite(ph):
+                    raise ValueError(f"{path}, row {r}, column phase_deg: {cell['phase_deg']!r}; expected finite")
+            else:
+                ph = np.nan
+            out["phase_deg"].append(ph)
+            for c in ("level", "input", "channel"):
+                out[c].append(cell[c])
+        if not out["gain"]:
+            raise ValueError(f"{path}: no data rows after the header")
+        inp = set(out["input"])
+        if "tire" in inp and len(inp) > 1:
+            raise ValueError(f"{path}, column input: mixes the trailer input 'tire' with truck inputs {sorted(inp - {'tire'})}")
+        return cls(np.array(out["level"], object), np.array(out["input"], object), np.array(out["freq_hz"]),
+                   np.array(out["input_disp_pp_in"]), np.array(out["channel"], object), np.array(out["gain"]),
+                   np.array(out["phase_deg"]), meta={"source": str(path)})
+
+    # ---------------------------------------------------------------- helpers
+    def plot(self, model=None, **kw):
+        """Plot these points (against ``model`` curves if given); see :func:`linveh.shake.plot_shake`."""
+        from linveh.shake.plot import plot_shake
+        return plot_shake(self, model=model, **kw)
+
+    def diagnose(self, vehicle, **kw):
+        """Amplitude diagnostics; see :func:`linveh.shake.diagnose_amplitude`."""
+        from linveh.shake.diagnostics import diagnose_amplitude
+        return diagnose_amplitude(self, vehicle, **kw)
+
+    def __repr__(self):
+        return (f"ShakeResult({len(self)} rows, levels={self.levels()}, inputs={self.inputs()}, "
+                f"channels={self.channels()})")

@@ -1,0 +1,453 @@
+"""Simulated sine (shake) tests: linear from the frequency response, nonlinear by
+steady-state sine simulation with :func:`linveh.nonlinear.core.run`.
+
+Gain and phase definitions (the shake CSV's): ``gain`` = amplitude of the output
+acceleration's fundamental (g for bounce and wheel, rad/s² for pitch and roll)
+over the amplitude of the input (shaker) acceleration in g; ``phase_deg`` = phase
+of the output acceleration relative to the input acceleration, in (-180, 180].
+
+Linear path: with ``H`` the road-elevation response (output per inch of
+elevation, :func:`linveh.transfer.elevation_response`), the input acceleration
+is ``-ω² z / g`` (g), so the complex gain is ``-H·g/ω²``.
+
+Simulation path (any model, with suspension friction, bump stops, tire lift-off; no
+soil: the tire stands on the shaker table): the
+driven tire gets ``zr = A·e(t)·sin(ωt)`` and its exact rate; the other tires are
+held still (the other shakers hold still). ``e(t)`` is a raised-cosine ramp over
+the first half of the settling time (``start="ramp"``), or 1 with the run
+started from the linear model's steady state (``start="steady"``, used for
+linear runs: no transient at all). The settling time is ``n_tau`` times the
+slowest decay time of the linear model (capped at ``settle_max_s``); the
+fundamental is then fitted by least squares on (sin, cos, 1) over the last
+``n_fit_periods`` whole periods, sampled ``steps_per_period`` times per period
+or every ``dt_max_s`` (2 ms), whichever is finer. ``core.run`` holds the inputs
+linear between samples, an error of order (ω·dt)²: against the frequency
+response the linear sine simulation agrees to < 0.1 % in gain on the seed's
+sequences (tests require 0.5 %).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+
+from linveh.units import G_IN_S2
+from linveh.shake.result import ShakeResult
+from linveh.shake.sequence import parse_level, tire_name, csv_input_name, ShakeSequence
+
+__all__ = ["shake_test", "linear_gains", "run_sequence", "steady_sine", "fit_fundamental"]
+
+# ----------------------------------------------------------------- helpers
+def _check_freqs(freqs_hz):
+    f = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
+    if f.ndim != 1 or f.size == 0:
+        raise ValueError(f"freqs_hz: expected a non-empty 1-D array of frequencies in Hz, got shape {f.shape}")
+    if not np.all(np.isfinite(f)) or np.any(f <= 0):
+        bad = f[~(np.isfinite(f) & (f > 0))]
+        raise ValueError(f"freqs_hz: every frequency must be finite and > 0 Hz, got {bad.tolist()}")
+    return f
+
+
+def _check_levels(levels, ceiling_g_peak=1.0):
+    if isinstance(levels, (str,)) or not hasattr(levels, "__iter__"):
+        levels = [levels]
+    levels = [parse_level(l, ceiling_g_peak) for l in levels]
+    if not levels:
+        raise ValueError("levels: expected at least one level, e.g. ['0.1in', '0.5in'] or ['0.3g'], got none")
+    labels = [l.label for l in levels]
+    if len(set(labels)) != len(labels):
+        raise ValueError(f"levels: labels must be distinct, got {labels}")
+    return levels
+
+
+def _check_inputs(input, struct):
+    inputs = [input] if isinstance(input, str) else list(input)
+    if not inputs:
+        raise ValueError("input: expected a tire name or a list of them, got an empty list")
+    tires = [tire_name(i) for i in inputs]
+    for i, t in zip(inputs, tires):
+        if t not in struct.tires:
+            raise ValueError(f"input: {i!r} is not a tire of {struct.vehicle!r} (tires {list(struct.tires)}; "
+                             f"shake-CSV names rf, lf, rr, lr map to fr, fl, rr, rl)")
+    return tires
+
+
+def _channels(struct, channels):
+    avail = [c for c in ("bounce", "pitch", "roll", "wheel") if c in struct.outputs]
+    if channels is None:
+        return avail
+    channels = [channels] if isinstance(channels, str) else list(channels)
+    for c in channels:
+        if c not in avail:
+            raise ValueError(f"channels: {c!r} is not an output of {struct.vehicle!r} (available {avail})")
+    return channels
+
+
+def _as_struct(vehicle, model, params):
+    """The VehicleStructure for ``model`` (None -> default structure of ``vehicle``)."""
+    from linveh import models
+    if model is None:
+        return models.structure(vehicle, params)
+    if hasattr(model, "M") and hasattr(model, "tires") and hasattr(model, "outputs"):
+        return model
+    raise ValueError(f"model: expected None, a control.StateSpace, a VehicleStructure or an object with "
+                     f"shake_gains(freqs_hz, levels, input), got {type(model).__name__}")
+
+
+def _is_statespace(model):
+    control = sys.modules.get("control")      # a StateSpace exists only if control was imported
+    return control is not None and isinstance(model, control.StateSpace)
+
+
+def _linear_complex_gain(sys_or_struct, f_hz, channels, tire):
+    """Complex gain (output acceleration / input acceleration in g), shape (n_channel, n_f)."""
+    from linveh.transfer import elevation_response
+    H = elevation_response(sys_or_struct, f_hz, outputs=list(channels), tires=[tire])   # (n_ch, 1, n_f)
+    w2 = (2 * np.pi * np.asarray(f_hz, float)) ** 2
+    return -H[:, 0, :] * G_IN_S2 / w2
+
+
+def _new_cols():
+    return {k: [] for k in ("level", "input", "freq_hz", "input_disp_pp_in", "channel", "gain", "phase_deg")}
+
+
+def _rows_from_complex(T, levels, f_hz, channels, inp, cols=None):
+    """ShakeResult columns from complex gains T (n_channel, n_f) for each of ``levels``
+    (rows ordered level, channel, frequency)."""
+    cols = _new_cols() if cols is None else cols
+    for lev in levels:
+        disp_pp = 2 * lev.amplitude_in(f_hz)
+        for ci, c in enumerate(channels):
+            cols["level"] += [lev.label] * len(f_hz)
+            cols["input"] += [inp] * len(f_hz)
+            cols["freq_hz"] += list(f_hz)
+            cols["input_disp_pp_in"] += list(disp_pp)
+            cols["channel"] += [c] * len(f_hz)
+            cols["gain"] += list(np.abs(T[ci]))
+            cols["phase_deg"] += list(np.degrees(np.angle(T[ci])))
+    return cols
+
+
+def linear_gains(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=None, params=None):
+    """Shake-test gains of a linear model straight from its frequency response.
+
+    Same arguments and result as :func:`shake_test`; the gains do not depend on
+    the level (linearity), only ``input_disp_pp_in`` does.
+    """
+    f = _check_freqs(freqs_hz)
+    levels = _check_levels(levels)
+    if _is_statespace(model):
+        sys_or_struct = model
+        avail = [c for c in ("bounce", "pitch", "roll", "wheel") if c in model.output_labels]
+        chans = avail if channels is None else ([channels] if isinstance(channels, str) else list(channels))
+        for c in chans:
+            if c not in avail:
+                raise ValueError(f"channels: {c!r} is not an output of the model (available {avail})")
+        tires_av = [n[3:] for n in model.input_labels if n.startswith("zr_")]
+        inputs = [input] if isinstance(input, str) else list(input)
+        tires = [tire_name(i) for i in inputs]
+        for i, t in zip(inputs, tires):
+            if t not in tires_av:
+                raise ValueError(f"input: {i!r} is not a tire of the model (tires {tires_av})")
+    else:
+        sys_or_struct = _as_struct(vehicle, model, params)
+        chans = _channels(sys_or_struct, channels)
+        tires = _check_inputs(input, sys_or_struct)
+    parts = []
+    for t in tires:
+        T = _linear_complex_gain(sys_or_struct, f, chans, t)
+        parts.append(ShakeResult(**_rows_from_complex(T, levels, f, chans, csv_input_name(t)),
+                                 level_order=tuple(l.label for l in levels)))
+    res = ShakeResult.concat(parts)
+    res.meta.update(vehicle=vehicle, method="frequency response")
+    return res
+
+
+def fit_fundamental(t_s, y, f_hz):
+    """Least-squares fit ``y ≈ a·sin(ωt) + b·cos(ωt) + c``; returns the complex
+    amplitude ``b - j·a`` (so that ``y ≈ Re(Y·e^{jωt}) + c``), vectorized over
+    the leading axes of ``y`` (time on the last axis)."""
+    w = 2 * np.pi * f_hz
+    X = np.column_stack([np.sin(w * t_s), np.cos(w * t_s), np.ones_like(t_s)])
+    coef, *_ = np.linalg.lstsq(X, np.asarray(y).reshape(-1, len(t_s)).T, rcond=None)
+    Y = coef[1] - 1j * coef[0]
+    return Y.reshape(np.shape(y)[:-1])
+
+
+def _slowest_decay_s(struct):
+    """Slowest decay time (s) of the linear model's modes: 1 / min |Re(λ)|."""
+    import scipy.linalg
+    n = struct.M.shape[0]
+    K, C = struct.K, struct.C
+    Minv = np.linalg.inv(struct.M)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
+    sig = np.abs(np.real(scipy.linalg.eigvals(A)))
+    sig = sig[sig > 1e-9]
+    return 1.0 / sig.min() if sig.size else math.inf
+
+
+def _linear_steady_x0(struct, tire_idx, A_in, w):
+    """State (q, q̇) at t = 0 of the linear steady-state response to zr = A sin(ωt)."""
+    K, C = struct.K, struct.C
+    F = struct.Bk[:, tire_idx] + 1j * w * struct.Bc[:, tire_idx]
+    Z = -1j * A_in                     # A sin(ωt) = Re(-jA e^{jωt})
+    Q = np.linalg.solve(K - w * w * struct.M + 1j * w * C, F * Z)
+    return np.concatenate([np.real(Q), np.real(1j * w * Q)])
+
+
+def steady_sine(struct, tire, f_hz, amp_in, channels, *, start="ramp", n_tau=5.0, settle_max_s=20.0,
+                n_fit_periods=None, fit_min_s=2.0, steps_per_period=64, dt_max_s=0.002, decay_s=None,
+                return_info=False, **run_kw):
+    """One steady-state sine dwell with :func:`linveh.nonlinear.core.run`.
+
+    Parameters
+    ----------
+    struct : VehicleStructure
+    tire : str
+        linveh tire name driven; the other tires are held still.
+    f_hz : float
+        Drive frequency, Hz.
+    amp_in : float
+        Displacement amplitude (peak), in.
+    channels : list of str
+        Output channels to fit.
+    start : {"ramp", "steady"}
+        Raised-cosine ramp from rest, or start at the linear steady state.
+    n_tau, settle_max_s : float
+        Settling time = min(n_tau × slowest linear decay time, settle_max_s), s (≥ 3 periods).
+    n_fit_periods : int or None
+        Whole periods fitted (default: enough for ``fit_min_s`` seconds, ≥ 4).
+    steps_per_period : int
+        Output samples per period (also the input sampling).
+    dt_max_s : float
+        Largest output/integration step, s.
+    decay_s : float or None
+        Slowest decay time (s) if already known.
+    return_info : bool
+        Also return a dict with ``separation_fraction`` (fraction of the fitted
+        samples with the tire off the shaker), ``n_events`` and ``duration_s`` (s).
+    **run_kw
+        Forwarded to ``core.run`` (``susp_friction_lb``, ``susp_k_stick``, ``bump_stop``, ``lift_off``).
+
+    Returns
+    -------
+    Y : numpy.ndarray, complex, (n_channel,)
+        Output acceleration fundamental (channel units), phasor convention of :func:`fit_fundamental`.
+    info : dict
+        Only with ``return_info``.
+    """
+    from linveh.nonlinear import core
+    w = 2 * np.pi * f_hz
+    period = 1.0 / f_hz
+    n_per = max(int(steps_per_period), int(math.ceil(period / dt_max_s - 1e-9)))
+    dt = period / n_per
+    if decay_s is None:
+        decay_s = _slowest_decay_s(struct)
+    if start == "steady":
+        settle = 0.0
+        linear_run = all(run_kw.get(k) is None for k in ("susp_friction_lb", "bump_stop", "soil"))
+        n_settle = 1 if linear_run else int(math.ceil(min(max(n_tau * decay_s, 3 * period), settle_max_s) / period))
+    elif start == "ramp":
+        settle = min(max(n_tau * decay_s, 3 * period), settle_max_s)
+        n_settle = int(math.ceil(settle / period))
+    else:
+        raise ValueError(f"start: expected 'ramp' or 'steady', got {start!r}")
+    n_fit = n_fit_periods or max(4, int(math.ceil(fit_min_s / period)))
+    n_t = (n_settle + n_fit) * n_per + 1
+    t = np.arange(n_t) * dt
+    if start == "ramp":
+        t_r = 0.5 * n_settle * period
+        e = np.where(t < t_r, 0.5 * (1 - np.cos(np.pi * np.minimum(t, t_r) / t_r)), 1.0)
+        de = np.where(t < t_r, 0.5 * np.pi / t_r * np.sin(np.pi * np.minimum(t, t_r) / t_r), 0.0)
+        x0 = None
+    else:
+        if run_kw.get("soil") is not None:
+            raise ValueError("start: 'steady' is not available with soil (its states have no linear steady state); "
+                             "use start='ramp'")
+        e, de = np.ones_like(t), np.zeros_like(t)
+        x0 = _linear_steady_x0(struct, list(struct.tires).index(tire), amp_in, w)
+        if run_kw.get("susp_friction_lb") is not None:
+            x0 = np.concatenate([x0, np.zeros(len(struct.susp))])   # friction stick-spring states at 0
+    nt = len(struct.tires)
+    zr = np.zeros((nt, n_t))
+    vr = np.zeros((nt, n_t))
+    k = list(struct.tires).index(tire)
+    zr[k] = amp_in * e * np.sin(w * t)
+    vr[k] = amp_in * (de * np.sin(w * t) + e * w * np.cos(w * t))
+    sim = core.run(struct, t, zr, vr, x0=x0, dt_int=dt, **run_kw)
+    sl = slice(n_t - 1 - n_fit * n_per, n_t - 1)
+    Y = np.array([fit_fundamental(t[sl], np.asarray(sim.outputs[c])[sl], f_hz) for c in channels])
+    if return_info:
+        sep = np.asarray(sim.separated)[:, sl]
+        return Y, dict(separation_fraction=float(sep.mean()), n_events=int(sim.n_events), duration_s=float(t[-1]))
+    return Y
+
+
+def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=None, method="auto",
+               params=None, susp_friction_lb=None, susp_k_stick=None, bump_stop=None,
+               lift_off=True, start=None, progress=False, **sim_kw) -> ShakeResult:
+    """Simulate the seed's laboratory sine test on any model.
+
+    Parameters
+    ----------
+    vehicle : str
+        ``"trailer"``, ``"truck"`` or a user vehicle name (used when ``model`` is None).
+    freqs_hz : array_like
+        Drive frequencies, Hz (> 0).
+    levels : sequence of (ShakeLevel or str)
+        ``"0.1in"``: constant peak-to-peak displacement (in) with the 1 g **peak**
+        ceiling; ``"0.3g"``: constant peak-to-peak acceleration (g).
+    input : str or sequence of str
+        Driven tire(s), one at a time: ``"tire"`` (trailer), ``rf, lf, rr, lr``
+        (shake-CSV names) or ``fr, fl, rr, rl`` (linveh names).
+    model : None, control.StateSpace, VehicleStructure or object with ``shake_gains``
+        None: the default linear model of ``vehicle``. A StateSpace is linear
+        (frequency response only). An object with a method ``shake_gains`` is
+        the workbench's hook: ``shake_gains(rows)`` returning one gain per row of
+        a template :class:`ShakeResult` (as :class:`linveh.effects.base.VehicleModel`
+        does, by describing functions; phase then unknown) or
+        ``shake_gains(freqs_hz, levels, input)`` returning a ShakeResult. A model
+        with ``structure()`` and ``nonlinear_options()`` (a workbench
+        ``VehicleModel``) is simulated for real with ``method="simulate"`` (or
+        when friction/bump-stop options are also passed).
+    channels : sequence of str, optional
+        Output channels (default: every one of bounce, pitch, roll, wheel the model has).
+    method : {"auto", "frequency", "simulate"}
+        "auto": frequency response when the model is linear (no friction or bump
+        stop given), simulation otherwise.
+    params : ParameterSet, optional
+        Parameters for the default structure.
+    susp_friction_lb : float or (n_susp,) array, optional
+        Coulomb friction force of each suspension element, lb (elasto-plastic
+        element of :func:`linveh.nonlinear.core.run`).
+    susp_k_stick : float or (n_susp,) array, optional
+        Its stick stiffness, lb/in (default 100 × k_susp); only with ``susp_friction_lb``.
+    bump_stop : dict, optional
+        ``dict(gap_in=..., k_lb_in=...)``: bump stop on every suspension element (in, lb/in).
+    lift_off : bool
+        Tire force limited to compression (the tire may leave the shaker); default True.
+    start : {"ramp", "steady"} or None
+        Start of each dwell (default: "steady" for a linear model, "ramp" otherwise).
+    progress : bool
+        Print one line per level on stderr.
+    **sim_kw
+        Passed to :func:`steady_sine` (``n_tau``, ``settle_max_s``, ``n_fit_periods``,
+        ``steps_per_period``, ``dt_max_s``).
+
+    Returns
+    -------
+    ShakeResult
+        Per level, input, frequency and channel: gain (output acceleration
+        amplitude / input acceleration amplitude, g/g or (rad/s²)/g) and phase (deg).
+        Simulated results carry ``meta["lift_off_dwells"]``: (input, level, f_hz,
+        fraction of the fitted samples with the tire off the shaker) for every
+        dwell where the tire left the shaker (with ``lift_off=True``).
+    """
+    f = _check_freqs(freqs_hz)
+    levels = _check_levels(levels)
+    if method not in ("auto", "frequency", "simulate"):
+        raise ValueError(f"method: expected 'auto', 'frequency' or 'simulate', got {method!r}")
+    if susp_k_stick is not None and susp_friction_lb is None:
+        raise ValueError("susp_k_stick: only meaningful with susp_friction_lb (the friction element's stick spring)")
+    nl = dict(susp_friction_lb=susp_friction_lb, susp_k_stick=susp_k_stick, bump_stop=bump_stop)
+    nonlinear = any(v is not None for v in nl.values())
+    if model is not None and _is_workbench(model) and (method == "simulate" or nonlinear):
+        # true nonlinear simulation of a workbench model: its structure and its effects' options
+        opts = dict(model.nonlinear_options())
+        opts.update({k: v for k, v in nl.items() if v is not None})
+        return shake_test(vehicle, f, levels, input, model.structure(), channels=channels, method="simulate",
+                          lift_off=lift_off, start=start, progress=progress, **opts, **sim_kw)
+    if model is not None and callable(getattr(model, "shake_gains", None)):
+        if method == "simulate":
+            raise ValueError("method: 'simulate' needs a VehicleStructure or a model with structure() and "
+                             "nonlinear_options(); this model only offers shake_gains")
+        return _call_hook(model, f, levels, input, channels)
+    if _is_statespace(model):
+        if nonlinear or method == "simulate":
+            raise ValueError("model: a control.StateSpace is linear and is evaluated by its frequency response; "
+                             "pass a VehicleStructure (linveh.models.structure) to simulate it or add friction")
+        return linear_gains(vehicle, f, levels, input, model, channels=channels)
+    if method == "frequency" or (method == "auto" and not nonlinear):
+        if nonlinear:
+            raise ValueError("method: 'frequency' is only for linear models; drop the friction/bump-stop "
+                             "options or use method='simulate'")
+        return linear_gains(vehicle, f, levels, input, model, channels=channels, params=params)
+    struct = _as_struct(vehicle, model, params)
+    chans = _channels(struct, channels)
+    tires = _check_inputs(input, struct)
+    if start is None:
+        start = "ramp" if nonlinear else "steady"
+    run_kw = {k: v for k, v in nl.items() if v is not None}
+    run_kw["lift_off"] = lift_off
+    decay = _slowest_decay_s(struct)
+    t0 = time.perf_counter()
+    cols = _new_cols()
+    lifted = []
+    for tire in tires:
+        for lev in levels:
+            amps = lev.amplitude_in(f)
+            T = np.empty((len(chans), len(f)), complex)
+            for j, (fi, a) in enumerate(zip(f, amps)):
+                Y, info = steady_sine(struct, tire, fi, a, chans, start=start, decay_s=decay, return_info=True,
+                                      **run_kw, **sim_kw)
+                if info["separation_fraction"] > 0:
+                    lifted.append((csv_input_name(tire), lev.label, float(fi), info["separation_fraction"]))
+                T[:, j] = Y / (1j * a * (2 * np.pi * fi) ** 2 / G_IN_S2)   # over the input acceleration phasor, g
+            _rows_from_complex(T, [lev], f, chans, csv_input_name(tire), cols)
+            if progress:
+                print(f"[shake] {struct.vehicle} {csv_input_name(tire)} {lev.label}: {len(f)} dwells, "
+                      f"{time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+    res = ShakeResult(**cols, level_order=tuple(l.label for l in levels))
+    res.meta.update(vehicle=struct.vehicle, method="sine simulation", start=start, lift_off_dwells=lifted,
+                    elapsed_s=time.perf_counter() - t0, **{k: v for k, v in run_kw.items()})
+    return res
+
+
+def _is_workbench(model):
+    return callable(getattr(model, "structure", None)) and callable(getattr(model, "nonlinear_options", None))
+
+
+def _call_hook(model, f, levels, input, channels):
+    """Gains from ``model.shake_gains``: either ``shake_gains(rows)`` -> gain per row
+    (the workbench's :class:`linveh.effects.base.VehicleModel`, describing-function
+    linearization; no phase) or ``shake_gains(freqs_hz, levels, input)`` -> ShakeResult."""
+    import inspect
+    try:
+        n_args = len([p for p in inspect.signature(model.shake_gains).parameters.values()
+                      if p.default is inspect.Parameter.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)])
+    except (TypeError, ValueError):  # pragma: no cover
+        n_args = 3
+    if n_args >= 3:
+        res = model.shake_gains(f, levels, input)
+        if not isinstance(res, ShakeResult):
+            raise ValueError(f"model.shake_gains: expected it to return a ShakeResult, got {type(res).__name__}")
+        return res
+    struct = model.structure() if callable(getattr(model, "structure", None)) else None
+    if struct is None and channels is None:
+        raise ValueError("channels: required when the model has no structure() to name its outputs")
+    chans = _channels(struct, channels) if struct is not None else \
+        ([channels] if isinstance(channels, str) else list(channels))
+    tires = _check_inputs(input, struct) if struct is not None else [tire_name(i) for i in
+                                                                      ([input] if isinstance(input, str) else input)]
+    parts = []
+    for t in tires:
+        # template rows (gain placeholder 1, phase unknown), ordered level, channel, frequency
+        cols = _rows_from_complex(np.ones((len(chans), len(f)), complex), levels, f, chans, csv_input_name(t))
+        tmpl = ShakeResult(**cols, level_order=tuple(l.label for l in levels))
+        g = np.asarray(model.shake_gains(tmpl), float)
+        if g.shape != (len(tmpl),):
+            raise ValueError(f"model.shake_gains: expected {len(tmpl)} gains (one per row), got shape {g.shape}")
+        tmpl.gain = g
+        tmpl.phase_deg = np.full(len(tmpl), np.nan)
+        parts.append(tmpl)
+    res = ShakeResult.concat(parts)
+    res.meta.update(vehicle=getattr(model, "vehicle", None), method="model.shake_gains")
+    return res
+
+
+def run_sequence(seq: ShakeSequence, model=None, **kw) -> ShakeResult:
+    """:func:`shake_test` over a :class:`ShakeSequence` (e.g. :func:`seed_test_sequence`)."""
+    return shake_test(seq.vehicle, seq.freqs_hz, list(seq.levels), list(seq.inputs), model, **kw)
