@@ -1,0 +1,650 @@
+"""Frequency-domain random response (the seed's Appendix D): output PSDs and RMS.
+
+The seed turns a roughness coefficient C and a speed into output PSDs (Figures
+D-3 to D-11) and RMS accelerations (Table D-5, the "Linear Model" rows of
+Table 4). linveh does the same with the models of :mod:`linveh.models`:
+
+    S_y(f) = H(f) · S_u(f) · H(f)ᴴ,     RMS² = ∫_band S_y(f) df,
+
+where H(f) (output per inch of road elevation under each tire) comes from a
+cached modal decomposition of the structure (:class:`FrequencyModel`), and S_u is
+the tires' input cross-spectral matrix of :mod:`linveh.spectral_inputs`
+(G(f) = C·V/f², rear tires delayed by wheelbase/V, left/right coherence γ).
+
+Choices (and why)
+-----------------
+* **H from the structure, modally.** The state matrix A of (q, q̇) is diagonalized
+  once per parameter set; H(jω) = [D₀ + Σ_k λ_k² R_k/(jω − λ_k)]·(k_t + jω c_t),
+  an einsum over frequency (no Python loop per frequency). The λ² form avoids
+  the cancellation of ω²·Σ R_k/(jω − λ_k) for accelerations (Σ R_k = 0 and
+  Σ λ_k R_k = M⁻¹Tᵀ exactly). It equals ``control.frequency_response`` of
+  ``linveh.models.model`` (tested). If the eigenvectors are ill-conditioned
+  (cond > 1e8) a batched direct solve is used instead.
+* **Default frequency grid** (:func:`default_grid`): log-spaced, 400 points per
+  decade across the band (0.58 % spacing: a resonance with damping ratio ≥ 0.02
+  gets ≥ 3 points in its half-power width), merged with a linear grid fine enough
+  for 16 points per period of the wheelbase-lag ripple (period V/wheelbase in Hz:
+  0.47 Hz at 3 mph for the M37). The band edges are grid points; integration is
+  the trapezoidal rule. A test checks that doubling both densities changes no
+  RMS by more than 0.1 %.
+* **C scaling.** Output PSDs are linear in C, so arrays of C cost nothing extra
+  (RMS ∝ √C at fixed speed). A sweep over speeds uses one grid (the default grid
+  of the slowest speed) and one evaluation of H
+  (:meth:`FrequencyModel.mean_square_unit_C`). Sweep values equal single-speed
+  values within the grid convergence (tested, 0.1 %).
+* **H·S_u·Hᴴ without the 4×4 matrix.** S_u[i, j] = Γ(track_i, track_j)·
+  e^(−jω(τ_i − τ_j)), so diag(H·S_u·Hᴴ) = Σ_ab Γ_ab·Y_a·Y_b* with the per-track
+  sums Y_t = Σ_{i on t} H_i·e^(−jωτ_i): nout·ntire work per frequency and speed.
+  It equals the explicit einsum with :func:`linveh.spectral_inputs.input_csd`
+  (tested; :meth:`FrequencyModel.output_psd` keeps the explicit form).
+* Units: C in ft, speed in mph (the seed's); vehicle in in, lb, s; PSDs in g²/Hz
+  (bounce, wheel) and (rad/s²)²/Hz (pitch, roll); RMS in g and rad/s².
+"""
+
+from __future__ import annotations
+
+import hashlib
+import numbers
+from collections import OrderedDict
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .spectral_inputs import coherence_function, tire_tracks
+
+__all__ = ["FrequencyModel", "frequency_model", "default_grid", "PredictedPSD",
+           "predict_psd", "predict_rms", "SEED_BAND_HZ", "VEHICLES"]
+
+#: The seed's analysis band, ω = 2 to 200 rad/s (Appendix C), as given in the issue (Hz).
+SEED_BAND_HZ = (0.318, 31.8)
+#: Vehicles known to :mod:`linveh.models`.
+VEHICLES = ("trailer", "truck")
+
+_PSD_UNIT = {"g": "g^2/Hz", "rad/s^2": "(rad/s^2)^2/Hz", "rad/s²": "(rad/s^2)^2/Hz"}
+
+
+# ----------------------------------------------------------------------------- model
+class FrequencyModel:
+    """Road-elevation frequency responses of a :class:`~linveh.models.VehicleStructure`.
+
+    Built once per parameter set (eigen-decomposition of the 2n-state matrix),
+    then evaluated at any frequencies by array operations (no loop per frequency).
+
+    Parameters
+    ----------
+    structure : VehicleStructure
+        Vehicle as force elements (see ``ARCHITECTURE.md``): M, S, k_susp, c_susp,
+        T, k_tire, c_tire, tire_x_in, tire_y_in, outputs.
+
+    Attributes
+    ----------
+    outputs : tuple of str
+        Acceleration output names (the structure's ``outputs``, e.g. bounce, pitch, roll).
+    units : dict
+        Output name -> unit (``"g"`` or ``"rad/s^2"``).
+    tires : tuple of str
+        Input tire names.
+    poles : ndarray
+        The 2n eigenvalues (1/s).
+    """
+
+    def __init__(self, structure):
+        self.structure = structure
+        M = np.asarray(structure.M, dtype=float)
+        S = np.atleast_2d(np.asarray(structure.S, dtype=float))
+        T = np.atleast_2d(np.asarray(structure.T, dtype=float))
+        ks, cs = np.asarray(structure.k_susp, float), np.asarray(structure.c_susp, float)
+        kt, ct = np.asarray(structure.k_tire, float), np.asarray(structure.c_tire, float)
+        n = M.shape[0]
+        # K = SᵀK_sS + TᵀK_tT and C likewise (ARCHITECTURE.md); VehicleStructure has them as properties
+        K = np.asarray(structure.K, float) if hasattr(structure, "K") else \
+            S.T @ (ks[:, None] * S) + T.T @ (kt[:, None] * T)
+        Cd = np.asarray(structure.C, float) if hasattr(structure, "C") else \
+            S.T @ (cs[:, None] * S) + T.T @ (ct[:, None] * T)
+        Minv = np.linalg.inv(M)
+        self.M, self.K, self.C, self.T = M, K, Cd, T
+        self.k_tire, self.c_tire = kt, ct
+        self.tires = tuple(structure.tires)
+        self.tire_x_in = np.asarray(structure.tire_x_in, dtype=float)
+        self.tire_y_in = np.asarray(structure.tire_y_in, dtype=float)
+        names, rows, units = [], [], {}
+        for name, spec in structure.outputs.items():
+            row, unit, scale = spec
+            names.append(name)
+            rows.append(np.asarray(row, dtype=float) * float(scale))
+            units[name] = unit
+        self.outputs = tuple(names)
+        self.units = units
+        O = np.vstack(rows)                                       # (nout, n), per in/s² of q̈
+        self._O = O
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ Cd]])
+        lam, V = np.linalg.eig(A)
+        if np.any(lam.real >= 0):
+            raise ValueError("structure: the linear model is not asymptotically stable "
+                             f"(poles {lam[lam.real >= 0]}); no stationary random response exists")
+        self.poles = lam
+        # tires grouped by longitudinal position p (lag) and track t (lateral position)
+        xs, p_idx = np.unique(np.round(self.tire_x_in, 9), return_inverse=True)
+        tr = tire_tracks(self.tire_y_in)
+        nt = self.tire_x_in.size
+        self._x_pos_in = xs
+        self._n_tracks = int(tr.max()) + 1
+        self._sel = np.zeros((xs.size, self._n_tracks, nt))
+        self._sel[p_idx, tr, np.arange(nt)] = 1.0
+        self._MinvTt = Minv @ T.T
+        self._modal = np.linalg.cond(V) < 1e8
+        if self._modal:
+            W = np.linalg.inv(V)
+            Gm = W[:, n:] @ self._MinvTt                          # (2n, nt)
+            OF = O @ V[:n, :]                                     # (nout, 2n)
+            self._R2 = OF[:, :, None] * Gm[None, :, :] * (lam ** 2)[None, :, None]
+            self._D0 = O @ self._MinvTt                           # (nout, nt)
+
+    def response(self, f_hz, method=None):
+        """Acceleration per unit road elevation, H(f).
+
+        Parameters
+        ----------
+        f_hz : array_like, shape (nf,)
+            Frequencies (Hz), ≥ 0.
+        method : {"modal", "direct"}, optional
+            Modal sum (default when the eigenvectors are well conditioned) or a
+            batched solve of (K − ω²M + jωC) q = Tᵀ(k_t + jω c_t).
+
+        Returns
+        -------
+        ndarray, complex, shape (nf, nout, nt)
+            Output (g or rad/s²) per inch of elevation under each tire.
+        """
+        f = np.asarray(f_hz, dtype=float).ravel()
+        w = 2 * np.pi * f
+        tire = self.k_tire[None, :] + 1j * w[:, None] * self.c_tire[None, :]      # (nf, nt)
+        method = method or ("modal" if self._modal else "direct")
+        if method == "modal":
+            if not self._modal:
+                raise ValueError("method: 'modal' unavailable, eigenvectors are ill-conditioned")
+            P = 1.0 / (1j * w[:, None] - self.poles[None, :])                    # (nf, 2n)
+            H = np.einsum("fk,oki->foi", P, self._R2) + self._D0[None]
+        elif method == "direct":
+            Z = (self.K[None] - (w ** 2)[:, None, None] * self.M[None]
+                 + 1j * w[:, None, None] * self.C[None])
+            q = np.linalg.solve(Z, np.broadcast_to(self.T.T, (f.size,) + self.T.T.shape))
+            H = -(w ** 2)[:, None, None] * np.einsum("on,fni->foi", self._O, q)
+            return H * tire[:, None, :]
+        else:
+            raise ValueError(f"method: expected 'modal' or 'direct', got {method!r}")
+        return H * tire[:, None, :]
+
+    def feedthrough(self):
+        """Direct feedthrough of road *velocity* to each output, per in/s (output unit).
+
+        An output with a non-zero row here (e.g. the trailer ``wheel``, through the
+        tire damping) has a PSD that tends to a constant at high frequency under the
+        seed's road (white road velocity), so its variance over all frequencies is infinite.
+
+        Returns
+        -------
+        dict
+            Output name -> ndarray (nt,) of feedthrough gains.
+        """
+        D = self._O @ self._MinvTt * self.c_tire[None, :]
+        return {name: D[i] for i, name in enumerate(self.outputs)}
+
+    def output_psd(self, f_hz, Su):
+        """Output PSDs, diag(H·S_u·Hᴴ), for a given input cross-spectral matrix.
+
+        Parameters
+        ----------
+        f_hz : array_like, shape (nf,)
+            Frequencies (Hz).
+        Su : ndarray, shape (nf, nt, nt)
+            Input cross-spectral matrix (in²/Hz).
+
+        Returns
+        -------
+        ndarray, shape (nf, nout)
+            One-sided PSDs (output unit²/Hz).
+        """
+        H = self.response(f_hz)
+        return np.einsum("foi,fij,foj->fo", H, Su, np.conj(H)).real
+
+    def track_response(self, f_hz):
+        """H summed over the tires sharing a longitudinal position and a track.
+
+        Returns
+        -------
+        ndarray, complex, shape (nf, nout, npos, ntracks)
+            Output per inch of elevation (g or rad/s² per in).
+        """
+        return np.einsum("foi,pti->fopt", self.response(f_hz), self._sel)
+
+    def _psd_speeds(self, f, Hpt, speeds_mph, coherence, input_filter):
+        """Output PSDs (ns, nf, nout) for C = 1 ft at each speed.
+
+        With Y_t = Σ_{i on track t} H_i·e^(−j2πf·x_i/V) (the lag applied per tire),
+        S_y = Σ_ab Γ_ab·Y_a·Y_b*·G, Γ_aa = 1, Γ_ab = γ(Ω) for track a left of b and γ*
+        the other way: the same as H·S_u·Hᴴ with S_u of
+        :func:`linveh.spectral_inputs.input_csd` (tested), at nout·ntire cost per
+        frequency and speed.
+        """
+        from .units import IN_PER_FT, mph_to_ft_s
+        v = mph_to_ft_s(np.asarray(speeds_mph, dtype=float))[:, None]     # ft/s, (ns, 1)
+        omega = f[None, :] / v                                             # cycles/ft, (ns, nf)
+        Y = np.zeros((v.size,) + Hpt.shape[:2] + Hpt.shape[3:], dtype=complex)  # (ns, nf, nout, ntr)
+        for p, x_in in enumerate(self._x_pos_in):                          # a few positions
+            if x_in == 0.0:
+                Y += Hpt[None, :, :, p, :]
+            else:
+                arg = (-2 * np.pi * x_in / IN_PER_FT) * omega              # (ns, nf)
+                Y += (np.cos(arg) + 1j * np.sin(arg))[:, :, None, None] * Hpt[None, :, :, p, :]
+        P = (Y.real ** 2 + Y.imag ** 2).sum(axis=-1)
+        if self._n_tracks > 1:
+            gfun = coherence_function(coherence)
+            if gfun is not None:
+                g = np.asarray(gfun(omega), dtype=complex).reshape(omega.shape)[:, :, None]
+                for a in range(self._n_tracks):
+                    for b in range(a + 1, self._n_tracks):
+                        P += 2.0 * (g * Y[..., a] * np.conj(Y[..., b])).real
+        G = (IN_PER_FT ** 2) * v / f[None, :] ** 2                         # in²/Hz for C = 1 ft
+        if input_filter is not None:
+            if not callable(input_filter):
+                raise ValueError("input_filter: expected a callable of wavenumber (cycles/ft), "
+                                 f"got {input_filter!r}")
+            F = np.broadcast_to(np.asarray(input_filter(omega)), omega.shape)
+            if not np.all(np.isfinite(F)):
+                raise ValueError("input_filter: returned non-finite gains")
+            G = G * np.abs(F) ** 2
+        # S_u is positive semidefinite (|γ| ≤ 1 is checked): negative values are round-off.
+        return np.maximum(P, 0.0) * G[:, :, None]
+
+    def psd_unit_C(self, f_hz, speed_mph, coherence=0.0, input_filter=None):
+        """Output PSDs for C = 1 ft (they scale linearly with C).
+
+        Parameters
+        ----------
+        f_hz : ndarray, shape (nf,)
+            Frequencies (Hz).
+        speed_mph : float
+            Speed (mph).
+        coherence, input_filter
+            See :func:`predict_psd`.
+
+        Returns
+        -------
+        ndarray, shape (nf, nout)
+            PSDs (output unit²/Hz) per ft of C.
+        """
+        f = np.asarray(f_hz, dtype=float)
+        return self._psd_speeds(f, self.track_response(f), [float(speed_mph)], coherence,
+                                input_filter)[0]
+
+    def mean_square_unit_C(self, f_hz, speeds_mph, coherence=0.0, input_filter=None):
+        """Band mean squares for C = 1 ft at many speeds on one grid (trapezoidal rule).
+
+        H is evaluated once; speeds go in chunks, each chunk a few array operations.
+
+        Parameters
+        ----------
+        f_hz : ndarray, shape (nf,)
+            Grid (Hz), increasing; its ends are the band edges.
+        speeds_mph : ndarray, shape (ns,)
+            Speeds (mph), > 0.
+        coherence, input_filter
+            See :func:`predict_psd`.
+
+        Returns
+        -------
+        ndarray, shape (ns, nout)
+            ∫ PSD df (output unit²) per ft of C.
+        """
+        f = np.asarray(f_hz, dtype=float)
+        v = np.atleast_1d(np.asarray(speeds_mph, dtype=float))
+        Hpt = self.track_response(f)
+        q = np.zeros(f.size)                                               # trapezoid weights
+        q[1:] += 0.5 * np.diff(f)
+        q[:-1] += 0.5 * np.diff(f)
+        out = np.empty((v.size, len(self.outputs)))
+        chunk = max(1, int(4e5 // Hpt[0].size))
+        for k0 in range(0, v.size, chunk):
+            P = self._psd_speeds(f, Hpt, v[k0:k0 + chunk], coherence, input_filter)
+            out[k0:k0 + chunk] = np.einsum("sfo,f->so", P, q)
+        return out
+
+
+_CACHE: "OrderedDict[tuple, FrequencyModel]" = OrderedDict()
+_CACHE_MAX = 64
+
+
+def _cache_get(key, build):
+    fm = _CACHE.get(key)
+    if fm is None:
+        fm = build()
+        _CACHE[key] = fm
+        if len(_CACHE) > _CACHE_MAX:
+            _CACHE.popitem(last=False)
+    else:
+        _CACHE.move_to_end(key)
+    return fm
+
+
+def _structure_key(st):
+    h = hashlib.sha1()
+    for name in ("M", "S", "k_susp", "c_susp", "T", "k_tire", "c_tire", "tire_x_in", "tire_y_in"):
+        h.update(np.ascontiguousarray(np.asarray(getattr(st, name), dtype=float)).tobytes())
+    for name, (row, unit, scale) in st.outputs.items():
+        h.update(name.encode())
+        h.update(np.ascontiguousarray(np.asarray(row, dtype=float)).tobytes())
+        h.update(f"{unit}|{float(scale)!r}".encode())
+    h.update(repr(tuple(st.tires)).encode())
+    return ("structure", h.hexdigest())
+
+
+def _check_vehicle(vehicle):
+    if not isinstance(vehicle, str) or vehicle not in VEHICLES:
+        raise ValueError(f"vehicle: expected one of {VEHICLES}, got {vehicle!r} "
+                         "(pass structure= for another vehicle)")
+
+
+def frequency_model(vehicle="trailer", params=None, structure=None) -> FrequencyModel:
+    """Cached :class:`FrequencyModel` for a vehicle and parameter set, or a structure.
+
+    Parameters
+    ----------
+    vehicle : {"trailer", "truck"}
+        Seed vehicle (ignored when ``structure`` is given).
+    params : ParameterSet or dict, optional
+        Parameters for :func:`linveh.models.structure`; a dict gives changes to
+        :func:`linveh.models.default_params` (``{"k_tire": 1000.0}``, values in the
+        parameters' units). Default: the seed's values.
+    structure : VehicleStructure, optional
+        Use this structure instead of ``vehicle``/``params``.
+
+    Returns
+    -------
+    FrequencyModel
+        Built once per distinct parameter values (cache of 64 entries).
+    """
+    if structure is not None:
+        return _cache_get(_structure_key(structure), lambda: FrequencyModel(structure))
+    _check_vehicle(vehicle)
+    from . import models
+    if params is None:
+        return _cache_get((vehicle, None), lambda: FrequencyModel(models.structure(vehicle)))
+    if isinstance(params, dict):
+        params = models.default_params(vehicle).replace(**params)
+    if not hasattr(params, "values"):
+        raise ValueError(f"params: expected a ParameterSet or a dict of changes, got {type(params).__name__}")
+    key = (vehicle, tuple(params.values().items()))
+    return _cache_get(key, lambda: FrequencyModel(models.structure(vehicle, params)))
+
+
+# ----------------------------------------------------------------------------- grid
+def _check_band(band_hz, name="band_hz"):
+    try:
+        lo, hi = (float(b) for b in band_hz)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected (low_hz, high_hz), got {band_hz!r}") from None
+    if not (np.isfinite(lo) and np.isfinite(hi)) or lo <= 0 or hi <= lo:
+        raise ValueError(f"{name}: expected 0 < low_hz < high_hz (an empty band is not allowed), "
+                         f"got {band_hz!r}")
+    return lo, hi
+
+
+def default_grid(speed_mph, band_hz=SEED_BAND_HZ, wheelbase_in=0.0,
+                 points_per_decade=400, points_per_lag_period=16):
+    """Frequency grid for band integration (Hz), log-spaced plus a lag-resolving linear grid.
+
+    Parameters
+    ----------
+    speed_mph : float
+        Speed (mph), > 0.
+    band_hz : (float, float)
+        Band (Hz); both edges are grid points.
+    wheelbase_in : float
+        Longest front-to-rear tire spacing (in); 0 for no lag (trailer).
+    points_per_decade : int
+        Log-grid density.
+    points_per_lag_period : int
+        Points per period V/wheelbase (Hz) of the lag ripple e^(−j2πf·wheelbase/V).
+
+    Returns
+    -------
+    ndarray
+        Increasing frequencies (Hz).
+    """
+    lo, hi = _check_band(band_hz)
+    v_in_s = float(np.asarray(speed_mph)) * 5280.0 / 3600.0 * 12.0
+    n_log = max(int(np.ceil(points_per_decade * np.log10(hi / lo))) + 1, 2)
+    f = np.geomspace(lo, hi, n_log)
+    if wheelbase_in > 0:
+        df = v_in_s / wheelbase_in / points_per_lag_period
+        n_lin = int(np.ceil((hi - lo) / df)) + 1
+        f = np.union1d(f, np.linspace(lo, hi, n_lin))
+    return f
+
+
+# ----------------------------------------------------------------------------- results
+@dataclass
+class PredictedPSD:
+    """Predicted output PSDs of a vehicle on a C·Ω⁻² road.
+
+    Attributes
+    ----------
+    f_hz : ndarray
+        Frequencies (Hz).
+    psd : dict
+        Channel -> one-sided PSD (``units[channel]``: g²/Hz or (rad/s²)²/Hz).
+    units : dict
+        Channel -> PSD unit.
+    rms_units : dict
+        Channel -> RMS unit (g or rad/s²).
+    vehicle : str
+    C_ft : float
+        Roughness coefficient (ft).
+    speed_mph : float
+        Speed (mph).
+    coherence : str
+        Description of the left/right coherence used.
+    """
+
+    f_hz: np.ndarray
+    psd: dict
+    units: dict
+    rms_units: dict
+    vehicle: str
+    C_ft: float
+    speed_mph: float
+    coherence: str = "0"
+    notes: dict = field(default_factory=dict)
+
+    @property
+    def channels(self):
+        return tuple(self.psd)
+
+    def rms(self, band_hz=SEED_BAND_HZ):
+        """RMS in a band: √(∫ PSD df), trapezoidal rule on the grid.
+
+        Parameters
+        ----------
+        band_hz : (float, float)
+            Band (Hz); must lie inside the grid (the PSD is interpolated linearly
+            at band edges that are not grid points).
+
+        Returns
+        -------
+        dict
+            Channel -> RMS (g or rad/s²).
+        """
+        lo, hi = _check_band(band_hz)
+        f = self.f_hz
+        if lo < f[0] * (1 - 1e-9) or hi > f[-1] * (1 + 1e-9):
+            raise ValueError(f"band_hz: {band_hz!r} extends outside the computed grid "
+                             f"[{f[0]:.4g}, {f[-1]:.4g}] Hz; pass f_hz covering it")
+        inner = (f > lo) & (f < hi)
+        fb = np.concatenate([[lo], f[inner], [hi]])
+        out = {}
+        for ch, p in self.psd.items():
+            pb = np.concatenate([[np.interp(lo, f, p)], p[inner], [np.interp(hi, f, p)]])
+            out[ch] = float(np.sqrt(np.trapezoid(pb, fb)))
+        return out
+
+    def plot(self, channels=None, ax=None, label=None, **kw):
+        """Log-log plot of the PSDs, one panel per channel (or on ``ax`` for one channel).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from matplotlib.figure import Figure
+        chans = list(channels or self.channels)
+        if ax is not None:
+            if len(chans) != 1:
+                raise ValueError("channels: give exactly one channel when ax is passed")
+            axes, fig = [ax], ax.figure
+        else:
+            fig = Figure(figsize=(6.0, 2.4 * len(chans)))
+            axes = [fig.add_subplot(len(chans), 1, i + 1) for i in range(len(chans))]
+        lab = label or f"{self.vehicle}, C={self.C_ft:g} ft, {self.speed_mph:g} mph"
+        for a, ch in zip(axes, chans):
+            a.loglog(self.f_hz, self.psd[ch], label=lab, **kw)
+            a.set_ylabel(f"{ch} PSD ({self.units[ch]})")
+            a.set_xlabel("frequency (Hz)")
+            a.grid(True, which="both", alpha=0.3)
+            a.legend(fontsize=7)
+        if ax is None:
+            fig.tight_layout()
+        return fig
+
+
+# ----------------------------------------------------------------------------- API
+def _coherence_label(coherence):
+    if isinstance(coherence, numbers.Number) and not isinstance(coherence, bool):
+        return f"{coherence:g}"
+    if callable(coherence):
+        return getattr(coherence, "__name__", "callable")
+    return type(coherence).__name__
+
+
+def _scalar_positive(name, x):
+    if isinstance(x, bool):
+        raise ValueError(f"{name}: expected a number > 0, got {x!r}")
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a number > 0, got {x!r}") from None
+    if not np.isfinite(v) or v <= 0:
+        raise ValueError(f"{name}: expected a number > 0, got {x!r}")
+    return v
+
+
+def _psd_unit_C(fm, speed_mph, f, coherence, input_filter):
+    """Output PSDs (nf, nout) for C = 1 ft."""
+    return fm.psd_unit_C(f, speed_mph, coherence, input_filter)
+
+
+def predict_psd(C, speed, vehicle="trailer", f_hz=None, coherence=0.0, params=None,
+                structure=None, input_filter=None, band_hz=SEED_BAND_HZ) -> PredictedPSD:
+    """Output PSDs of a vehicle on a road of roughness C at a speed (the seed's Figures D-3 to D-11).
+
+    Parameters
+    ----------
+    C : float
+        Roughness coefficient (ft) of P(Ω) = C·Ω⁻², > 0 (seed: .000232 soft, .000014 hard).
+    speed : float
+        Speed (mph), > 0.
+    vehicle : {"trailer", "truck"}
+        Seed vehicle (ignored when ``structure`` is given).
+    f_hz : array_like, optional
+        Frequencies (Hz, > 0). Default :func:`default_grid` over ``band_hz``.
+    coherence : float, callable or cross-spectrum result
+        Left/right track coherency γ: 0 (the seed's assumption), a constant in
+        [−1, 1], a callable of wavenumber Ω (cycles/ft), or a result of
+        :func:`linveh.terrain.cross_spectrum`. Irrelevant for one-track vehicles.
+    params : ParameterSet or dict, optional
+        Model parameters (see :func:`frequency_model`).
+    structure : VehicleStructure, optional
+        Use this structure instead of ``vehicle``/``params``.
+    input_filter : callable, optional
+        Gain F(Ω) (Ω in cycles/ft) applied to every tire's elevation (e.g. tire
+        envelopment); the PSDs scale by |F|².
+    band_hz : (float, float)
+        Band of the default grid (Hz).
+
+    Returns
+    -------
+    PredictedPSD
+        PSDs in g²/Hz and (rad/s²)²/Hz; ``.rms(band_hz)``, ``.plot()``.
+    """
+    C_ft = _scalar_positive("C", C)
+    speed_mph = _scalar_positive("speed", speed)
+    coherence_function(coherence)                  # validate early, naming the argument
+    fm = frequency_model(vehicle, params, structure)
+    if f_hz is None:
+        f = default_grid(speed_mph, band_hz, float(np.ptp(fm.tire_x_in)))
+    else:
+        f = np.asarray(f_hz, dtype=float).ravel()
+        if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
+            raise ValueError("f_hz: expected a non-empty array of frequencies > 0 Hz")
+        if np.any(np.diff(f) <= 0):
+            raise ValueError("f_hz: expected strictly increasing frequencies")
+    P = C_ft * _psd_unit_C(fm, speed_mph, f, coherence, input_filter)
+    psd = {ch: P[:, i] for i, ch in enumerate(fm.outputs)}
+    units = {ch: _PSD_UNIT.get(u, f"({u})^2/Hz") for ch, u in fm.units.items()}
+    name = getattr(structure, "vehicle", "custom") if structure is not None else vehicle
+    return PredictedPSD(f_hz=f, psd=psd, units=units, rms_units=dict(fm.units), vehicle=name,
+                        C_ft=C_ft, speed_mph=speed_mph, coherence=_coherence_label(coherence))
+
+
+def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ, params=None,
+                structure=None, input_filter=None):
+    """RMS accelerations in a band (the seed's Table D-5 / "Linear Model" rows of Table 4).
+
+    Parameters
+    ----------
+    C : float or array_like
+        Roughness coefficient (ft), > 0.
+    speed : float or array_like
+        Speed (mph), > 0; broadcast against ``C``.
+    vehicle : {"trailer", "truck"}
+    coherence : float, callable or cross-spectrum result
+        Left/right coherency (see :func:`predict_psd`).
+    band_hz : (float, float)
+        Integration band (Hz), default the seed's 0.318–31.8 Hz (2–200 rad/s).
+    params : ParameterSet or dict, optional
+    structure : VehicleStructure, optional
+    input_filter : callable, optional
+        Gain F(Ω) on every tire's elevation (see :func:`predict_psd`).
+
+    Returns
+    -------
+    dict
+        Channel (bounce, pitch, wheel | bounce, pitch, roll) -> RMS in g or rad/s²;
+        floats for scalar inputs, arrays of the broadcast shape otherwise.
+    """
+    lo_hi = _check_band(band_hz)
+    arrays = {}
+    for name, raw in (("C", C), ("speed", speed)):
+        try:
+            a = None if isinstance(raw, bool) else np.asarray(raw, dtype=float)
+        except (TypeError, ValueError):
+            a = None
+        if a is None or a.size == 0 or not np.all(np.isfinite(a)) or np.any(a <= 0):
+            raise ValueError(f"{name}: expected a number or array of numbers > 0, got {raw!r}")
+        arrays[name] = a
+    coherence_function(coherence)
+    try:
+        Cb, Vb = np.broadcast_arrays(arrays["C"], arrays["speed"])
+    except ValueError:
+        raise ValueError(f"C and speed: shapes {arrays['C'].shape} and {arrays['speed'].shape} "
+                         "do not broadcast together") from None
+    fm = frequency_model(vehicle, params, structure)
+    wb = float(np.ptp(fm.tire_x_in))
+    uniq, inv = np.unique(Vb.ravel(), return_inverse=True)
+    # One grid for all speeds: fine enough for the slowest (a single speed gets its own
+    # default grid, identical to predict_psd's).
+    f = default_grid(uniq[0], lo_hi, wb)
+    ms = fm.mean_square_unit_C(f, uniq, coherence, input_filter)
+    rms = np.sqrt(ms[inv] * Cb.ravel()[:, None])                 # (N, nout)
+    scalar = Cb.ndim == 0
+    return {ch: (float(rms[0, i]) if scalar else rms[:, i].reshape(Cb.shape))
+            for i, ch in enumerate(fm.outputs)}

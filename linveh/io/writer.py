@@ -1,0 +1,140 @@
+"""Write a :class:`~linveh.io.manifest.MeasurementSet` to a folder in the set format.
+
+Nothing existing is replaced unless ``overwrite=True``: before writing, every
+target file (manifest.json, run CSVs, profile CSVs) is checked, and if any exists
+a ``FileExistsError`` names it. Numbers are written with 10 significant digits
+(``%.10g``): relative rounding ≤ 5e-11, far inside the uniform-sampling
+tolerance of the reader.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+
+from .manifest import CHANNEL_COLUMN, MeasurementSet
+
+__all__ = ["save_measurements"]
+
+_FMT = "%.10g"
+
+
+def _safe_name(text):
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", text)
+
+
+def _write_columns(path, header, columns):
+    arr = np.column_stack([np.asarray(c, dtype=float) for c in columns])
+    np.savetxt(path, arr, delimiter=",", fmt=_FMT, header=",".join(header), comments="")
+
+
+def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
+    """Write ``mset`` as a measurement-set folder.
+
+    Parameters
+    ----------
+    mset : MeasurementSet
+    path : str or Path
+        Target folder (created if missing).
+    overwrite : bool
+        Replace existing files of the same names (default False: refuse).
+
+    Returns
+    -------
+    Path
+        The folder.
+
+    Raises
+    ------
+    FileExistsError
+        If a file to be written exists and ``overwrite`` is False.
+    ValueError
+        If two runs or profiles would be written to the same file.
+    """
+    if not isinstance(mset, MeasurementSet):
+        raise ValueError(f"mset: expected a MeasurementSet, got {type(mset).__name__}")
+    folder = Path(path)
+    plan = {}          # file name -> writer
+
+    def claim(name, what, fn):
+        if name in plan or name == "manifest.json":
+            raise ValueError(f"{what}: file name {name!r} is used twice in the set")
+        plan[name] = fn
+
+    surfaces = {}
+    for name, s in mset.surfaces.items():
+        entry = {}
+        if s.C_ft is not None:
+            entry["roughness_C_ft"] = s.C_ft
+        else:
+            fname = s.profile_csv or f"profile_{_safe_name(name)}.csv"
+            entry["profile_csv"] = fname
+            if mset.vehicle == "trailer":
+                p = s.profile
+                if isinstance(p, tuple):
+                    raise ValueError(f"surface {name!r}: the trailer takes one profile, got a pair")
+                claim(fname, f"surface {name}", lambda fp, p=p: _write_columns(
+                    fp, ["x_ft", "z_ft"], [p.x_ft, p.z_ft]))
+            else:
+                if not (isinstance(s.profile, tuple) and len(s.profile) == 2):
+                    raise ValueError(f"surface {name!r}: the truck takes a (left, right) pair of profiles")
+                left, right = s.profile
+                if left.n != right.n or abs(left.spacing_ft - right.spacing_ft) > 1e-12 * left.spacing_ft:
+                    raise ValueError(f"surface {name!r}: left and right profiles must share x (same n and spacing)")
+                claim(fname, f"surface {name}", lambda fp, l=left, r=right: _write_columns(
+                    fp, ["x_ft", "left_ft", "right_ft"], [l.x_ft, l.z_ft, r.z_ft]))
+        if s.soil is not None:
+            entry["soil"] = s.soil
+        if s.notes is not None:
+            entry["notes"] = s.notes
+        surfaces[name] = entry
+
+    runs = []
+    for r in mset.runs:
+        fname = r.csv or f"{_safe_name(r.id)}.csv"
+        entry = {"id": r.id, "kind": r.kind}
+        if r.kind in ("ride", "psd"):
+            entry["surface"] = r.surface
+            entry["speed_mph"] = r.speed_mph
+        entry["csv"] = fname
+        if r.notes is not None:
+            entry["notes"] = r.notes
+        runs.append(entry)
+        d = r.data
+        if r.kind == "ride":
+            ch = list(d.channels)
+            claim(fname, f"run {r.id}", lambda fp, d=d, ch=ch: _write_columns(
+                fp, ["t_s"] + [CHANNEL_COLUMN[c] for c in ch], [d.t_s] + [d.channels[c] for c in ch]))
+        elif r.kind == "psd":
+            ch = list(d.channels)
+            claim(fname, f"run {r.id}", lambda fp, d=d, ch=ch: _write_columns(
+                fp, ["f_hz"] + [CHANNEL_COLUMN[c] for c in ch], [d.f_hz] + [d.channels[c] for c in ch]))
+        elif r.kind == "shake":
+            claim(fname, f"run {r.id}", lambda fp, d=d: d.to_csv(fp, overwrite=True))
+        else:
+            def wr(fp, d=d):
+                with open(fp, "w", newline="") as fh:
+                    w = csv.writer(fh)
+                    w.writerow(["surface", "speed_mph", "channel", "rms"])
+                    for s, v, c, x in d.rows:
+                        w.writerow([s, _FMT % v, c, _FMT % x])
+            claim(fname, f"run {r.id}", wr)
+
+    manifest = {"vehicle": mset.vehicle, "surfaces": surfaces, "runs": runs}
+    if mset.notes is not None:
+        manifest["notes"] = mset.notes
+    if not overwrite:
+        existing = [n for n in ["manifest.json", *plan] if (folder / n).exists()]
+        if existing:
+            raise FileExistsError(f"{folder}: would overwrite {', '.join(existing)}; "
+                                  f"pass overwrite=True to replace")
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, fn in plan.items():
+        (folder / name).parent.mkdir(parents=True, exist_ok=True)
+        fn(folder / name)
+    (folder / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
+    return folder

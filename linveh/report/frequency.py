@@ -1,0 +1,287 @@
+"""Report section: frequency-domain random response (the seed's Appendix D).
+
+Tables: Table D-5 (= the "Linear Model" rows of Table 4) beside the seed, with
+ratios and the field values of Table C-1; the √C / √V consistency of the seed's
+own table; Table A-6 (left/right correlation +1, 0, −1); the truck re-run with the
+measured lane correlation (Table A-5 and the traces themselves). Figures: output
+PSDs after Figures D-3 to D-11, and the measured left/right coherency.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .core import Section, Table, ratio
+
+TITLE = "Frequency-domain random response (Appendix D)"
+
+_UNITS = {"bounce": "g", "pitch": "rad/s^2", "roll": "rad/s^2", "wheel": "g"}
+_CH = {"truck": ("bounce", "pitch", "roll"), "trailer": ("bounce", "pitch", "wheel")}
+_LANE_TRIM_FT = {"hard": 50.0, "soft": 0.0}   # Appendix A.3: centre 300 ft of the hard traces
+
+# Our reading of the numbering of Figures D-3..D-11: the text confirms only D-3
+# (truck c.g. bounce at 3 mph, hard and soft scales); the OCR keeps the group
+# captions "PSD'S OF TRUCK CG ACCELERATIONS" / "PSD'S OF TRAILER ACCELERATIONS".
+_FIGS = [
+    ("D-3", "truck", "bounce", [("soft", 3.0), ("hard", 3.0)]),
+    ("D-4", "truck", "pitch", [("soft", 3.0), ("hard", 3.0)]),
+    ("D-5", "truck", "roll", [("soft", 3.0), ("hard", 3.0)]),
+    ("D-6", "truck", "bounce", [("hard", 6.0)]),
+    ("D-7", "truck", "pitch", [("hard", 6.0)]),
+    ("D-8", "truck", "roll", [("hard", 6.0)]),
+    ("D-9", "trailer", "bounce", [("soft", 3.0), ("hard", 3.0), ("hard", 6.0)]),
+    ("D-10", "trailer", "pitch", [("soft", 3.0), ("hard", 3.0), ("hard", 6.0)]),
+    ("D-11", "trailer", "wheel", [("soft", 3.0), ("hard", 3.0), ("hard", 6.0)]),
+]
+
+
+def _lane(surface, lane):
+    """Detrended seed trace (λ = 5 m), trimmed as in Appendix A.3; 15 in spacing."""
+    from linveh.terrain import detrend, seed_profile
+    p = detrend(seed_profile(surface, lane))
+    if p.spacing_ft < 1.0:                      # the 5 in centre traces: every 3rd point
+        p = p.decimate(3)
+    return p.trim(_LANE_TRIM_FT[surface])
+
+
+def _lane_pairs(surface):
+    from linveh.terrain import cross_spectrum
+    lanes = ("left", "trailer", "right") if surface == "hard" else ("left", "center", "right")
+    P = {ln: _lane(surface, ln) for ln in lanes}
+    pairs = [(lanes[0], lanes[1]), (lanes[1], lanes[2]), (lanes[0], lanes[2])]
+    out = {}
+    for a, b in pairs:
+        pa, pb = P[a], P[b]
+        out[(a, b)] = cross_spectrum(pa, pb)
+    return out
+
+
+def _table_d5(ctx, sv, predict_rms):
+    t = Table("table_D5", "Table D-5 / Table 4 \"Linear Model\" rows: RMS accelerations from the "
+              "frequency domain (band 0.318-31.8 Hz, uncorrelated left/right tracks)",
+              ["vehicle", "surface", "C_ft", "speed_mph", "channel", "unit", "linveh_rms",
+               "seed_D5_rms", "ratio", "seed_measured_C1_rms", "ratio_linveh_to_measured"])
+    got = {}
+    for veh in ("truck", "trailer"):
+        for (surface, speed), ref in sv.TABLE_D5[veh].items():
+            r = predict_rms(sv.C_LINEAR[surface], speed, vehicle=veh)
+            got[(veh, surface, speed)] = r
+            for ch in _CH[veh]:
+                meas = sv.TABLE_C1[veh][(surface, speed)][ch]
+                t.add(veh, surface, sv.C_LINEAR[surface], speed, ch, _UNITS[ch], r[ch], ref[ch],
+                      ratio(r[ch], ref[ch]), meas, ratio(r[ch], meas))
+    tr = [abs(row[8] - 1) for row in t.rows if row[0] == "trailer"]
+    tk = [abs(row[8] - 1) for row in t.rows
+          if row[0] == "truck" and row[3] == 3.0 and row[4] in ("pitch", "roll")]
+    b = {k: got[("truck",) + k]["bounce"] for k in (("soft", 3.0), ("hard", 3.0), ("hard", 6.0))}
+    t.notes = (
+        "Table 4's \"Linear Model\" rows print the same numbers as Table D-5, so one table serves both. "
+        f"Trailer: every cell within {100 * max(tr):.1f} % of the seed (test tolerance 4 %). "
+        f"Truck pitch and roll at 3 mph: within {100 * max(tk):.1f} % (tolerance 5 %). "
+        f"**Truck bounce on the hard surface is off** (linveh {b[('hard', 3.0)]:.3f} g vs the seed's "
+        f".110 at 3 mph, {b[('hard', 6.0)]:.3f} vs .137 at 6 mph) while the soft value agrees "
+        f"({b[('soft', 3.0)]:.3f} vs .139): the seed's hard-surface bounce is not consistent with its own "
+        "soft-surface bounce under the √C scaling that any linear model obeys (next table); linveh was not "
+        "tuned toward it. The seed's own soft entry scaled by √C, "
+        f"{sv.TABLE_D5['truck'][('soft', 3.0)]['bounce']:.3f}/{np.sqrt(sv.C_LINEAR['soft'] / sv.C_LINEAR['hard']):.2f} = "
+        f"{sv.TABLE_D5['truck'][('soft', 3.0)]['bounce'] / np.sqrt(sv.C_LINEAR['soft'] / sv.C_LINEAR['hard']):.3f} g, "
+        f"agrees with linveh's {b[('hard', 3.0)]:.3f} g; the most likely reason is an error in the seed's "
+        "hard-surface truck bounce entries (both are near the soft value). "
+        "The truck pitch at 6 mph is also low (ratio "
+        f"{got[('truck', 'hard', 6.0)]['pitch'] / sv.TABLE_D5['truck'][('hard', 6.0)]['pitch']:.2f}) while roll at "
+        "6 mph agrees: the seed's 6/3 mph pitch ratio (1.46) differs from linveh's; the cause is not "
+        "identifiable from the printed data (the seed's lag, band or integration grid for that run are not "
+        "given). The last two columns compare with the field RMS of Table C-1 (estimated from APD plots): "
+        "like the seed, the linear model over-predicts most channels.")
+    return t, got
+
+
+def _table_consistency(sv, got):
+    c_ratio = sv.C_LINEAR["soft"] / sv.C_LINEAR["hard"]
+    t = Table("table_D5_consistency", "Self-consistency of Table D-5: RMS ∝ √C at fixed speed "
+              "(soft/hard at 3 mph) and the 6/3 mph ratio on the hard surface",
+              ["vehicle", "channel", "sqrt_C_ratio", "seed_soft_over_hard_3mph", "seed_over_sqrtC",
+               "linveh_soft_over_hard_3mph", "seed_6_over_3mph_hard", "linveh_6_over_3mph_hard"])
+    for veh in ("truck", "trailer"):
+        d5 = sv.TABLE_D5[veh]
+        for ch in _CH[veh]:
+            s = d5[("soft", 3.0)][ch] / d5[("hard", 3.0)][ch]
+            ls = got[(veh, "soft", 3.0)][ch] / got[(veh, "hard", 3.0)][ch]
+            t.add(veh, ch, float(np.sqrt(c_ratio)), s, s / np.sqrt(c_ratio), ls,
+                  d5[("hard", 6.0)][ch] / d5[("hard", 3.0)][ch],
+                  got[(veh, "hard", 6.0)][ch] / got[(veh, "hard", 3.0)][ch])
+    tb = sv.TABLE_D5["truck"]
+    t.notes = (
+        f"A linear model's output PSDs are proportional to C, so at a fixed speed the RMS ratio soft/hard must be "
+        f"√(.000232/.000014) = {np.sqrt(c_ratio):.2f} for every channel; linveh's is exactly that. The seed's "
+        f"table holds it within 3 % for the trailer and for truck pitch and roll, but **not for truck bounce: "
+        f"{tb[('soft', 3.0)]['bounce']:.3f}/{tb[('hard', 3.0)]['bounce']:.3f} = "
+        f"{tb[('soft', 3.0)]['bounce'] / tb[('hard', 3.0)]['bounce']:.2f} instead of {np.sqrt(c_ratio):.2f}** — "
+        "Table D-5 is not self-consistent there. For the trailer (one input, white road rate) RMS ∝ √V, "
+        "6/3 mph = √2 = 1.41, which the seed's trailer columns show; the truck's ratio differs from √2 "
+        "through the wheelbase lag.")
+    return t
+
+
+def _table_a6(sv, predict_rms, C):
+    t = Table("table_A6", "Table A-6: effect of left/right profile correlation on vehicle vibration "
+              "(normalized to zero correlation; linveh: M37 truck, hard surface, 3 mph, with the wheelbase lag)",
+              ["correlation", "seed_roll", "seed_bounce", "two_wheel_roll", "two_wheel_bounce",
+               "linveh_truck_roll", "linveh_truck_bounce", "linveh_truck_pitch"])
+    r0 = predict_rms(C, 3.0, vehicle="truck", coherence=0.0)
+    for rho in (+1, 0, -1):
+        r = predict_rms(C, 3.0, vehicle="truck", coherence=float(rho))
+        roll_s, bounce_s = sv.TABLE_A6[rho]
+        t.add(rho, roll_s, bounce_s, float(np.sqrt(1 - rho)), float(np.sqrt(1 + rho)),
+              r["roll"] / r0["roll"], r["bounce"] / r0["bounce"], r["pitch"] / r0["pitch"])
+    t.notes = ("The seed's two-wheel analysis gives roll ∝ √(1−ρ) and bounce ∝ √(1+ρ). For the left-right "
+               "symmetric truck the same holds exactly even with the front/rear lag, and pitch follows bounce: "
+               "bounce and pitch see only (L+R)/2, whose spectrum is G(1+ρ)/2, and roll only L−R, with 2G(1−ρ), "
+               "at the front and (delayed) at the rear alike. With ρ = +1 the roll vanishes (tested; entries "
+               "of order 1e-8 are round-off).")
+    return t
+
+
+def _table_lanes(ctx, sv, predict_rms, got):
+    ctx.progress("frequency: left/right cross spectra of the seed traces")
+    cs = {}
+    pair_rows = Table("table_A5_lane_rho", "Table A-5: correlation coefficients between profile lanes "
+                      "(detrended, λ = 5 m; hard: centre 300 ft; 15 in spacing)",
+                      ["surface", "lane_a", "lane_b", "linveh_rho", "seed_A5_rho_as_read", "ratio"])
+    for surface in ("hard", "soft"):
+        pairs = _lane_pairs(surface)
+        for k, ((a, b), c) in enumerate(pairs.items()):
+            seed_rho = sv.TABLE_A5[surface][k]
+            pair_rows.add(surface, a, b, c.rho, seed_rho, ratio(c.rho, seed_rho))
+        cs[surface] = pairs[[k for k in pairs if k[0] == "left" and k[1] == "right"][0]]
+    pair_rows.notes = ("The OCR lost Table A-5's row labels; `seed_values.TABLE_A5` reads them as (adjacent, "
+                       "adjacent, outer pair) with the left-right (outer) pair least correlated. linveh's "
+                       "left-right coefficient from the traces is set beside the third row; where it is closer "
+                       "to another row, the seed's row order is the likely difference.")
+    t = Table("table_truck_lane_correlation", "Truck RMS with the measured left/right correlation beside the "
+              "uncorrelated prediction (band 0.318-31.8 Hz)",
+              ["surface", "speed_mph", "channel", "unit", "uncorrelated", "rho_A5_outer", "rho_traces",
+               "measured_coherency", "seed_D5", "seed_measured_C1"])
+    for (surface, speed) in sv.RUNS:
+        C = sv.C_LINEAR[surface]
+        rho_a5 = sv.TABLE_A5[surface][2]
+        ra = predict_rms(C, speed, vehicle="truck", coherence=rho_a5)
+        rt = predict_rms(C, speed, vehicle="truck", coherence=cs[surface].rho)
+        rm = predict_rms(C, speed, vehicle="truck", coherence=cs[surface])
+        r0 = got[("truck", surface, speed)]
+        for ch in _CH["truck"]:
+            t.add(surface, speed, ch, _UNITS[ch], r0[ch], ra[ch], rt[ch], rm[ch],
+                  sv.TABLE_D5["truck"][(surface, speed)][ch], sv.TABLE_C1["truck"][(surface, speed)][ch])
+    fmax = {s: float(cs[s].f[-1]) for s in cs}
+    # where the correlation sits: mean Re γ below / inside the wavenumbers the band covers at 3 mph
+    om_lo = 0.318 / (3.0 * 5280 / 3600)                           # cycles/ft
+    mean_co = {s: (float(np.mean(cs[s].co[cs[s].f < om_lo])), float(np.mean(cs[s].co[cs[s].f >= om_lo])))
+               for s in cs}
+    t.notes = (
+        "Columns: ρ constant from Table A-5's outer pair (hard .574, soft .285); ρ constant from linveh's "
+        f"left-right traces (hard {cs['hard'].rho:.3f}, soft {cs['soft'].rho:.3f}); and the measured coherency "
+        "γ(Ω) = co − j·quad of the left/right cross spectrum (one-segment periodogram, Hamming spectral "
+        f"window), evaluated at Ω = f/V. The traces resolve Ω ≤ {fmax['hard']:.2f} cycles/ft (f ≤ 1.8 Hz at "
+        "3 mph); above that γ is taken as 0 (the seed's assumption), not extrapolated. "
+        "A constant positive ρ raises bounce and pitch by √(1+ρ) and lowers roll by √(1−ρ) (Table A-6), the "
+        "direction the seed expected (Appendix A.3) and the direction of the field data (Table C-1) for roll. "
+        "The wavenumber-resolved coherency changes much less, and is the better estimate: the correlation of "
+        f"the traces sits in waves longer than 1/{om_lo:.3f} = {1 / om_lo:.0f} ft, below the band at 3 mph "
+        f"(mean Re γ there: hard {mean_co['hard'][0]:.2f}, soft {mean_co['soft'][0]:.2f}), while over "
+        f"{om_lo:.3f}-{fmax['hard']:.2f} cycles/ft, the part of the band the traces resolve at 3 mph, the mean "
+        f"Re γ is {mean_co['hard'][1]:.2f} (hard) and {mean_co['soft'][1]:.2f} (soft). A single ρ is dominated "
+        "by the long waves (P ∝ Ω⁻²), so the seed's constant-ρ reasoning of Table A-6 overstates the effect "
+        "of lane correlation on the vehicle; left/right correlation does not explain the seed's over-prediction "
+        "of roll (Table C-1).")
+    return pair_rows, t, cs
+
+
+def _figures(ctx, sv, predict_psd, cs):
+    from matplotlib.figure import Figure
+    figs = []
+    for num, veh, ch, runs in _FIGS:
+        fig = Figure(figsize=(6.0, 3.6))
+        ax = fig.add_subplot(1, 1, 1)
+        unit = None
+        for surface, speed in runs:
+            p = predict_psd(sv.C_LINEAR[surface], speed, vehicle=veh)
+            unit = p.units[ch]
+            rms = p.rms()[ch]
+            ax.loglog(p.f_hz, p.psd[ch], label=f"{surface} (C = {sv.C_LINEAR[surface]:g} ft), {speed:g} mph: "
+                      f"RMS {rms:.3g} (seed {sv.TABLE_D5[veh][(surface, speed)][ch]:.3g}) {_UNITS[ch]}")
+        ax.set_xlabel("frequency (Hz = cps)")
+        ax.set_ylabel(f"{ch} PSD ({unit})")
+        ax.set_title(f"after Figure {num}: {veh} {ch} acceleration PSD", fontsize=9)
+        ax.grid(True, which="major", alpha=0.3)
+        ax.legend(fontsize=6.5)
+        figs.append(ctx.savefig(fig, f"fig_{num.replace('-', '')}_{veh}_{ch}",
+                                f"After Figure {num}: {veh} {ch} acceleration PSD "
+                                f"({', '.join(f'{s} {v:g} mph' for s, v in runs)}), linveh linear model, "
+                                "uncorrelated left/right tracks. The numbering of D-4..D-11 is our reading."))
+    if cs is None:
+        return figs
+    # truck PSDs with and without the measured correlation
+    fig = Figure(figsize=(6.5, 6.0))
+    for i, ch in enumerate(_CH["truck"]):
+        ax = fig.add_subplot(3, 1, i + 1)
+        for lab, coh in (("uncorrelated", 0.0), ("ρ = .574 (Table A-5)", sv.TABLE_A5["hard"][2]),
+                         ("measured γ(Ω)", cs["hard"])):
+            p = predict_psd(sv.C_LINEAR["hard"], 3.0, vehicle="truck", coherence=coh)
+            ax.loglog(p.f_hz, p.psd[ch], label=lab)
+        ax.set_ylabel(f"{ch} PSD ({p.units[ch]})", fontsize=8)
+        ax.grid(True, which="major", alpha=0.3)
+        if i == 0:
+            ax.legend(fontsize=7)
+    ax.set_xlabel("frequency (Hz)")
+    fig.tight_layout()
+    figs.append(ctx.savefig(fig, "fig_truck_lane_correlation",
+                            "Truck acceleration PSDs on the hard surface at 3 mph: uncorrelated tracks (the seed's "
+                            "Appendix D), constant ρ = .574, and the measured left/right coherency."))
+    fig = Figure(figsize=(6.0, 3.4))
+    ax = fig.add_subplot(1, 1, 1)
+    for s in ("hard", "soft"):
+        ax.plot(cs[s].f, cs[s].co, label=f"{s}: co-spectrum (normalized), ρ = {cs[s].rho:.3f}")
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_xlabel("wavenumber Ω (cycles/ft)")
+    ax.set_ylabel("Re γ (dimensionless)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    figs.append(ctx.savefig(fig, "fig_lane_coherency", "Normalized left/right co-spectrum of the seed traces "
+                            "(after Tables A-14/A-15), used as the measured coherency γ(Ω)."))
+    return figs
+
+
+def build(ctx) -> Section:
+    """Build the section (tables and figures listed in the module docstring)."""
+    from linveh.data import seed_values as sv
+    from linveh.frequency import predict_psd, predict_rms
+
+    sec = Section(TITLE)
+    sec.text(
+        "linveh reproduces the seed's linear prediction: the road elevation under each tire has the one-sided "
+        "PSD G(f) = C·V/f² (ft²/Hz; C in ft, V in ft/s), the rear tires see the front tires' profile delayed "
+        "by wheelbase/V (112 in), left and right tracks are uncorrelated unless stated, and the output PSDs are "
+        "S_y = H·S_u·Hᴴ with H from the models of the symbolic derivation (Tables D-1, D-3; tire half-track "
+        "31 in, a linveh choice). RMS values integrate the PSD over 0.318-31.8 Hz (2-200 rad/s, Appendix C) on "
+        "a log grid (400 points/decade) merged with a linear grid resolving the lag ripple (16 points per "
+        "V/wheelbase); doubling both changes no RMS by more than 0.1 % (tested). Parseval: ∫PSD df over all "
+        "frequencies equals the Lyapunov variance for white road velocity within 1e-5 for every output without "
+        "a direct road-velocity feedthrough (tested).")
+    ctx.progress("frequency: Table D-5")
+    t5, got = _table_d5(ctx, sv, predict_rms)
+    sec.table(t5)
+    sec.table(_table_consistency(sv, got))
+    ctx.progress("frequency: Table A-6")
+    sec.table(_table_a6(sv, predict_rms, sv.C_LINEAR["hard"]))
+    try:
+        pairs, lanes, cs = _table_lanes(ctx, sv, predict_rms, got)
+    except (FileNotFoundError, TypeError, ValueError) as e:
+        sec.text(f"**Measured lane correlation not computed**: the seed traces could not be read ({e}).")
+        cs = None
+    else:
+        sec.table(pairs)
+        sec.table(lanes)
+    ctx.progress("frequency: figures D-3..D-11")
+    for fig in _figures(ctx, sv, predict_psd, cs):
+        sec.figure(fig)
+    return sec
