@@ -62,7 +62,7 @@ def write_report(outdir="reports", force=False, sections=None, quick=False) -> P
         if (outdir / MARKER).exists() and (outdir / sub).is_dir():
             shutil.rmtree(outdir / sub)
     ctx = Context(outdir=outdir, quick=quick)
-    names = sections or SECTIONS
+    names = SECTIONS if sections is None else list(sections)
     unknown = [n for n in names if n not in SECTIONS]
     if unknown:
         raise ValueError(f"sections: unknown {unknown}; known: {SECTIONS}")

@@ -1,0 +1,22 @@
+"""Nonlinear time-domain simulation (Appendix E): tire lift-off, dynamic soil, fast PWA integrator.
+
+* :func:`simulate` -- the seed's runs (random or actual profile, rigid or soil);
+* :func:`run` -- the shared piecewise-affine core (exact discretization per regime);
+* :class:`SoilParams` -- soil model parameters (Table B-3, Appendix B, Table 2);
+* :func:`vehicle_nlsys` -- the same physics as a ``control.nlsys``.
+"""
+
+from .core import run, SimData, SimulationError
+from .soil import SoilParams, table_2_check
+from .simulate import simulate
+
+
+def __getattr__(name):
+    if name == "vehicle_nlsys":
+        from .nlsys import vehicle_nlsys
+        return vehicle_nlsys
+    raise AttributeError(name)
+
+
+__all__ = ["simulate", "run", "SimData", "SimulationError", "SoilParams", "table_2_check",
+           "vehicle_nlsys"]

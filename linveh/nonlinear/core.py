@@ -1,0 +1,830 @@
+"""Piecewise-affine (PWA) vehicle simulator with exact discretization per regime.
+
+Every nonlinearity of the seed's time-domain model (Appendix E, Tables E-1, E-2)
+is piecewise linear: tire force limited to compression (``LIM``), the soil
+spring switching between consolidation (rate P) and elastic recovery (rate R)
+with a running maximum penetration, and -- for other linveh users -- an
+elasto-plastic suspension friction element and a bump stop. Within one
+*regime* (one mode per switching element) the model is affine::
+
+    x' = A_r x + B_r u + b_r
+
+with ``u`` the road inputs (elevation ``zr`` in, rate ``vr`` in/s and, for the
+truck's rear soils, the front wheels' delayed maximum penetration). Inputs are
+first-order-hold (linear) between internal steps, so the augmented state
+``xi = [x; u; w; 1]`` (``w`` = du/dt over the step) obeys ``xi' = F_r xi`` and
+is propagated exactly by ``E_r(h) = expm(F_r h)``.
+
+Algorithm
+---------
+* For each regime visited, ``E_r(dt/2**j)``, j = 0..K, are computed once (one
+  ``scipy.linalg.expm`` and K squarings) and cached.
+* Each internal step propagates with ``E_r(dt)`` and evaluates all guard
+  functions of the regime (affine in ``xi``). If a guard became negative, the
+  crossing is located by linear interpolation of the guard between the step's
+  ends, rounded to the nearest multiple of ``dt/2**K`` (K = 7 by default, so the
+  event time is off by at most dt/256), the state is propagated exactly to that
+  instant (composition of the cached dyadic exponentials), the element switches
+  mode (with its reset map, e.g. Y_max := Y_s on re-consolidation) and the rest
+  of the step is propagated in the new regime, checking again.
+* Accuracy: between events the solution is exact for the piecewise-linear
+  inputs; the only errors are the event-time rounding (<= dt/256) and the linear
+  location of the guard (second order in dt). Against a tight-tolerance
+  reference (the same physics as ``control.nlsys``, LSODA, rtol 1e-8) the RMS and
+  the peaks agree to better than 1e-4 % on the seed's soft course with soil, and
+  to better than 1e-4 % (max pointwise error 0.002 % of the RMS) at four times its
+  roughness with tire separation and 32 mode switches in 2 s, at dt = 1 ms (``benchmarks/bench_nonlinear.py``; tests/test_nonlinear.py).
+
+New piecewise-linear effects are one small :class:`SwitchingElement` subclass:
+its modes, its contribution to the affine dynamics per mode, its guards
+(affine rows over ``xi`` with the target mode, switch when the row < 0) and an
+optional reset map.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import math
+
+import numpy as np
+import scipy.linalg
+
+from ..units import G_IN_S2, mph_to_in_s
+
+__all__ = ["run", "SimData", "SwitchingElement", "TireContact", "SoilElement",
+           "SuspensionFriction", "BumpStop", "PWASystem", "SimulationError"]
+
+
+class SimulationError(RuntimeError):
+    """The simulation became unstable or produced non-finite numbers."""
+
+
+# ----------------------------------------------------------------------------------------------
+# layout of the augmented state
+# ----------------------------------------------------------------------------------------------
+class Layout:
+    """Index bookkeeping of ``xi = [q, qd, element states, u, w, 1]``."""
+
+    def __init__(self, n_dof, n_el_states, n_inputs):
+        self.n = n_dof
+        self.nx = 2 * n_dof + n_el_states
+        self.nu = n_inputs
+        self.N = self.nx + 2 * n_inputs + 1
+
+    def q(self, i):
+        return i
+
+    def qd(self, i):
+        return self.n + i
+
+    def u(self, j):
+        return self.nx + j
+
+    def w(self, j):
+        return self.nx + self.nu + j
+
+    @property
+    def one(self):
+        return self.N - 1
+
+
+class SwitchingElement:
+    """Base class of a piecewise-linear element.
+
+    Attributes
+    ----------
+    name : str
+        Element name (e.g. ``"tire_fl"``).
+    modes : tuple of str
+        Mode names; mode 0 is the default initial mode.
+    n_states : int
+        Number of own states (placed after q, qd).
+    state_names : tuple of str
+        Names of the own states.
+    """
+
+    modes = ("linear",)
+    n_states = 0
+    state_names = ()
+
+    def contribute(self, mode, Fq, Fx, lay):
+        """Add this element's terms for ``mode``.
+
+        ``Fq`` (n_dof, N): generalized forces on the dofs (lb, lb·in) as rows over xi;
+        ``Fx`` (nx, N): direct time-derivative rows of the state (own states).
+        """
+
+    def guards(self, mode, lay):
+        """List of (row over xi (N,), target mode index): leave ``mode`` when row·xi < 0."""
+        return []
+
+    def reset(self, mode, xi, lay):
+        """Reset map applied on entering ``mode`` (in place on ``xi``)."""
+
+    def initial_mode(self, xi, lay):
+        """Mode consistent with the state ``xi`` (default: 0)."""
+        return 0
+
+
+class TireContact(SwitchingElement):
+    """Point-contact tire, force ``W + k(zr - s - T q) + c(vr - s' - T q')`` limited to >= 0.
+
+    ``s`` is the sinkage (down positive) of the soil element under the tire, 0 on a
+    rigid surface. Mode ``contact`` applies the force, ``separated`` applies none;
+    the guard in both modes is the sign of the unlimited force (the MIMIC ``LIM``).
+    The force pushes the wheel up (``T^T f``) and the soil mass down.
+    """
+
+    modes = ("contact", "separated")
+
+    def __init__(self, name, i_tire, T_row, k, c, W, lift_off=True, soil=None):
+        self.name = name
+        self.i = i_tire
+        self.T = np.asarray(T_row, float)
+        self.k, self.c, self.W = float(k), float(c), float(W)
+        self.lift_off = bool(lift_off)
+        self.soil = soil
+        if not lift_off:
+            self.modes = ("contact",)
+
+    def force_row(self, lay):
+        r = np.zeros(lay.N)
+        r[lay.one] = self.W
+        r[lay.u(self.i)] += self.k
+        r[lay.u(self.nt + self.i)] += self.c
+        r[:lay.n] -= self.k * self.T
+        r[lay.n:2 * lay.n] -= self.c * self.T
+        if self.soil is not None:
+            r[self.soil.i_s] -= self.k
+            r[self.soil.i_v] -= self.c
+        return r
+
+    def contribute(self, mode, Fq, Fx, lay):
+        if mode != 0:
+            return
+        f = self.force_row(lay)
+        Fq += np.outer(self.T, f)
+        if self.soil is not None:
+            Fx[self.soil.i_v] += f / self.soil.m_e
+
+    def guards(self, mode, lay):
+        if not self.lift_off:
+            return []
+        f = self.force_row(lay)
+        return [(f, 1)] if mode == 0 else [(-f, 0)]
+
+    def initial_mode(self, xi, lay):
+        if not self.lift_off:
+            return 0
+        return 0 if self.force_row(lay) @ xi >= 0.0 else 1
+
+
+class SoilElement(SwitchingElement):
+    """Dynamic soil under one tire (Section 4.1, Appendix B, Tables E-1/E-2).
+
+    States: sinkage ``s`` (in, down positive), its rate ``v`` (in/s) and the
+    running maximum penetration ``m`` (in). Soil-mass equation
+    ``m_e s'' = f_tire - C_s s' - F_soil`` with
+
+    * ``consolidating``: ``F_soil = P s`` and ``m' = s'`` (Y_max follows Y_s);
+    * ``elastic``: ``F_soil = P m + R (s - m)`` and
+      ``m' = -lam (m - old) + old'`` (the memory decays as the wheel rolls on;
+      ``lam = 2 V / RT``, Table E-2 ``NVOR = -2·VELC/RT``; ``old`` = 0 for a
+      wheel on virgin soil, the front wheel's delayed Y_max for a following
+      truck wheel, Table E-1 ``20MX = OLDR + NU20``).
+
+    Guards: consolidating -> elastic when ``s' < m'`` of the elastic law (the soil
+    is not pushed deeper than the memory decays); elastic -> consolidating when
+    ``s > m`` (then ``m := s``). The residual rut left behind is ``m (1 - P/R)``.
+    """
+
+    modes = ("consolidating", "elastic")
+    n_states = 3
+
+    def __init__(self, name, m_e, c_s, P, R, lam, i_old=None):
+        self.name = name
+        self.state_names = (f"soil_s_{name}", f"soil_v_{name}", f"soil_ymax_{name}")
+        self.m_e, self.c_s, self.P, self.R, self.lam = map(float, (m_e, c_s, P, R, lam))
+        self.i_old = i_old          # input index of the delayed front Y_max, or None
+
+    def place(self, offset):
+        self.i_s, self.i_v, self.i_m = offset, offset + 1, offset + 2
+
+    def _decay_row(self, lay):
+        r = np.zeros(lay.N)
+        r[self.i_m] = -self.lam
+        if self.i_old is not None:
+            r[lay.u(self.i_old)] = self.lam
+            r[lay.w(self.i_old)] = 1.0
+        return r
+
+    def contribute(self, mode, Fq, Fx, lay):
+        Fx[self.i_s, self.i_v] += 1.0
+        Fx[self.i_v, self.i_v] -= self.c_s / self.m_e
+        if mode == 0:
+            Fx[self.i_v, self.i_s] -= self.P / self.m_e
+            Fx[self.i_m, self.i_v] += 1.0
+        else:
+            Fx[self.i_v, self.i_s] -= self.R / self.m_e
+            Fx[self.i_v, self.i_m] -= (self.P - self.R) / self.m_e
+            Fx[self.i_m] += self._decay_row(lay)
+
+    def guards(self, mode, lay):
+        if mode == 0:
+            r = -self._decay_row(lay)
+            r[self.i_v] += 1.0
+            return [(r, 1)]
+        r = np.zeros(lay.N)
+        r[self.i_m] = 1.0
+        r[self.i_s] = -1.0
+        return [(r, 0)]
+
+    def reset(self, mode, xi, lay):
+        if mode == 0:
+            xi[self.i_m] = xi[self.i_s]
+
+    def initial_mode(self, xi, lay):
+        return 0 if xi[self.i_s] >= xi[self.i_m] - 1e-12 else 1
+
+
+class SuspensionFriction(SwitchingElement):
+    """Elasto-plastic Coulomb friction in parallel with a suspension element.
+
+    A stick spring ``k_stick`` (lb/in) in series with a slider of force ``F_c``
+    (lb). State ``e`` (in): stick-spring deflection; friction force
+    ``k_stick·e`` acts like the suspension force (pushes body up, wheel down).
+    Modes: ``stick`` (``e' = d/dt(S q)``), ``slip+`` / ``slip-`` (``e' = 0``,
+    ``e = ±F_c/k_stick``). Guards: stick -> slip± when ``|k e| > F_c``;
+    slip+ -> stick when the element velocity becomes negative, slip- -> stick when
+    it becomes positive.
+    """
+
+    modes = ("stick", "slip+", "slip-")
+    n_states = 1
+
+    def __init__(self, name, S_row, F_c, k_stick):
+        self.name = name
+        self.state_names = (f"fric_e_{name}",)
+        self.S = np.asarray(S_row, float)
+        self.F_c, self.k = float(F_c), float(k_stick)
+        if self.F_c < 0 or self.k <= 0:
+            raise ValueError(f"susp friction {name}: expected F_c >= 0 lb and k_stick > 0 lb/in")
+
+    def place(self, offset):
+        self.i_e = offset
+
+    def contribute(self, mode, Fq, Fx, lay):
+        f = np.zeros(lay.N)
+        f[self.i_e] = self.k
+        Fq -= np.outer(self.S, f)
+        if mode == 0:
+            Fx[self.i_e, lay.n:2 * lay.n] += self.S
+
+    def guards(self, mode, lay):
+        if mode == 0:
+            a = np.zeros(lay.N)
+            a[self.i_e] = -self.k
+            a[lay.one] = self.F_c
+            b = np.zeros(lay.N)
+            b[self.i_e] = self.k
+            b[lay.one] = self.F_c
+            return [(a, 1), (b, 2)]
+        v = np.zeros(lay.N)
+        v[lay.n:2 * lay.n] = self.S
+        return [(v, 0)] if mode == 1 else [(-v, 0)]
+
+    def reset(self, mode, xi, lay):
+        if mode == 1:
+            xi[self.i_e] = self.F_c / self.k
+        elif mode == 2:
+            xi[self.i_e] = -self.F_c / self.k
+
+
+class BumpStop(SwitchingElement):
+    """Spring ``k_b`` (lb/in) engaged when the suspension compression ``S q`` exceeds ``±gap``.
+
+    Modes ``free``, ``compression`` (``S q > gap``, force ``k_b (S q - gap)``) and
+    ``extension`` (``S q < -gap``, force ``k_b (S q + gap)``); the force acts like
+    the suspension force.
+    """
+
+    modes = ("free", "compression", "extension")
+
+    def __init__(self, name, S_row, gap_in, k_lb_in):
+        self.name = name
+        self.S = np.asarray(S_row, float)
+        self.d, self.k = float(gap_in), float(k_lb_in)
+        if self.d < 0 or self.k < 0:
+            raise ValueError("bump_stop: expected gap_in >= 0 in and k_lb_in >= 0 lb/in")
+
+    def _defl(self, lay):
+        r = np.zeros(lay.N)
+        r[:lay.n] = self.S
+        return r
+
+    def contribute(self, mode, Fq, Fx, lay):
+        if mode == 0:
+            return
+        f = self.k * self._defl(lay)
+        f[lay.one] -= self.k * self.d * (1 if mode == 1 else -1)
+        Fq -= np.outer(self.S, f)
+
+    def guards(self, mode, lay):
+        dl = self._defl(lay)
+        one = np.zeros(lay.N)
+        one[lay.one] = self.d
+        if mode == 0:
+            return [(one - dl, 1), (dl + one, 2)]
+        if mode == 1:
+            return [(dl - one, 0)]
+        return [(-dl - one, 0)]
+
+    def initial_mode(self, xi, lay):
+        d = self._defl(lay) @ xi
+        return 1 if d > self.d else (2 if d < -self.d else 0)
+
+
+# ----------------------------------------------------------------------------------------------
+# the PWA system
+# ----------------------------------------------------------------------------------------------
+class PWASystem:
+    """Vehicle force elements + switching elements -> regime matrices (cached)."""
+
+    def __init__(self, struct, elements, n_inputs, K=7):
+        self.struct = struct
+        self.elements = list(elements)
+        n = len(struct.dofs)
+        off = 2 * n
+        for e in self.elements:
+            if e.n_states:
+                e.place(off)
+                off += e.n_states
+        self.lay = Layout(n, off - 2 * n, n_inputs)
+        self.Minv = np.linalg.inv(np.asarray(struct.M, float))
+        S = np.asarray(struct.S, float)
+        lay = self.lay
+        base = np.zeros((n, lay.N))
+        base[:, :n] -= S.T @ (np.asarray(struct.k_susp, float)[:, None] * S)
+        base[:, n:2 * n] -= S.T @ (np.asarray(struct.c_susp, float)[:, None] * S)
+        # q = 0 is the static equilibrium on rigid ground: gravity is balanced by the
+        # static tire loads, which the tire elements include in their (total) force
+        base[:, lay.one] -= np.asarray(struct.T, float).T @ np.asarray(struct.static_tire_load_lb, float)
+        self._Fq_base = base
+        self.K = K
+        self._cache = {}
+
+    def generator(self, modes):
+        lay = self.lay
+        Fq = self._Fq_base.copy()
+        Fx = np.zeros((lay.nx, lay.N))
+        for e, m in zip(self.elements, modes):
+            e.contribute(m, Fq, Fx, lay)
+        F = np.zeros((lay.N, lay.N))
+        F[:lay.nx] = Fx
+        n = lay.n
+        F[:n, n:2 * n] += np.eye(n)
+        F[n:2 * n] += self.Minv @ Fq
+        for j in range(lay.nu):
+            F[lay.u(j), lay.w(j)] = 1.0
+        return F
+
+    def regime(self, modes, dt):
+        key = tuple(modes)
+        r = self._cache.get(key)
+        if r is None:
+            F = self.generator(modes)
+            Ek = scipy.linalg.expm(F * (dt / 2 ** self.K))
+            pows = [Ek]
+            for _ in range(self.K):
+                pows.append(pows[-1] @ pows[-1])
+            pows = pows[::-1]          # pows[j] = E(dt / 2**j)
+            rows, targets = [], []
+            for ie, (e, m) in enumerate(zip(self.elements, modes)):
+                for row, tgt in e.guards(m, self.lay):
+                    rows.append(row)
+                    targets.append((ie, tgt))
+            G = np.array(rows) if rows else np.zeros((0, self.lay.N))
+            EG = np.vstack([pows[0], G @ pows[0]])
+            r = dict(F=F, E=pows[0], EG=EG, pows=pows, G=G, targets=targets, id=len(self._cache))
+            self._cache[key] = r
+        return r
+
+    def propagate(self, reg, xi, nfrac):
+        """Propagate by ``nfrac * dt / 2**K`` (integer nfrac) using the dyadic powers."""
+        K = self.K
+        for j in range(K, -1, -1):
+            if nfrac & (1 << (K - j)):
+                xi = reg["pows"][j] @ xi
+        return xi
+
+
+@dataclass
+class SimData:
+    """Result of :func:`run` (all arrays sampled at ``t_s``).
+
+    Attributes
+    ----------
+    t_s : (nt,) s
+    outputs : dict name -> (nt,) array in seed units (g, rad/s²)
+    q, qd, qdd : (n_dof, nt) in|rad, in/s|rad/s, in/s²|rad/s²
+    tire_force_lb : (n_tire, nt) total tire force, compression positive (lb)
+    susp_defl_in : (n_susp, nt) suspension compression about static (in)
+    separated : (n_tire, nt) bool, tire force zero
+    separation_fraction : (n_tire,) fraction of samples separated
+    soil_sinkage_in, ymax_in, residual_in : (n_tire, nt) or None
+        soil sinkage (down positive), running maximum penetration and residual
+        rut ``Y_max (1 - P/R)`` (in).
+    n_events : int, number of mode switches; n_regimes: regimes visited.
+    """
+
+    t_s: np.ndarray
+    outputs: dict
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tire_force_lb: np.ndarray
+    susp_defl_in: np.ndarray
+    separated: np.ndarray
+    separation_fraction: np.ndarray
+    soil_sinkage_in: np.ndarray | None = None
+    ymax_in: np.ndarray | None = None
+    residual_in: np.ndarray | None = None
+    n_events: int = 0
+    n_regimes: int = 0
+    states: np.ndarray | None = field(default=None, repr=False)
+    old_in: np.ndarray | None = field(default=None, repr=False)
+    modes: np.ndarray | None = field(default=None, repr=False)
+
+
+def _check_inputs(struct, t_s, zr_in, vr_in):
+    t = np.asarray(t_s, float)
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError("t_s: expected a 1-D array of at least 2 times (s)")
+    dts = np.diff(t)
+    if not np.all(np.isfinite(t)) or dts.min() <= 0 or (dts.max() - dts.min()) > 1e-9 * max(1.0, t[-1]):
+        raise ValueError("t_s: expected uniformly spaced, increasing, finite times (s)")
+    nt = len(struct.tires)
+    out = []
+    for name, a in (("zr_in", zr_in), ("vr_in", vr_in)):
+        a = np.asarray(a, float)
+        if a.shape != (nt, t.size):
+            raise ValueError(f"{name}: expected shape (n_tire={nt}, len(t_s)={t.size}), got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name}: contains NaN or inf")
+        out.append(a)
+    return t, float(dts.mean()), out[0], out[1]
+
+
+def rear_pairs(struct):
+    """Map rear tire index -> front tire index on the same track (same y, x > 0)."""
+    x = np.asarray(struct.tire_x_in, float)
+    y = np.asarray(getattr(struct, "tire_y_in", np.zeros(len(x))), float)
+    pairs = {}
+    for i in range(len(x)):
+        if x[i] > 1e-9:
+            cands = [j for j in range(len(x)) if abs(x[j]) < 1e-9 and abs(y[j] - y[i]) < 1e-6]
+            if cands:
+                pairs[i] = cands[0]
+    return pairs
+
+
+def build_system(struct, *, soil=None, speed_mph=None, lift_off=True, susp_friction_lb=None,
+                 susp_k_stick=None, bump_stop=None):
+    """Assemble the :class:`PWASystem` for ``struct`` (see :func:`run` for the arguments).
+
+    Returns
+    -------
+    sysw : PWASystem
+    info : dict with ``tires``, ``soils`` (list or None), ``pairs`` (rear->front), ``tau_s``.
+    """
+    nt = len(struct.tires)
+    T = np.asarray(struct.T, float)
+    kt = np.asarray(struct.k_tire, float)
+    ct = np.asarray(struct.c_tire, float)
+    W = np.asarray(struct.static_tire_load_lb, float)
+    soils, pairs, tau = None, {}, None
+    n_inputs = 2 * nt
+    if soil is not None:
+        sp_v = 0.0 if speed_mph is None else speed_mph
+        try:
+            sp_v = float(sp_v)
+        except (TypeError, ValueError):
+            raise ValueError(f"speed_mph: expected a speed >= 0 mph, got {speed_mph!r}") from None
+        if not (math.isfinite(sp_v) and sp_v >= 0):
+            raise ValueError(f"speed_mph: expected a speed >= 0 mph, got {speed_mph!r}")
+        V = mph_to_in_s(sp_v)
+        # stationary vehicle (shake test): no memory decay, every tire on its own soil
+        pairs = rear_pairs(struct) if V > 0 else {}
+        x = np.asarray(struct.tire_x_in, float)
+        sp = soil.per_tire(struct) if hasattr(soil, "per_tire") else [soil] * nt
+        soils = []
+        rear_list = sorted(pairs)
+        for i in range(nt):
+            p = sp[i]
+            i_old = (2 * nt + rear_list.index(i)) if i in pairs else None
+            soils.append(SoilElement(struct.tires[i], p.m_e, p.c_s, p.P, p.R,
+                                     2.0 * V / p.rt_in, i_old=i_old))
+        n_inputs += len(rear_list)
+        if pairs:
+            tau = float(x[rear_list[0]] / V)
+    tires = []
+    for i in range(nt):
+        tc = TireContact(f"tire_{struct.tires[i]}", i, T[i], kt[i], ct[i], W[i],
+                         lift_off=lift_off, soil=None if soils is None else soils[i])
+        tc.nt = nt
+        tires.append(tc)
+    elements = list(tires) + (soils or [])
+    S = np.asarray(struct.S, float)
+    ns = S.shape[0]
+    if susp_friction_lb is not None:
+        Fc = np.broadcast_to(np.asarray(susp_friction_lb, float), (ns,))
+        ks = np.broadcast_to(np.asarray(
+            susp_k_stick if susp_k_stick is not None else 100.0 * np.asarray(struct.k_susp, float),
+            float), (ns,))
+        for j in range(ns):
+            elements.append(SuspensionFriction(struct.susp[j], S[j], Fc[j], ks[j]))
+    if bump_stop is not None:
+        try:
+            gap, kb = float(bump_stop["gap_in"]), float(bump_stop["k_lb_in"])
+        except (KeyError, TypeError, ValueError):
+            raise ValueError("bump_stop: expected dict(gap_in=..., k_lb_in=...)") from None
+        for j in range(ns):
+            elements.append(BumpStop(struct.susp[j], S[j], gap, kb))
+    return PWASystem(struct, elements, n_inputs), dict(tires=tires, soils=soils, pairs=pairs,
+                                                       tau_s=tau)
+
+
+def static_state(sysw, u0, modes=None, max_iter=20):
+    """Equilibrium ``xi`` of the PWA system for constant inputs ``u0`` (consistent modes).
+
+    Solved per regime (least squares; reset maps make tied states consistent),
+    iterating until the modes implied by the state and the guards agree.
+    """
+    lay = sysw.lay
+    modes = [0] * len(sysw.elements) if modes is None else list(modes)
+    xi = np.zeros(lay.N)
+    for _ in range(max_iter):
+        F = sysw.generator(modes)
+        A = F[:lay.nx, :lay.nx]
+        rhs = -(F[:lay.nx, lay.nx:lay.nx + lay.nu] @ u0 + F[:lay.nx, lay.one])
+        x = np.linalg.lstsq(A, rhs, rcond=None)[0]
+        xi = np.concatenate([x, u0, np.zeros(lay.nu), [1.0]])
+        for e, m in zip(sysw.elements, modes):
+            e.reset(m, xi, lay)
+        new = list(modes)
+        for ie, e in enumerate(sysw.elements):
+            for row, tgt in e.guards(modes[ie], lay):
+                if row @ xi < -1e-9:
+                    new[ie] = tgt
+                    break
+        if new == modes:
+            return xi, modes
+        modes = new
+    return xi, modes
+
+
+def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb=None,
+        susp_k_stick=None, bump_stop=None, dt_int=None, x0=None, speed_mph=None,
+        max_events_per_step=32):
+    """Simulate the piecewise-affine vehicle model (exact per-regime discretization).
+
+    Parameters
+    ----------
+    struct : linveh.models.VehicleStructure
+        Vehicle (M, S, k_susp, c_susp, T, k_tire, c_tire, static loads, outputs).
+    t_s : (nt,) array, s
+        Uniform sample times of the inputs and the outputs.
+    zr_in, vr_in : (n_tire, nt) arrays, in and in/s
+        Road elevation under each tire and its rate (already through the
+        200 rad/s lag, see :mod:`linveh.nonlinear.inputs`), linear between samples.
+    soil : None or SoilParams (or object with ``per_tire(struct)``)
+        None: rigid surface. Otherwise a dynamic soil element under each tire;
+        truck rear wheels run on the front wheels' delayed Y_max.
+    lift_off : bool
+        Limit the tire force to compression (seed: always on).
+    susp_friction_lb : None or (n_susp,) array, lb
+        Coulomb friction force of an elasto-plastic element on each suspension.
+    susp_k_stick : None or (n_susp,) array, lb/in
+        Its stick stiffness (default 100 × k_susp).
+    bump_stop : None or dict(gap_in=..., k_lb_in=...)
+        Bump stop on every suspension element.
+    dt_int : float, s, optional
+        Internal step; must divide the sample spacing (default: spacing split so
+        that dt_int <= 1 ms).
+    x0 : array (nx,), optional
+        Initial state [q, qd, element states]; default the static equilibrium at
+        the first input sample (sinkage W/P under each tire with soil).
+    speed_mph : float or None
+        Vehicle speed (mph) with soil: memory decay 2V/RT and the truck's rear
+        delay wheelbase/V. None or 0: a stationary vehicle (shake test on soil):
+        no decay, every tire on its own soil.
+    max_events_per_step : int
+        Cap on mode switches inside one internal step (chatter guard).
+
+    Returns
+    -------
+    SimData
+
+    Raises
+    ------
+    ValueError
+        Bad shapes, NaN in the inputs, bad dt_int, bad element data.
+    SimulationError
+        Non-finite or diverging state (hint: reduce dt_int or check the parameters).
+    """
+    t, dt_s, zr, vr = _check_inputs(struct, t_s, zr_in, vr_in)
+    if dt_int is None:
+        nsub = int(np.ceil(dt_s / 1e-3 - 1e-9))
+    else:
+        if not dt_int > 0:
+            raise ValueError(f"dt_int: expected a step > 0 s, got {dt_int}")
+        nsub = int(round(dt_s / dt_int))
+        if nsub < 1 or abs(nsub * dt_int - dt_s) > 1e-6 * dt_s:
+            raise ValueError(f"dt_int: expected a divisor of the sample spacing {dt_s} s, got {dt_int}")
+    h = dt_s / nsub
+    sysw, info = build_system(struct, soil=soil, speed_mph=speed_mph, lift_off=lift_off,
+                              susp_friction_lb=susp_friction_lb, susp_k_stick=susp_k_stick,
+                              bump_stop=bump_stop)
+    lay = sysw.lay
+    nt_t = len(struct.tires)
+    pairs = info["pairs"]
+    rear_list = sorted(pairs)
+    soils = info["soils"]
+    n_samp = t.size
+    n_steps = (n_samp - 1) * nsub
+    # inputs on the internal grid (linear interpolation = FOH of the samples)
+    if nsub > 1:
+        ti = t[0] + h * np.arange(n_steps + 1)
+        U = np.empty((lay.nu, n_steps + 1))
+        for i in range(nt_t):
+            U[i] = np.interp(ti, t, zr[i])
+            U[nt_t + i] = np.interp(ti, t, vr[i])
+    else:
+        U = np.empty((lay.nu, n_steps + 1))
+        U[:nt_t] = zr
+        U[nt_t:2 * nt_t] = vr
+    # initial state
+    u0 = U[:, 0].copy()
+    if rear_list:
+        # rear soil meets soil compacted by the front wheel at static equilibrium
+        xs, _ = static_state(sysw, u0)
+        for k, ir in enumerate(rear_list):
+            u0[2 * nt_t + k] = xs[soils[pairs[ir]].i_m]
+        U[2 * nt_t:, :] = u0[2 * nt_t:, None]
+    if x0 is None:
+        xi, modes = static_state(sysw, u0)
+    else:
+        x0 = np.asarray(x0, float)
+        if x0.shape != (lay.nx,) or not np.all(np.isfinite(x0)):
+            raise ValueError(f"x0: expected {lay.nx} finite initial states")
+        xi = np.concatenate([x0, u0, np.zeros(lay.nu), [1.0]])
+        modes = [e.initial_mode(xi, lay) for e in sysw.elements]
+    # delay bookkeeping
+    nx, nu, N = lay.nx, lay.nu, lay.N
+    if rear_list:
+        tau = info["tau_s"]
+        dsteps = tau / h
+        if dsteps < 1.0:
+            raise ValueError("dt_int: the front-to-rear delay must exceed the internal step")
+        front_m_idx = np.array([soils[pairs[ir]].i_m for ir in rear_list])
+        mhist = np.empty((len(rear_list), n_steps + 1))
+        mhist[:, 0] = xi[front_m_idx]
+        m_static = mhist[:, 0].copy()
+        io0 = 2 * nt_t
+        wo0 = nx + nu + io0
+        nr = len(rear_list)
+    # input rates over each step (FOH); the delayed rows are filled on the fly
+    WdT = np.ascontiguousarray((np.diff(U, axis=1) / h).T)
+    X = np.empty((nx, n_samp))
+    RID = np.empty(n_samp, dtype=np.int64)
+    MODES = np.empty((len(sysw.elements), n_samp), dtype=np.int8)
+    X[:, 0] = xi[:nx]
+    reg = sysw.regime(modes, h)
+    RID[0] = reg["id"]
+    MODES[:, 0] = modes
+    regs_by_id = {reg["id"]: (tuple(modes), reg)}
+    full = 1 << sysw.K
+    n_events = 0
+    tol = 1e-9
+    scale_lim = 1e6
+    wsl = slice(nx + nu, nx + 2 * nu)
+    EG, ng = reg["EG"], reg["G"].shape[0]
+    last_check = 0
+    rid = reg["id"]
+    next_fill = 0
+    for k in range(n_steps):
+        if rear_list and k >= next_fill:
+            # delayed front Y_max at t_{j} - tau for the next block of steps: the history
+            # it needs (>= tau old) is already computed, so fill a block at once
+            blk = max(1, int(dsteps) - 1)
+            j = np.arange(k + 1, min(k + 1 + blk, n_steps + 1))
+            jj = j - dsteps
+            ja = np.floor(jj).astype(int)
+            fa = jj - ja
+            jac = np.clip(ja, 0, k)
+            jb = np.clip(ja + 1, 0, k)
+            vals = mhist[:, jac] * (1 - fa) + mhist[:, jb] * fa
+            vals[:, jj <= 0] = m_static[:, None]
+            U[io0:, j] = vals
+            WdT[j - 1, io0:] = ((U[io0:, j] - U[io0:, j - 1]) / h).T
+            next_fill = j[-1]
+        xi[wsl] = WdT[k]
+        y = EG @ xi
+        if ng and y[N:].min() < -tol:
+            # event handling inside the step
+            pos = 0
+            cur = xi
+            end = y[:N]
+            nev = 0
+            while True:
+                g0 = reg["G"] @ cur
+                g1 = reg["G"] @ end
+                viol = np.flatnonzero(g1 < -tol)
+                if viol.size == 0 or nev >= max_events_per_step:
+                    break
+                den = g0[viol] - g1[viol]
+                fr = np.where(den > 0, np.clip(g0[viol], 0, None) / np.where(den > 0, den, 1), 0.0)
+                a = int(np.argmin(fr))
+                remaining = full - pos
+                nf = min(max(int(round(fr[a] * remaining)), 0), remaining)
+                if nf > 0:
+                    cur = sysw.propagate(reg, cur, nf)
+                pos += nf
+                ie, tgt = reg["targets"][viol[a]]
+                modes[ie] = tgt
+                cur = cur.copy()
+                sysw.elements[ie].reset(tgt, cur, lay)
+                reg = sysw.regime(modes, h)
+                if reg["id"] not in regs_by_id:
+                    regs_by_id[reg["id"]] = (tuple(modes), reg)
+                n_events += 1
+                nev += 1
+                if pos >= full:
+                    end = cur
+                    break
+                end = sysw.propagate(reg, cur, full - pos)
+            xi = end.copy()
+            EG, ng, rid = reg["EG"], reg["G"].shape[0], reg["id"]
+        else:
+            xi = y[:N]
+        if rear_list:
+            mhist[:, k + 1] = xi[front_m_idx]
+        if nsub == 1:
+            X[:, k + 1] = xi[:nx]
+            RID[k + 1] = rid
+        elif (k + 1) % nsub == 0:
+            js = (k + 1) // nsub
+            X[:, js] = xi[:nx]
+            RID[js] = rid
+        if k - last_check >= 255 or k == n_steps - 1:
+            last_check = k
+            if not np.isfinite(xi).all() or np.abs(xi[:nx]).max() > scale_lim:
+                raise SimulationError(
+                    f"simulation diverged or produced NaN near t = {t[0] + (k + 1) * h:.4f} s (max |state| = "
+                    f"{np.nanmax(np.abs(xi[:nx])):.3g}); hint: check the vehicle/soil parameters "
+                    f"(positive masses, stiffnesses, damping) and the input amplitude, or reduce dt_int")
+    for r_id, (key, _) in regs_by_id.items():
+        MODES[:, RID == r_id] = np.array(key, dtype=np.int8)[:, None]
+    return _collect(struct, sysw, info, t, U[:, ::nsub] if nsub > 1 else U, X, RID, MODES,
+                    regs_by_id, n_events)
+
+
+def _collect(struct, sysw, info, t, Us, X, RID, MODES, regs_by_id, n_events):
+    lay = sysw.lay
+    n = lay.n
+    nsamp = t.size
+    XI = np.vstack([X, Us, np.zeros((lay.nu, nsamp)), np.ones((1, nsamp))])
+    # input rates for the outputs (they only matter through old' in the soil memory)
+    if nsamp > 1:
+        XI[lay.nx + lay.nu:lay.nx + 2 * lay.nu] = np.gradient(Us, t, axis=1)
+    qdd = np.empty((n, nsamp))
+    for rid, (key, reg) in regs_by_id.items():
+        sel = np.flatnonzero(RID == rid)
+        if sel.size:
+            qdd[:, sel] = reg["F"][n:2 * n] @ XI[:, sel]
+    q, qd = X[:n], X[n:2 * n]
+    tires = info["tires"]
+    ntire = len(tires)
+    tf = np.empty((ntire, nsamp))
+    sep = np.zeros((ntire, nsamp), bool)
+    for i, tc in enumerate(tires):
+        f = tc.force_row(lay) @ XI
+        on = MODES[i] == 0
+        tf[i] = np.where(on, f, 0.0)
+        sep[i] = ~on
+    S = np.asarray(struct.S, float)
+    outputs = {}
+    for name, spec in struct.outputs.items():
+        row, unit, scale = spec
+        outputs[name] = float(scale) * (np.asarray(row, float) @ qdd)
+    data = SimData(t_s=t, outputs=outputs, q=q, qd=qd, qdd=qdd, tire_force_lb=tf,
+                   susp_defl_in=S @ q, separated=sep, separation_fraction=sep.mean(axis=1),
+                   n_events=n_events, n_regimes=len(sysw._cache), states=X, modes=MODES,
+                   old_in=Us[2 * len(struct.tires):])
+    soils = info["soils"]
+    if soils is not None:
+        data.soil_sinkage_in = np.array([X[s.i_s] for s in soils])
+        data.ymax_in = np.array([X[s.i_m] for s in soils])
+        data.residual_in = np.array([X[s.i_m] * (1.0 - s.P / s.R) for s in soils])
+    return data
