@@ -50,6 +50,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from linveh._validate import positive
+
 from .spectral_inputs import coherence_function, tire_tracks
 
 __all__ = ["FrequencyModel", "frequency_model", "default_grid", "PredictedPSD",
@@ -525,18 +527,6 @@ def _coherence_label(coherence):
     return type(coherence).__name__
 
 
-def _scalar_positive(name, x):
-    if isinstance(x, bool):
-        raise ValueError(f"{name}: expected a number > 0, got {x!r}")
-    try:
-        v = float(x)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number > 0, got {x!r}") from None
-    if not np.isfinite(v) or v <= 0:
-        raise ValueError(f"{name}: expected a number > 0, got {x!r}")
-    return v
-
-
 def _psd_unit_C(fm, speed_mph, f, coherence, input_filter):
     """Output PSDs (nf, nout) for C = 1 ft."""
     return fm.psd_unit_C(f, speed_mph, coherence, input_filter)
@@ -575,8 +565,8 @@ def predict_psd(C, speed, vehicle="trailer", f_hz=None, coherence=0.0, params=No
     PredictedPSD
         PSDs in g²/Hz and (rad/s²)²/Hz; ``.rms(band_hz)``, ``.plot()``.
     """
-    C_ft = _scalar_positive("C", C)
-    speed_mph = _scalar_positive("speed", speed)
+    C_ft = positive(C, "C", "ft")
+    speed_mph = positive(speed, "speed", "mph")
     coherence_function(coherence)                  # validate early, naming the argument
     fm = frequency_model(vehicle, params, structure)
     if f_hz is None:

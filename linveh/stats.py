@@ -25,46 +25,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from linveh._validate import finite_1d as as_finite_1d, positive
+
 __all__ = ["Spectrum", "APD", "welch_psd", "apd", "band_rms", "third_octave_bands",
            "as_finite_1d"]
-
-
-def as_finite_1d(x, name="x", min_len=2):
-    """Return ``x`` as a 1-D float array, raising ValueError naming ``name`` otherwise.
-
-    Parameters
-    ----------
-    x : array_like
-        Samples (any unit).
-    name : str
-        Argument name used in the error message.
-    min_len : int
-        Minimum number of samples.
-    """
-    try:
-        a = np.asarray(x, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name}: expected a 1-D array of numbers ({exc})") from None
-    if a.ndim != 1:
-        raise ValueError(f"{name}: expected a 1-D array, got shape {a.shape}")
-    if a.size < min_len:
-        raise ValueError(f"{name}: expected at least {min_len} samples, got {a.size}")
-    bad = ~np.isfinite(a)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"{name}: expected finite values, got {a[i]!r} at index {i} "
-                         f"({int(bad.sum())} non-finite in total)")
-    return a
-
-
-def _positive(value, name):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a positive number, got {value!r}") from None
-    if not np.isfinite(v) or v <= 0:
-        raise ValueError(f"{name}: expected a positive finite number, got {value!r}")
-    return v
 
 
 def band_rms(f, psd, band=None):
@@ -190,7 +154,7 @@ def welch_psd(x, fs, nperseg=None, window="hamming", detrend="constant", noverla
     from scipy import signal
 
     x = as_finite_1d(x, "x", min_len=8)
-    fs = _positive(fs, "fs")
+    fs = positive(fs, "fs")
     if nperseg is None:
         nperseg = x.size
     try:
@@ -355,8 +319,8 @@ def third_octave_bands(fmin, fmax):
     ndarray, shape (n, 3)
         Rows ``(f_lower, f_centre, f_upper)`` in the units of ``fmin``.
     """
-    lo = _positive(fmin, "fmin")
-    hi = _positive(fmax, "fmax")
+    lo = positive(fmin, "fmin")
+    hi = positive(fmax, "fmax")
     if hi < lo:
         raise ValueError(f"fmax: expected fmax >= fmin = {lo:g}, got {hi:g}")
     k = np.arange(np.ceil(10 * np.log10(lo) - 1e-9), np.floor(10 * np.log10(hi) + 1e-9) + 1)
@@ -397,7 +361,7 @@ def constant_q_smooth(f, psd, f_centers=None, q=10.0, units="units^2/Hz", label=
     p = as_finite_1d(psd, "psd")
     if p.size != f.size:
         raise ValueError(f"psd: expected {f.size} values like f, got {p.size}")
-    qv = _positive(q, "q")
+    qv = positive(q, "q")
     fc = f[f > 0] if f_centers is None else as_finite_1d(f_centers, "f_centers", min_len=1)
     if np.any(fc <= 0):
         raise ValueError("f_centers: expected frequencies > 0 Hz")
@@ -432,7 +396,7 @@ def constant_q_psd(x, fs, f_centers, q=10.0, units="units^2/Hz", label=""):
     """
     import scipy.signal
     a = as_finite_1d(x, "x", min_len=8)
-    fsv = _positive(fs, "fs")
+    fsv = positive(fs, "fs")
     f, p = scipy.signal.periodogram(a, fs=fsv, window="boxcar", detrend="constant", scaling="density")
     s = constant_q_smooth(f, p, f_centers, q, units=units, label=label)
     s.meta.update(source="periodogram", n=a.size, fs=fsv)

@@ -49,6 +49,8 @@ import math
 
 import numpy as np
 
+from linveh._validate import positive
+
 __all__ = ["detrend", "detrend_heights", "highpass_gain", "METHODS", "LAMBDA_SEED_FT",
            "variance_from_C", "C_from_variance"]
 
@@ -58,13 +60,7 @@ METHODS = ("kernel", "cascade", "average")
 
 
 def _lam(lam_ft):
-    try:
-        v = float(lam_ft)
-    except (TypeError, ValueError):
-        raise ValueError(f"lam_ft: expected a positive filter constant λ in ft, got {lam_ft!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise ValueError(f"lam_ft: expected a positive finite filter constant λ in ft, got {lam_ft!r}")
-    return v
+    return positive(lam_ft, "lam_ft", "filter constant λ, ft")
 
 
 def _method(method):
@@ -104,12 +100,7 @@ def detrend_heights(z_ft, spacing_ft, lam_ft=LAMBDA_SEED_FT, method="kernel"):
     from linveh.stats import as_finite_1d
 
     z = as_finite_1d(z_ft, "z_ft", min_len=3)
-    try:
-        h = float(spacing_ft)
-    except (TypeError, ValueError):
-        raise ValueError(f"spacing_ft: expected a positive spacing in ft, got {spacing_ft!r}") from None
-    if not math.isfinite(h) or h <= 0:
-        raise ValueError(f"spacing_ft: expected a positive finite spacing in ft, got {spacing_ft!r}")
+    h = positive(spacing_ft, "spacing_ft", "ft")
     lam = _lam(lam_ft)
     _method(method)
     a = math.exp(-h / lam)
@@ -184,9 +175,7 @@ def highpass_gain(f_cyc_ft, lam_ft=LAMBDA_SEED_FT, spacing_ft=None, method="kern
     if spacing_ft is None:
         x = (2 * np.pi * lam * f) ** 2
         return x / (1.0 + x)
-    h = float(spacing_ft)
-    if not math.isfinite(h) or h <= 0:
-        raise ValueError(f"spacing_ft: expected a positive spacing in ft, got {spacing_ft!r}")
+    h = positive(spacing_ft, "spacing_ft", "ft")
     a = math.exp(-h / lam)
     th = 2 * np.pi * f * h
     W = (1 - a) ** 2 / (1 - 2 * a * np.cos(th) + a * a)

@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import math
 
+from linveh._validate import positive
+
 __all__ = ["N0_CYC_M", "CLASSES", "C_to_Gd", "Gd_to_C", "iso8608_class"]
 
 #: Reference spatial frequency n₀, cycles/m.
@@ -34,16 +36,6 @@ CLASSES = {c: (lo * 1e-6 if lo else 0.0, gm * 1e-6, hi * 1e-6 if hi else math.in
                                  ("H", 131072, 262144, None)]}
 
 
-def _nonneg(v, name, unit):
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a positive number ({unit}), got {v!r}") from None
-    if not math.isfinite(x) or x <= 0:
-        raise ValueError(f"{name}: expected a positive finite number ({unit}), got {v!r}")
-    return x
-
-
 def C_to_Gd(C_ft):
     """ISO 8608 ``Gd(n₀)`` in m³ (n₀ = 0.1 cycle/m, w = 2) of a CΩ⁻² road: ``0.3048·C_ft/n₀²``.
 
@@ -52,12 +44,12 @@ def C_to_Gd(C_ft):
     C_ft : float
         Roughness coefficient, ft.
     """
-    return FT_M * _nonneg(C_ft, "C_ft", "ft") / N0_CYC_M ** 2
+    return FT_M * positive(C_ft, "C_ft", "ft") / N0_CYC_M ** 2
 
 
 def Gd_to_C(Gd_n0_m3):
     """Roughness coefficient C in ft of an ISO 8608 road with ``Gd(n₀)`` in m³: ``Gd·n₀²/0.3048``."""
-    return _nonneg(Gd_n0_m3, "Gd_n0_m3", "m^3") * N0_CYC_M ** 2 / FT_M
+    return positive(Gd_n0_m3, "Gd_n0_m3", "m^3") * N0_CYC_M ** 2 / FT_M
 
 
 def iso8608_class(x, lam_ft=None, trim_ft=0.0):

@@ -17,6 +17,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from linveh._validate import finite_1d, positive
+
 __all__ = ["Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS"]
 
 #: Fewest points a profile may have (statistics of fewer points are meaningless).
@@ -34,16 +36,6 @@ SEED_LANES = {
 }
 
 _FLAGS = ("", "repaired", "interpolated")
-
-
-def _check_positive(value, name):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a positive number (ft), got {value!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise ValueError(f"{name}: expected a positive finite number (ft), got {value!r}")
-    return v
 
 
 @dataclass(frozen=True)
@@ -85,22 +77,10 @@ class Profile:
     x0_ft: float = 0.0
 
     def __post_init__(self):
-        try:
-            z = np.array(self.z_ft, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"z_ft: expected a 1-D array of heights in ft ({exc})") from None
-        if z.ndim != 1:
-            raise ValueError(f"z_ft: expected a 1-D array of heights in ft, got shape {z.shape}")
-        if z.size < MIN_POINTS:
-            raise ValueError(f"z_ft: expected at least {MIN_POINTS} points, got {z.size}")
-        bad = ~np.isfinite(z)
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
-            raise ValueError(f"z_ft: expected finite heights, got {z[i]!r} at index {i} "
-                             f"({int(bad.sum())} non-finite in total)")
+        z = finite_1d(self.z_ft, "z_ft", MIN_POINTS, "heights in ft", copy=True)
         z.setflags(write=False)
         object.__setattr__(self, "z_ft", z)
-        object.__setattr__(self, "spacing_ft", _check_positive(self.spacing_ft, "spacing_ft"))
+        object.__setattr__(self, "spacing_ft", positive(self.spacing_ft, "spacing_ft", "ft"))
         try:
             x0 = float(self.x0_ft)
         except (TypeError, ValueError):

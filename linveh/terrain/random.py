@@ -22,17 +22,9 @@ import math
 
 import numpy as np
 
+from linveh._validate import positive
+
 __all__ = ["random_profile"]
-
-
-def _pos(v, name, unit="ft"):
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a positive number ({unit}), got {v!r}") from None
-    if not math.isfinite(x) or x <= 0:
-        raise ValueError(f"{name}: expected a positive finite number ({unit}), got {v!r}")
-    return x
 
 
 def random_profile(C_ft, length_ft, spacing_ft, seed=None, coherence=None):
@@ -59,9 +51,9 @@ def random_profile(C_ft, length_ft, spacing_ft, seed=None, coherence=None):
     """
     from .profile import MIN_POINTS, Profile
 
-    C = _pos(C_ft, "C_ft")
-    L = _pos(length_ft, "length_ft")
-    h = _pos(spacing_ft, "spacing_ft")
+    C = positive(C_ft, "C_ft", "ft")
+    L = positive(length_ft, "length_ft", "ft")
+    h = positive(spacing_ft, "spacing_ft", "ft")
     n = int(math.floor(L / h + 1e-9)) + 1
     if n < MIN_POINTS:
         raise ValueError(f"length_ft: {L:g} ft at spacing {h:g} ft gives {n} points, "
