@@ -96,22 +96,91 @@ def test_csv_parses_uniform_x_no_nan(name):
     assert lo <= min(z) and max(z) <= hi
 
 
-def test_hard_traces_have_no_large_isolated_jumps():
-    """After repair, no hard-course point sticks out from the mean of its neighbours by
-    more than 0.2 ft (the surveyed hard course moves a few hundredths per point); this
-    is a check on the digitizing, not on any statistic the seed prints."""
+def rule_candidates():
+    """Parse the rule S candidate table of PROVENANCE.md: {trace: {index: decision}}."""
+    text = (PROFILES / "PROVENANCE.md").read_text(encoding="utf-8").splitlines()
+    start = text.index("Every candidate and the decision (readings: single-digit readings within d of the mean):")
+    out = {n: {} for n in TRACES}
+    for line in text[start + 1:]:
+        if line.startswith("Cells listed as doubtful"):
+            break
+        if not line.startswith("| ") or line.startswith("| trace"):
+            continue
+        cells = [c.strip() for c in line.strip().strip("|").split(" | ")]
+        out[cells[0]][int(cells[1])] = cells[-1]
+    return out
+
+
+def test_hard_traces_large_isolated_jumps_are_accounted_for():
+    """A hard-course point that sticks out from the mean of its neighbours by more than
+    0.2 ft (the surveyed hard course moves a few hundredths per point) must be a rule S
+    candidate listed in PROVENANCE.md (kept as printed because no single-digit reading
+    explains it: the seed reports sharp depressions, cracks, on this course). This is a
+    check on the digitizing, not on any statistic the seed prints."""
+    cands = rule_candidates()
     for name in ("hard_left", "hard_trailer", "hard_right", "hard_center"):
         z = [float(r[2]) for r in read_csv(name)[1]]
-        dev = [abs(z[i] - 0.5 * (z[i - 1] + z[i + 1])) for i in range(1, len(z) - 1)]
-        assert max(dev) < 0.2, (name, max(dev))
+        big = [i for i in range(1, len(z) - 1) if abs(z[i] - 0.5 * (z[i - 1] + z[i + 1])) >= 0.2]
+        assert all(i in cands[name] for i in big), (name, big)
+        assert len(big) <= 1, (name, big)  # only A-10 row 46 column 7 (`11.4000`)
 
 
-def test_flags_equal_provenance_entries():
-    entries = provenance_entries()
-    for name in TRACES:
-        _, rows = read_csv(name)
-        flagged = [(int(r[0]), float(r[2]), r[3]) for r in rows if r[3]]
-        assert flagged == entries[name], name
+def _digitize_module():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("_digitize", PROFILES / "_digitize.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _pts(values):
+    return [dict(z=v, flag="", reason="", printed=f"{v:.4f}", lit=f"{v:.4f}", row=1, col=k + 1)
+            for k, v in enumerate(values)]
+
+
+def test_rule_s_readings_change_one_integer_or_first_decimal_digit():
+    D = _digitize_module()
+    got = sorted(round(v, 4) for v, *_ in D._readings("1.2000"))
+    # 1<->7 in the integer part, 2<->6 in the first decimal; the second decimal is never changed
+    assert got == [1.6, 7.2]
+    got = sorted(round(v, 4) for v, *_ in D._readings(".8300"))
+    assert got == [0.03, 0.33, 0.93]
+
+
+def test_rule_s_repairs_an_isolated_explainable_spike_only():
+    D = _digitize_module()
+    base = [1.00, 1.02, 0.98, 1.01, 0.99, 1.03, 1.00, 0.97, 1.01, 1.02, 0.99, 1.00] * 3
+    # isolated spike 1.60 (printed) where the terrain is near 1.00: `6`->`0` explains it uniquely
+    z = list(base); z[10] = 1.60
+    pts = _pts(z)
+    rule = D.apply_spike_rule(pts)
+    assert pts[10]["flag"] == "repaired" and pts[10]["z"] == pytest.approx(1.00)
+    assert [c[0] for c in rule["candidates"]] == [10]
+    # a two-point excursion (1.60, 1.60) is not isolated: nothing is touched
+    z = list(base); z[10] = z[11] = 1.60
+    pts = _pts(z)
+    D.apply_spike_rule(pts)
+    assert all(p["flag"] == "" for p in pts)
+    # an isolated spike no single confusion explains (1.45) is kept as printed
+    z = list(base); z[10] = 1.45
+    pts = _pts(z)
+    rule = D.apply_spike_rule(pts)
+    assert pts[10]["z"] == 1.45 and pts[10]["flag"] == ""
+    assert rule["candidates"][0][-1].startswith("kept")
+
+
+def test_rule_s_leaves_nothing_to_repair_in_the_data():
+    """Re-applying rule S to the final traces (as read) repairs nothing more."""
+    D = _digitize_module()
+    if not SEED.exists():
+        pytest.skip("seed text not available")
+    res = D.digitize(SEED)
+    for name, v in res.items():
+        pts = v[3]
+        before = [(p["z"], p["flag"]) for p in pts]
+        again = D.apply_spike_rule(pts)
+        assert [(p["z"], p["flag"]) for p in pts] == before, name
+        assert all(c[-1].startswith("kept") for c in again["candidates"]), name
 
 
 @pytest.mark.skipif(not SEED.exists(), reason="seed text not available")

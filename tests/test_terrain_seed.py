@@ -16,19 +16,23 @@ from linveh.report.terrain import table_a5_pairs, a4_profile
 
 HARD_REASON = ("hard course: the λ = 16.4 ft filter leaves the grade break at x ≈ 150-250 ft "
                "(slope −0.056 → −0.003 ft/ft) as a ±0.1 ft low-frequency residual; "
-               "linveh RMS ≈ 1.5× (400 ft) and ≈ 2× (centre 300 ft) the seed's")
+               "linveh RMS 1.47-1.50× (400 ft) and 1.85-2.03× (centre 300 ft) the seed's "
+               "(measured after the second digitizing pass)")
 
 
 def _a4_id(r):
     return f"{r['surface']}-{r['lane']}-trim{r['trim_ft']:g}-dec{r['decimate']}"
 
 
-SOFT_CENTER_REASON = ("soft centre 5 in trace: AA 6-12 % above the seed's while RMS is 3-4 % above "
-                      "(RMS/AA 1.36-1.40 against 1.42-1.45); the digitized trace has single-point "
-                      "jumps of 0.3-0.5 ft in 5 in that add short-wavelength content (see report)")
+SOFT_CENTER_REASON = ("soft centre 5 in trace: AA 6.9-13 % above the seed's while RMS is 3-4 % above "
+                      "for λ ≥ 5 m (RMS/AA 1.36-1.41 against 1.42-1.45); the digitized trace has "
+                      "single-point jumps of 0.3-0.65 ft in 5 in that add short-wavelength content; "
+                      "the second-pass rule S keeps them as printed because no single-digit reading "
+                      "explains them (PROVENANCE.md, see report)")
 DEC3_REASON = ("every 3rd point of the soft centre lane: RMS depends on the starting index "
-               "(0.141 / 0.138 / 0.149 ft for offsets 0 / 1 / 2) because of single-point jumps; "
-               "linveh uses offset 2 (Fortran Y(3J)), decided before comparing")
+               "(0.144 / 0.138 / 0.149 ft for offsets 0 / 1 / 2, seed 0.1338) because of single-point "
+               "jumps; linveh uses offset 2 (Fortran Y(3J)), decided before comparing: RMS +11.6 %, "
+               "AA +15.3 %")
 
 
 def _a4_marks(r):
@@ -52,9 +56,9 @@ def test_table_a4(row):
 
 
 def _a2_marks(lam_m):
-    # measured: RMS 16 % (1 m) to 3 % (5-8 m) above the seed, AA 6.5-12 % above at every λ
+    # measured: RMS 19 % (1 m) to 3.2 % (7-8 m) above the seed, AA 6.9-13 % above at every λ
     return [pytest.mark.xfail(strict=True, reason=SOFT_CENTER_REASON + "; at small λ also RMS "
-                              "(+16 % at 1 m, +11 % at 2 m, +8 % at 3 m)")]
+                              "(+19 % at 1 m, +13 % at 2 m, +9 % at 3 m, +6.2 % at 4 m)")]
 
 
 @pytest.mark.parametrize("lam_m", [pytest.param(m, marks=_a2_marks(m)) for m in S.TABLE_A2])
@@ -79,7 +83,7 @@ def _a5_params():
             marks = []
             if surface == "hard" and pair == ("left", "right"):
                 marks = [pytest.mark.xfail(strict=True, reason=HARD_REASON + " (common to all lanes: "
-                                           "raises the left-right correlation)")]
+                                           "raises the left-right correlation, ρ = 0.78 vs 0.574)")]
             if surface == "soft" and pair == ("right", "center"):
                 marks = [pytest.mark.xfail(strict=True, reason="soft right-centre ρ = 0.42 vs 0.350 "
                                            "(row labels lost in the OCR; see report)")]
@@ -102,6 +106,12 @@ def test_table_a1_counts():
         assert p.length_ft == pytest.approx(length_ft)
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "hard centre 5 in trace: the cleanly printed single-point dip `11.4000` (A-10 row 46 column 7, "
+    "x = 130.8 ft, 0.31 ft below both neighbours), kept as printed by the second-pass rule S "
+    "(PROVENANCE.md; the first pass had interpolated it), adds broadband content: peak/ring-median "
+    "= 182 / 15.7 / 2.5 at 0.25 / 0.5 / 0.75 cycles/ft (needs > 5); with the point interpolated "
+    "it is 185 / 38.5 / 11.0"))
 def test_hard_course_periodicity_and_harmonics():
     """The hard centre lane (centre 300 ft) has PSD peaks near 0.25, 0.5 and 0.75 cycles/ft."""
     import numpy as np

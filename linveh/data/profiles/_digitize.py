@@ -25,6 +25,13 @@ Conventions
   ``ValueError`` (nothing is guessed silently).
 * ``DROP_ROWS`` lists the printed lines that are not read as data rows (the two
   5-inch tables print two rows more than their headings and Table A-1).
+* Second pass, rule S (``RULE_TEXT``, ``apply_spike_rule``): after the hand repairs and
+  before interpolation, every literal reading that is an isolated spike (departure from
+  its neighbours' mean above D = 5 sigma of the trace) is repaired only if exactly one
+  single-digit OCR confusion (``CONFUSIONS``) of its integer part or first decimal brings
+  it within d = 2 sigma of that mean; otherwise the printed value is kept. Every candidate
+  and decision is written to ``PROVENANCE.md``. ``FIRST_PASS_WITHDRAWN`` lists the
+  first-pass interpolations of cleanly printed values that rule S now judges instead.
 * ``--diagnose`` reads leniently (unlisted unreadable cells become interpolated),
   prints the unreadable cells, the count mismatches and the points that stick out
   from their neighbours, and writes nothing; it is the tool used to FIND suspicious
@@ -33,7 +40,6 @@ Conventions
 from __future__ import annotations
 
 import argparse
-import math
 import re
 import sys
 from pathlib import Path
@@ -135,8 +141,6 @@ REPAIRS: dict[tuple[str, int, int], tuple[str, object, str]] = {
     ('A-10', 7, 1): ('18.5000', INTERP, '`18.5000` is 0.15 ft above both neighbours (18.37, 18.35); a digit misread, not recoverable'),
     ('A-10', 7, 4): ('18.5000', INTERP, '`18.5000` is 0.2 ft above both neighbours (18.32, 18.28); not recoverable'),
     ('A-10', 7, 7): ('13.2300', 18.23, '`13` for `18` in the integer part (neighbours 18.28, 18.19)'),
-    ('A-10', 43, 3): ('12 2000', INTERP, '`12 2000` (12.20) is 0.1 ft below both neighbours (12.31, 12.27); first decimal not recoverable'),
-    ('A-10', 46, 7): ('11.4000', INTERP, '`11.4000` is 0.3 ft below both neighbours (11.72, 11.70); first decimal not recoverable'),
     ('A-10', 107, 2): ('.6.7.900', 6.79, 'doubled points: digits 6 7900 (neighbours 6.77, 6.80)'),
     ('A-10', 122, 1): ('5.5600', 6.56, '`5` for `6` in the integer part (neighbours 6.56, 6.58)'),
     ('A-10', 128, 3): ('<b>6</b> •5500.', 6.55, 'markup, bullet for the point and a trailing point'),
@@ -165,7 +169,6 @@ REPAIRS: dict[tuple[str, int, int], tuple[str, object, str]] = {
     ('A-12', 69, 7): ('1.0900', INTERP, '`1.0900` 0.4 ft below both neighbours (1.51, 1.48); no loop digit for `0` (6, 8, 9) fits; not recoverable'),
     ('A-12', 71, 6): ('1.0000', 1.6, '`0` for `6` in the first decimal (neighbours 1.46, 1.50)'),
     ('A-12', 72, 7): ('1.4/00', 1.47, '`/` for 7'),
-    ('A-12', 75, 6): ('1.9100', INTERP, '`1.9100` 0.6-0.9 ft above both neighbours (1.04, 1.49); not recoverable'),
     ('A-12', 76, 3): ('0000', 0.9, '`.0000` impossible; `0` for `9` in the first decimal (neighbours .95, 1.00)'),
     ('A-12', 92, 1): ('1 0000', 1.9, '`0` for `9` in the first decimal; rows 92-94 print 9 as 0 (neighbours 1.74, 2.00)'),
     ('A-12', 92, 2): ('1 0200', 1.92, '`0` for `9` in the first decimal'),
@@ -189,16 +192,35 @@ REPAIRS: dict[tuple[str, int, int], tuple[str, object, str]] = {
     ('A-12', 103, 7): ('1.000', INTERP, '`1.000`: a digit lost'),
 }
 
+#: First-pass interpolations of cleanly printed values withdrawn by the second pass: the
+#: printed text reads as a number by the generic rules, lies in the course's range and its
+#: row shows no other misprint, and the first pass's only ground was the departure from
+#: the neighbours. Under rule S such a value is judged like every literal reading (it is a
+#: candidate; no single-digit reading fits, so the printed value is kept).
+#: (table, printed row, column) -> (printed text, first-pass decision and reason)
+FIRST_PASS_WITHDRAWN: dict[tuple[str, int, int], tuple[str, str]] = {
+    ('A-10', 43, 3): ('12 2000', 'interpolated: ' + '`12 2000` (12.20) is 0.1 ft below both neighbours (12.31, 12.27); first decimal not recoverable'),
+    ('A-10', 46, 7): ('11.4000', 'interpolated: ' + '`11.4000` is 0.3 ft below both neighbours (11.72, 11.70); first decimal not recoverable'),
+    ('A-12', 75, 6): ('1.9100', 'interpolated: ' + '`1.9100` 0.6-0.9 ft above both neighbours (1.04, 1.49); not recoverable'),
+}
+
 #: Printed lines that are not data rows: (table, printed row) -> reason. The two 5-inch
 #: tables print 14 values (two rows of 7) more than their own headings and Table A-1
 #: (A-10: 140 lines = 975 values for 961; A-12: 105 lines = 735 values for 721).
 _FOOT = ("last line of a printed page (followed by a continuation header or the next table), "
          "unreadable in most of its cells; read as OCR of the page foot, not a data row. ")
 DROP_ROWS: dict[tuple[str, int], str] = {
-    ("A-10", 5): ("incomplete line (5 values in 7 cells, 2 empty; 4 of the 5 unreadable). "
-                  "With it the trace is flat for 8 points (18.53 -> 18.50) while the rows around "
-                  "fall 0.02 ft per point; without it rows 4 and 6 join on that slope. DOUBTFUL: "
-                  "row 6 or 7 (also garbled) could be the surplus one instead."),
+    ("A-10", 5): ("incomplete line: 5 entries in 7 cells (cells 3-4 empty), only 3 of them "
+                  "readable (18.53, 18.37, 18.37); every data row of the table has 7 entries except "
+                  "the last (961 = 137 x 7 + 2). Rows 5, 6, 7 were weighed (second pass): row 7 is "
+                  "not the surplus (without it row 6 ends at 18.37 and row 8 starts at 18.19, "
+                  "0.09 ft per point where the table falls 0.02); rows 5 and 6 cannot both be data "
+                  "(row 5 ends at 18.37, row 6 restarts at 18.50). Without row 5, row 6's five readable "
+                  "values (18.50 18.48 18.40 18.42 18.37) continue row 4's 18.62 at 0.02 ft per point "
+                  "into row 7 (18.35 18.32), and row 6 has all 7 entries; without row 6 instead, "
+                  "row 5 would need 0.032 ft per point across its empty cells and sit flat at its end. "
+                  "Row 5 is dropped. The two choices differ only at points 28-34 "
+                  "(under 0.02 ft at the 15-inch stations 30 and 33)."),
     ("A-10", 50): _FOOT + "With it the trace is flat for 7 points (11.20 -> 11.27) while the rows "
                   "around fall 0.02 ft per point; without it row 49 (11.41) joins row 51 (11.27) on that slope.",
     ("A-12", 49): _FOOT + "Same position and kind of damage as A-10 row 50 (only one cell reads as a number, `10040`).",
@@ -292,6 +314,11 @@ def read_table(table, rows):
                     pts.append(dict(z=None if v == INTERP else float(v), flag=flag, row=r, col=c,
                                     printed=cell.strip(), reason=reason, line=lineno))
                 continue
+            if key in FIRST_PASS_WITHDRAWN:
+                used.add(key)
+                if key in REPAIRS or FIRST_PASS_WITHDRAWN[key][0] != cell.strip() or literal is None:
+                    raise ValueError(f"FIRST_PASS_WITHDRAWN{key}: not a readable unlisted cell "
+                                     f"{FIRST_PASS_WITHDRAWN[key][0]!r} (seed line {lineno}: {cell.strip()!r})")
             if literal is None and LENIENT:
                 print(f"UNREAD {table} r{r} c{c} line {lineno}: {cell.strip()!r}")
                 pts.append(dict(z=None, flag="interpolated", row=r, col=c, printed=cell.strip(), reason="?", line=lineno))
@@ -301,14 +328,155 @@ def read_table(table, rows):
                                  f"cannot read {cell.strip()!r}; add it to REPAIRS")
             if rules:
                 generic.append((table, r, c, cell.strip(), lit, "+".join(rules)))
-            pts.append(dict(z=literal, flag="", row=r, col=c, printed=cell.strip(), reason="", line=lineno))
-    unused = [k for k in REPAIRS if k[0] == table and k not in used]
+            pts.append(dict(z=literal, flag="", row=r, col=c, printed=cell.strip(), reason="", line=lineno,
+                            lit=lit))
+    unused = [k for k in list(REPAIRS) + list(FIRST_PASS_WITHDRAWN) if k[0] == table and k not in used]
     if unused:
         raise ValueError(f"REPAIRS entries not matching any cell: {unused}")
     bad = [k for k in DROP_ROWS if k[0] == table and not 1 <= k[1] <= len(rows)]
     if bad:
         raise ValueError(f"DROP_ROWS entries outside table {table}: {bad}")
     return pts, generic, dropped
+
+
+# ---------------------------------------------------------------------------
+# Second pass: a uniform rule for suspicious single values (rule S).
+# ---------------------------------------------------------------------------
+#: Digit confusions the rule may undo, each seen in a hand repair of these tables
+#: (symmetric: a degraded character is read as the other one in either direction).
+CONFUSIONS = [
+    ("0", "6", "A-7 rows 42-46 (`0.5200` for 6.52), A-12 rows 71, 99, 102 (`1.0000` for 1.60)"),
+    ("0", "8", "A-10 rows 4-6 (`10` for `18`), A-12 rows 34, 98 (`1.0000` for 1.80)"),
+    ("0", "9", "A-10 row 1 (`10` for `19`), A-12 rows 26, 27, 33, 76, 92-94 (`1.0000` for 1.90)"),
+    ("3", "8", "A-12 row 24 column 7 (`.3600` for .86), A-10 row 7 column 7 (`13` for `18`)"),
+    ("5", "6", "A-7 row 41, A-8 row 43, A-10 row 122 (`5.5600` for 6.56)"),
+    ("1", "7", "A-9 row 27 column 7 (`1.5600` for 7.56)"),
+    ("8", "9", "A-10 row 3 (`19` for `18`)"),
+    ("2", "6", "A-7 row 45 column 5 (`2.4100` for 6.41)"),
+]
+_PARTNERS: dict[str, set[str]] = {}
+for _a, _b, _ev in CONFUSIONS:
+    _PARTNERS.setdefault(_a, set()).add(_b)
+    _PARTNERS.setdefault(_b, set()).add(_a)
+
+#: D = SPIKE_K_D * sigma (candidate threshold), d = SPIKE_K_d * sigma (acceptance window)
+SPIKE_K_D = 5.0
+SPIKE_K_d = 2.0
+
+#: Cells the first pass listed as doubtful; PROVENANCE.md reports the rule's verdict on each.
+DOUBTFUL = [("A-9", 1, 7), ("A-8", 10, 5), ("A-10", 49, 3), ("A-10", 49, 4), ("A-10", 49, 5),
+            ("A-10", 49, 6), ("A-10", 49, 7), ("A-11", 8, 2), ("A-12", 99, 2), ("A-12", 99, 3)]
+
+RULE_TEXT = (
+    "Rule S, decided and written down before any statistic of the traces (RMS, C, PSD, "
+    "Table A-4) was computed, and applied by the script identically to all seven traces, "
+    "after the hand repairs above and before interpolation. Only literal readings (cells "
+    "read by the generic rules and not in the hand repair table) are judged.\n\n"
+    "1. Neighbour mean m_i: linear interpolation in index between the nearest values on "
+    "either side that are not interpolated (normally the mean of the two neighbours); "
+    "departure e_i = z_i - m_i.\n"
+    "2. Smoothness scale of the trace, sigma = 1.4826 x median |e_i| over the literal readings "
+    "whose two neighbours are literal readings too (the unsuspicious part of the same trace; "
+    "the median makes it insensitive to the few misreadings). It is measured per trace, "
+    "hence per course and spacing (table below).\n"
+    "3. Candidate: a literal reading with |e_i| > D = 5 sigma that is isolated, i.e. |e_i| "
+    "is strictly larger than the |e| of both its neighbours (a single-point spike; at a step "
+    "or a two-point excursion two neighbours share the largest departure and nothing is a "
+    "candidate). 5 sigma is far outside the ordinary point-to-point variation of the trace; "
+    "real single-point features do reach it (the soft course is rough), which is why being a "
+    "candidate never changes a value by itself.\n"
+    "4. Readings: every text obtained from the printed digits by replacing ONE digit of the "
+    "integer part or of the first decimal by a confusion partner from the list below (each pair "
+    "is seen in a hand repair of these same tables). The second decimal is never changed: such "
+    "a misreading moves the value by less than 0.1 ft, the size of real single-point features "
+    "(the seed: sharp depressions, cracks about 1 inch wide every 4 ft on the hard course; "
+    "sigma = 0.045-0.067 ft on the soft course), so the neighbours cannot tell it from terrain.\n"
+    "5. Decision: the candidate is repaired (flag `repaired`) if exactly one reading lies "
+    "within d = 2 sigma of m_i (an ordinary point of that trace); if none or several do, the "
+    "printed value is kept. (A literal reading is by definition readable, so the case "
+    "'printed text also damaged: interpolate' cannot arise here; every damaged cell is in the "
+    "hand repair table.)\n"
+    "6. Steps 1-5 are repeated on the updated trace until no further repair is made."
+)
+
+
+def _readings(lit):
+    """All texts from ``lit`` (e.g. ``1.2000``) with one integer or first-decimal digit
+    replaced by a confusion partner; returns [(value, from digit, to digit, position)]."""
+    point = lit.index(".")
+    positions = [k for k in range(point) if lit[k].isdigit()] + [point + 1]
+    out = []
+    for k in positions:
+        where = "integer part" if k < point else "first decimal"
+        for b in sorted(_PARTNERS.get(lit[k], ())):
+            t = lit[:k] + b + lit[k + 1:]
+            out.append((float(t), lit[k], b, where))
+    return out
+
+
+def _departures(pts):
+    """e_i = z_i - m_i for every point with a value and valued points on both sides (else None)."""
+    n = len(pts)
+    has = [p["z"] is not None for p in pts]
+    e, m = [None] * n, [None] * n
+    for i in range(1, n - 1):
+        if not has[i]:
+            continue
+        lo = next((k for k in range(i - 1, -1, -1) if has[k]), None)
+        hi = next((k for k in range(i + 1, n) if has[k]), None)
+        if lo is None or hi is None:
+            continue
+        m[i] = pts[lo]["z"] + (i - lo) / (hi - lo) * (pts[hi]["z"] - pts[lo]["z"])
+        e[i] = round(pts[i]["z"] - m[i], 9)
+    return e, m
+
+
+def apply_spike_rule(pts):
+    """Apply rule S (``RULE_TEXT``) in place to one trace (hand repairs applied, not yet
+    interpolated). Returns a dict with sigma_ft, D_ft, d_ft and the list of candidates
+    (index, printed, value read, m_ft, e_ft, qualifying readings, decision)."""
+    lit_ok = [p["reason"] == "" and p["z"] is not None for p in pts]
+    e, m = _departures(pts)
+    clean = [abs(pts[i]["z"] - 0.5 * (pts[i - 1]["z"] + pts[i + 1]["z"]))
+             for i in range(1, len(pts) - 1) if lit_ok[i - 1] and lit_ok[i] and lit_ok[i + 1]]
+    clean.sort()
+    k = len(clean)
+    med = clean[k // 2] if k % 2 else 0.5 * (clean[k // 2 - 1] + clean[k // 2])
+    sigma = 1.4826 * med
+    D, d = SPIKE_K_D * sigma, SPIKE_K_d * sigma
+    decisions = {}
+    while True:
+        e, m = _departures(pts)
+        changed = False
+        for i in range(1, len(pts) - 1):
+            if not lit_ok[i] or e[i] is None or abs(e[i]) <= D:
+                continue
+            if any(e[j] is not None and abs(e[j]) >= abs(e[i]) for j in (i - 1, i + 1)):
+                continue
+            p = pts[i]
+            fits = [r for r in _readings(p["lit"]) if abs(r[0] - m[i]) <= d]
+            if len(fits) == 1:
+                v, a, b, where = fits[0]
+                p["reason"] = (f"rule S: `{p['lit']}` departs {e[i]:+.3f} ft from its neighbours' mean "
+                               f"{m[i]:.3f} (D = {D:.3f}); the only single-digit reading within "
+                               f"d = {d:.3f} ft of it is `{a}`->`{b}` in the {where}")
+                decisions[i] = (p["printed"], p["z"], m[i], e[i], fits, f"repaired to {v:.2f}")
+                p["z"], p["flag"] = v, "repaired"
+                lit_ok[i] = False
+                changed = True
+            else:
+                decisions[i] = (p["printed"], p["z"], m[i], e[i], fits,
+                                "kept (no reading fits)" if not fits else f"kept ({len(fits)} readings fit)")
+        if not changed:
+            break
+    # drop decisions about points that stopped being candidates after a neighbour's repair
+    e, m = _departures(pts)
+    final = []
+    for i, dec in sorted(decisions.items()):
+        if pts[i]["flag"] == "repaired" or (e[i] is not None and abs(e[i]) > D and not any(
+                e[j] is not None and abs(e[j]) >= abs(e[i]) for j in (i - 1, i + 1))):
+            final.append((i,) + dec)
+    return dict(sigma_ft=sigma, D_ft=D, d_ft=d, n_clean=k, candidates=final, e=e, m=m)
 
 
 def interpolate(pts):
@@ -339,8 +507,9 @@ def digitize(seed_path):
             print(f"COUNT {table}: {len(pts)} vs {count}")
         elif len(pts) != count:
             raise ValueError(f"table {table} ({name}): read {len(pts)} values, Table A-1 says {count}")
+        rule = apply_spike_rule(pts)
         interpolate(pts)
-        result[name] = (table, head, spacing, pts, generic, ignored, dropped)
+        result[name] = (table, head, spacing, pts, generic, ignored, dropped, rule)
     return result
 
 
@@ -390,6 +559,7 @@ def provenance(result):
           "of that line, which prints 9 as 0); when no such digit comes within 0.15 ft of that "
           "mean, the value is interpolated instead; (c) a cell holding two overprinted readings, "
           "an empty cell inside a 7-column row, or a cell with digits missing is interpolated.", ""]
+    L += rule_section(result)
     L += ["## Repairs and interpolated points", "",
           "| trace | index | table | row | column | printed | value used | flag | reason |",
           "|---|---|---|---|---|---|---|---|---|"]
@@ -416,11 +586,11 @@ def provenance(result):
           "seventh trace was midway between the truck traces); with them kept it is offset "
           "by one row (0.15-0.3 ft) after row 5 and by two rows after row 50.", "",
           "| trace | table | row | seed line | printed | reason |", "|---|---|---|---|---|---|"]
-    for name, (table, head, spacing, pts, generic, ignored, dropped) in result.items():
+    for name, (table, head, spacing, pts, generic, ignored, dropped, *_r) in result.items():
         for (r, ln, text, reason) in dropped:
             L.append(f"| {name} | {table} | {r} | {ln} | `{_md(text)}` | {_md(reason)} |")
     L += ["", "## Ignored non-data lines inside the tables", ""]
-    for name, (table, head, spacing, pts, generic, ignored, dropped) in result.items():
+    for name, (table, head, spacing, pts, generic, ignored, dropped, *_r) in result.items():
         for ln, t in ignored:
             L.append(f"- {table} seed line {ln}: `{_md(t)}`")
     L += ["", "## Values read by the generic rules", "",
@@ -429,6 +599,68 @@ def provenance(result):
         for (t, r, c, printed, lit, rules) in generic:
             L.append(f"| {name} | {t} | {r} | {c} | `{_md(printed)}` | {lit} | {rules} |")
     return "\n".join(L) + "\n"
+
+
+def rule_section(result):
+    """PROVENANCE.md lines describing rule S and every decision it made."""
+    L = ["## Rule S: suspicious single values (second pass)", "", RULE_TEXT, "",
+         "Confusion pairs allowed, with the hand repair where each is seen:", ""]
+    L += [f"- `{a}` <-> `{b}`: {ev}" for a, b, ev in CONFUSIONS]
+    L += ["", "Scale and thresholds per trace (sigma from the literal readings with literal neighbours):", "",
+          "| trace | spacing (in) | points used for sigma | sigma (ft) | D = 5 sigma (ft) | d = 2 sigma (ft) | candidates | repaired |",
+          "|---|---|---|---|---|---|---|---|"]
+    for name, (table, head, spacing, pts, generic, ignored, dropped, rule) in result.items():
+        nrep = sum(c[-1].startswith("repaired") for c in rule["candidates"])
+        L.append(f"| {name} | {spacing:g} | {rule['n_clean']} | {rule['sigma_ft']:.4f} | {rule['D_ft']:.3f} "
+                 f"| {rule['d_ft']:.3f} | {len(rule['candidates'])} | {nrep} |")
+    L += ["", "Every candidate and the decision (readings: single-digit readings within d of the mean):", "",
+          "| trace | index | table | row | column | printed | value read | neighbour mean (ft) | departure (ft) | readings within d | decision |",
+          "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, (table, head, spacing, pts, generic, ignored, dropped, rule) in result.items():
+        for (i, printed, z, m, e, fits, dec) in rule["candidates"]:
+            fr = ", ".join(f"{v:.2f} (`{a}`->`{b}`, {w})" for v, a, b, w in fits) or "none"
+            L.append(f"| {name} | {i} | {table} | {pts[i]['row']} | {pts[i]['col']} | `{_md(printed)}` | {z:.4f} "
+                     f"| {m:.3f} | {e:+.3f} | {fr} | {dec} |")
+    L += ["", "Cells listed as doubtful by the first pass, and the rule's verdict:", "",
+          "| table | row | column | printed | value used | departure (ft) | D (ft) | verdict |", "|---|---|---|---|---|---|---|---|"]
+    for (t, r, c) in DOUBTFUL:
+        name = next(n for n, v in result.items() if v[0] == t)
+        pts, rule = result[name][3], result[name][7]
+        i = next(k for k, q in enumerate(pts) if q["row"] == r and q["col"] == c)
+        cand = {k: dec for (k, *_x, dec) in rule["candidates"]}
+        e = rule["e"][i]
+        if i in cand:
+            verdict = "candidate: " + cand[i]
+        elif e is not None and abs(e) > rule["D_ft"]:
+            verdict = "not isolated (a neighbour departs as much): kept"
+        else:
+            verdict = "within D of its neighbours' mean: not a candidate, kept"
+        L.append(f"| {t} | {r} | {c} | `{_md(pts[i]['printed'])}` | {pts[i]['z']:.4f} | {e:+.3f} | {rule['D_ft']:.3f} | {verdict} |")
+    L += ["", DOUBTFUL_NOTE, "",
+          "First-pass interpolations withdrawn (cleanly printed values whose only ground for "
+          "interpolation was their departure; rule S keeps a value unless one single-digit reading "
+          "fits, and none does for these):", "",
+          "| trace | index | table | row | column | printed | value used | first-pass decision |", "|---|---|---|---|---|---|---|---|"]
+    for (t, r, c), (printed, old) in FIRST_PASS_WITHDRAWN.items():
+        name = next(n for n, v in result.items() if v[0] == t)
+        pts = result[name][3]
+        i = next(k for k, q in enumerate(pts) if q["row"] == r and q["col"] == c)
+        L.append(f"| {name} | {i} | {t} | {r} | {c} | `{_md(printed)}` | {pts[i]['z']:.4f} | {_md(old)} |")
+    L += ["", "The other first-pass interpolations of cells that read as numbers stay: their text is "
+          "damaged (rows 42-46 of A-7 and 1-7 of A-10 misprint the integer part throughout; in A-12 a "
+          "first-decimal `0` among larger neighbours is the closed-loop-digit misprint of note (b)) or "
+          "the value is impossible (A-12 `0900`, `• 2000`: 0.09 and 0.20 ft where every other soft-course "
+          "reading is above 0.5 ft); rule S finds no single-digit reading for any of them either.", ""]
+    return L
+
+
+DOUBTFUL_NOTE = (
+    "A-10 row 49 columns 3-7 (`11 2200 11 2100 11 2200 11 2000 11 2000`, after 11.41 11.39 and "
+    "before row 51's 11.27) is a five-point run, not a single value: rule S does not apply to it, "
+    "and no digit shape in the printed text singles out a misreading (the five cells are printed "
+    "alike and cleanly), so the printed values are kept. A-12 row 99 columns 2-3 (1.34, 1.20 "
+    "between 1.82 and 1.74) is a two-point dip: not isolated, kept as printed."
+)
 
 
 ASSIGNMENT_NOTE = (
