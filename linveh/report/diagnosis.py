@@ -1,0 +1,168 @@
+"""Report section: the workbench diagnosis (issue 7) on the seed's own measurements and on hidden-effect sets.
+
+The seed compared its models with field RMS values (Table C-1, the "Measured"
+rows of Table 4) and named its suspects by hand: suspension friction, the
+point-contact tire (no envelopment), left/right profile correlation, tow-arm
+bending and hitch motion, soil parameters. This section lets
+:func:`linveh.diagnose.diagnose` rank those suspects on
+
+* the seed's Table C-1 for each vehicle (``linveh/data/measurements/seed_trailer``
+  and ``seed_truck``): 8 (trailer, hard 6 mph bounce is N/A) and 9 (truck) RMS
+  values, held out one (surface, speed) condition at a time;
+* synthetic sets with a known hidden effect (:func:`linveh.synthetic.make_set`:
+  time-domain truth, independent of the effects' code), where the right answer
+  is known, and a null set (noise only).
+
+Caveats stated in the text: fitting few numbers (an effect with one or two
+parameters can absorb much of 8–9 errors; the held-out score and the parameter
+penalty temper this but do not remove it), RMS values carry no spectral shape,
+and linveh's linear truck model itself differs from the seed's Table D-5 (see
+the frequency section), which enters every baseline error here.
+"""
+
+from __future__ import annotations
+
+import time
+
+from .core import Section, Table
+
+__all__ = ["build", "SYNTHETIC_CASES"]
+
+#: Synthetic hidden-effect sets shown (quick mode: the first only).
+SYNTHETIC_CASES = [
+    dict(vehicle="trailer", effect="suspension_friction", params={"friction_lb": 30.0}, seed=21, noise=0.02,
+         runs=[{"kind": "ride", "surface": "hard", "speed_mph": 3.0},
+               {"kind": "psd", "surface": "hard", "speed_mph": 6.0},
+               {"kind": "rms", "conditions": [["hard", 3.0], ["hard", 6.0]]},
+               {"kind": "shake"}]),
+    dict(vehicle="trailer", effect="tire_envelopment", params={"length_in": 7.0}, seed=22, noise=0.01,
+         runs=[{"kind": "ride", "surface": "hard", "speed_mph": 3.0},
+               {"kind": "psd", "surface": "hard", "speed_mph": 6.0}]),
+    dict(vehicle="trailer", effect=None, params={}, seed=23, noise=0.02,
+         runs=[{"kind": "ride", "surface": "hard", "speed_mph": 3.0},
+               {"kind": "psd", "surface": "hard", "speed_mph": 6.0}]),
+]
+
+
+_SEED_SUSPECTS = {
+    "trailer": ("The seed's own reading (Appendix C, Section 6): the measured trailer pitch was derived from "
+                "the hitch and c.g. accelerometers, with the tow arm bending, so hitch motion adds pitch that a "
+                "fixed-hitch model cannot give (measured hard 6 mph pitch 0.638 rad/s² against 0.23 linear); "
+                "the wheel's low measured values point to the tire's footprint (envelopment) and, on the soft "
+                "course, to soil. With 8 numbers the held-out score cannot support more than one effect."),
+    "truck": ("The seed's own reading: measured truck roll is far below the linear model with uncorrelated "
+              "tracks (soft 0.428 against 2.344 rad/s²), which a left/right correlation explains (Tables A-5, "
+              "A-6: 0.29–0.57 between the outer lanes; the fit's γ is higher, absorbing other causes); "
+              "suspension friction and the soft course's soil are the other named suspects. linveh's linear "
+              "truck also departs from Table D-5 in bounce (hard 3 mph 0.033 against 0.110 g), which the "
+              "diagnosis cannot distinguish from a missing effect."),
+}
+
+
+def _ranking_table(name, title, d, notes=""):
+    t = Table(name, title, ["rank", "effect", "params", "error_fit_dB", "error_heldout_dB", "score_dB",
+                            "improvement", "identifiable", "not_revealed"], notes=notes)
+    for i, r in enumerate(d.ranking, 1):
+        bad = "; ".join(f"{p}: {v['reason']}" for p, v in r.identifiability.items() if not v["identifiable"])
+        t.add(i, r.effect, ", ".join(f"{k}={v:.4g}" for k, v in r.params.items()), r.error, r.heldout_error,
+              r.score, r.improvement, r.identifiable, bad or None)
+    return t
+
+
+def _selection_text(d):
+    lines = [f"Baseline discrepancy D = {d.baseline_error:.2f} dB ({d.n_cells} cells; {d.heldout_scheme}). "]
+    if d.selected:
+        lines.append(f"Selected: **{', '.join(d.selected)}**; final D = {d.final_error:.2f} dB in-sample, "
+                     f"{d.final_heldout_error:.2f} dB held-out "
+                     f"({1 - d.final_heldout_error / d.baseline_error:.0%} of the baseline discrepancy removed, "
+                     f"{d.improvement_basis}).")
+    else:
+        lines.append("Nothing selected: no effect lowered the held-out score by the required margin.")
+    for s in d.steps:
+        lines.append(f" Step {s['step']} ({s['candidate']}): {s['score_before']:.2f} → {s['score_after']:.2f} dB, "
+                     f"{'accepted' if s['accepted'] else 'rejected'} ({s['why']}).")
+    return "".join(lines)
+
+
+def _figures(ctx, d, stem, what):
+    figs = d.plots()
+    out = []
+    for name, fig in figs.items():
+        out.append(ctx.savefig(fig, f"{stem}_{name}", f"{what}: {name.replace('_', ' ')}"))
+    return out
+
+
+def build(ctx) -> Section:
+    from linveh.diagnose import diagnose
+    from linveh.io import seed_measurements
+    from linveh.data.seed_values import TABLE_D5
+    sec = Section("Diagnosis: which effect is the model missing? (workbench)")
+    sec.text(
+        "linveh compares a measurement set with the model (overall discrepancy D, dB: root of the mean over runs "
+        "of each run's mean-square band/row error), fits each candidate effect's bounded parameters, scores it "
+        "on held-out data with a parameter penalty (score = D_heldout·√(1+2k/n)), ranks, and adds effects "
+        "greedily while the score falls by ≥ 10 % and by more than the data's own scatter. The seed did this "
+        "by hand (Sections 5–6): its suspects were suspension friction, tire envelopment, left/right profile "
+        "correlation, hitch and tow-arm motion, and the soil parameters.")
+    # --- the seed's Table C-1
+    for veh in ("trailer", "truck"):
+        ctx.progress(f"diagnosis: seed Table C-1, {veh}")
+        t0 = time.perf_counter()
+        d = diagnose(seed_measurements(veh), progress=ctx.progress)
+        el = time.perf_counter() - t0
+        sec.text(f"### Seed Table C-1, {veh}\n\n" + _selection_text(d) + f" ({el:.1f} s)")
+        sec.table(_ranking_table(
+            f"diagnosis_seed_{veh}", f"Table C-1 ({veh}): candidate effects ranked by held-out score", d,
+            notes=("Fitting few numbers: "
+                   f"{d.n_cells} RMS values, held out one (surface, speed) condition at a time. A 1–2 parameter "
+                   "effect can absorb a large share of so few errors; the ranking is suggestive, not an "
+                   "identification. RMS values carry no spectral shape, so effects that reshape the spectrum "
+                   "(envelopment) are confounded with level changes (input scale, friction). The baseline "
+                   "itself includes linveh's departures from the seed's Table D-5 linear values "
+                   "(see the frequency section), e.g. the truck's bounce.")))
+        rows = Table(f"diagnosis_seed_{veh}_rms", f"Table C-1 ({veh}): measured, seed linear model, linveh "
+                     "baseline and the diagnosed model (RMS, g or rad/s²)",
+                     ["surface", "speed_mph", "channel", "seed_measured", "seed_linear_D5", "linveh_baseline",
+                      "linveh_diagnosed", "ratio_measured_to_diagnosed"])
+        fin = {(c["surface"], c["speed_mph"], c["channel"]): c["predicted"] for c in d.final_comparison.cells}
+        for c in d.baseline_comparison.cells:
+            key = (c["surface"], c["speed_mph"], c["channel"])
+            seed_lin = TABLE_D5[veh].get((c["surface"], c["speed_mph"]), {}).get(c["channel"])
+            rows.add(c["surface"], c["speed_mph"], c["channel"], c["measured"], seed_lin, c["predicted"],
+                     fin.get(key), c["measured"] / fin[key] if fin.get(key) else None)
+        sec.table(rows)
+        sec.text("Largest remaining gaps after the diagnosis: " + "; ".join(d.final_comparison.worst(3)) + ". "
+                 + _SEED_SUSPECTS[veh])
+        for f in _figures(ctx, d, f"diagnosis_seed_{veh}", f"Table C-1 {veh}"):
+            sec.figure(f)
+    # --- synthetic hidden-effect sets
+    from linveh.synthetic import make_set
+    cases = SYNTHETIC_CASES[:1] if ctx.quick else SYNTHETIC_CASES
+    hid = Table("diagnosis_hidden", "Synthetic sets with a hidden effect (truth: linveh.synthetic, time domain)",
+                ["vehicle", "hidden_effect", "true_params", "runs", "noise", "ranked_first", "fitted_params",
+                 "improvement", "selected", "baseline_dB", "final_dB", "time_s"],
+                notes=("improvement = 1 − score/D (held-out, with the parameter penalty). The truth generator "
+                       "simulates the nonlinear vehicle in the time domain on random profiles; the diagnosis "
+                       "uses the frequency-domain / equivalent-linear path, so a perfect fit is not expected."))
+    for i, case in enumerate(cases):
+        label = case["effect"] or "none (null set)"
+        ctx.progress(f"diagnosis: synthetic set {i + 1}/{len(cases)} ({label})")
+        ms = make_set(case["vehicle"], case["effect"], params=case["params"], runs=case["runs"],
+                      noise=case["noise"], seed=case["seed"])
+        t0 = time.perf_counter()
+        d = diagnose(ms, progress=ctx.progress)
+        el = time.perf_counter() - t0
+        top = d.ranking[0]
+        mine = next((r for r in d.ranking if r.effect == case["effect"]), None)
+        hid.add(case["vehicle"], label, ", ".join(f"{k}={v:g}" for k, v in case["params"].items()) or None,
+                ", ".join(r.kind for r in ms.runs), case["noise"], top.effect if case["effect"] else None,
+                ", ".join(f"{k}={v:.4g}" for k, v in mine.params.items()) if mine else None,
+                mine.improvement if mine else None, ", ".join(d.selected) or "nothing",
+                d.baseline_error, d.final_error, el)
+        sec.text(f"### Synthetic set: {case['vehicle']}, hidden {label}\n\n" + _selection_text(d))
+        sec.table(_ranking_table(f"diagnosis_synthetic_{i}", f"Synthetic {case['vehicle']} set, hidden {label}: "
+                                 "ranking", d))
+        for f in _figures(ctx, d, f"diagnosis_synthetic_{i}", f"synthetic {label}"):
+            sec.figure(f)
+    sec.table(hid)
+    return sec
