@@ -431,7 +431,6 @@ def velocity_input_model(struct):
     """
     import control
     s = structure(struct)
-    n = s.n
     Minv, A = _first_order(s)
     G = np.linalg.solve(s.K, s.Bk)
     B = np.vstack([-G, Minv @ s.Bc])
@@ -546,7 +545,7 @@ def modal_table(vehicle_or_struct, params=None) -> ModalTable:
     import scipy.linalg
     s = structure(vehicle_or_struct, params)
     n = s.n
-    M, K, C = s.M, s.K, s.C
+    M, K = s.M, s.K
     w2, Phi = scipy.linalg.eigh(K, M)
     Minv, A = _first_order(s)
     lam, V = np.linalg.eig(A)

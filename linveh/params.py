@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass, field, asdict, replace as _dc_replace
+from dataclasses import dataclass, asdict, replace as _dc_replace
 from pathlib import Path
 
 __all__ = ["Parameter", "ParameterSet"]

@@ -24,7 +24,7 @@ as in the seed (13.5 lb before the ballast was placed).
 
 import sympy as sp
 
-from .elements import System, G_SYMBOL
+from .elements import G_SYMBOL
 from .truck import P as TP, build_truck
 
 TRAILER_NAMES = "m_body m_wheel I_body k_susp c_susp k_tire c_tire hitch_arm".split()

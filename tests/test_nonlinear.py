@@ -1,7 +1,6 @@
 """Tests of linveh.nonlinear: soil parameters, PWA core, simulate, bad input."""
 
 import dataclasses
-import math
 from types import SimpleNamespace
 
 import numpy as np

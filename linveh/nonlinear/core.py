@@ -50,7 +50,7 @@ import math
 import numpy as np
 import scipy.linalg
 
-from ..units import G_IN_S2, mph_to_in_s
+from ..units import mph_to_in_s
 
 __all__ = ["run", "SimData", "SwitchingElement", "TireContact", "SoilElement",
            "SuspensionFriction", "BumpStop", "PWASystem", "SimulationError"]
@@ -692,8 +692,6 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         mhist[:, 0] = xi[front_m_idx]
         m_static = mhist[:, 0].copy()
         io0 = 2 * nt_t
-        wo0 = nx + nu + io0
-        nr = len(rear_list)
     # input rates over each step (FOH); the delayed rows are filled on the fly
     WdT = np.ascontiguousarray((np.diff(U, axis=1) / h).T)
     X = np.empty((nx, n_samp))

@@ -10,11 +10,10 @@ from __future__ import annotations
 import importlib
 import json
 import shutil
-import sys
 import time
 from pathlib import Path
 
-from .core import Context, Figure, Section, Table
+from .core import Context, Figure, Table
 
 __all__ = ["write_report", "SECTIONS", "MARKER"]
 
