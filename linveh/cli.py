@@ -71,9 +71,10 @@ def _cmd_simulate(args):
             raise SystemExit(f"--profile: expected SURFACE:LANE such as soft:center, got {args.profile!r}")
         surface = seed_profile(surf, lane)
     resp = simulate(args.vehicle, args.speed, surface, soil=args.soil, duration_s=args.duration,
-                    seed=args.seed)
-    out = {k: float(v) for k, v in resp.rms().items()}
-    out["separation_fraction"] = float(getattr(resp, "separation_fraction", float("nan")))
+                    discard_s=args.discard, seed=args.seed)
+    out = {"rms": {k: float(v) for k, v in resp.rms().items()},
+           "units": {"bounce": "g", "wheel": "g", "pitch": "rad/s^2", "roll": "rad/s^2"},
+           "separation_fraction": {k: float(v) for k, v in resp.separation_fraction.items()}}
     print(json.dumps(out, indent=2))
     return 0
 
@@ -119,6 +120,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--profile", default=None, help="surveyed seed profile SURFACE:LANE, e.g. soft:center")
     s.add_argument("--soil", default=None, help="'seed' for the seed's soft-course soil (default rigid)")
     s.add_argument("--duration", type=_positive("--duration"), default=25.0, help="simulated time, s")
+    s.add_argument("--discard", type=float, default=5.0, help="start-up time dropped, s (default 5)")
     s.add_argument("--seed", type=int, default=None, help="random seed")
     s.set_defaults(func=_cmd_simulate)
 

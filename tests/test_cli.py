@@ -47,3 +47,19 @@ def test_report_rewrites_its_own_folder(tmp_path):
     write_report(out, sections=[])
     assert (out / MARKER).exists() and (out / "index.md").exists()
     write_report(out, sections=[])  # its own folder: allowed without --force
+
+
+def test_predict_and_simulate_commands(capsys):
+    import json
+    assert main(["predict", "--vehicle", "trailer", "--C", "0.000232", "--speed", "3", "--json"]) == 0
+    rms = json.loads(capsys.readouterr().out)
+    assert set(rms) == {"bounce", "pitch", "wheel"} and all(v > 0 for v in rms.values())
+    assert main(["simulate", "--vehicle", "trailer", "--speed", "3", "--C", "0.000014",
+                 "--duration", "3", "--discard", "1", "--seed", "1"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out["rms"]) == {"bounce", "pitch", "wheel"}
+    assert 0.0 <= out["separation_fraction"]["tire"] <= 1.0
+    with pytest.raises(SystemExit):
+        main(["simulate", "--speed", "3"])  # neither --C nor --profile
+    assert main(["simulate", "--speed", "3", "--C", "1e-5", "--duration", "3"]) == 2  # 3 s <= 5 s discarded
+    assert "discard_s" in capsys.readouterr().err
