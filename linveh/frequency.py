@@ -66,6 +66,25 @@ _PSD_UNIT = {"g": "g^2/Hz", "rad/s^2": "(rad/s^2)^2/Hz", "rad/s²": "(rad/s^2)^2
 
 
 # ----------------------------------------------------------------------------- model
+#: Largest M·N·K of one matrix product in :func:`_matmul`: OpenBLAS runs smaller products
+#: on one thread (its threshold is 4·65536); a threaded product of this size waits for a
+#: second core and took 4-8 ms instead of 0.07 ms on a loaded 2-core machine.
+_BLAS_ONE_THREAD_MNK = 1 << 18
+
+
+def _matmul(A, B):
+    """A @ B for 2-D arrays, in row blocks small enough for single-threaded BLAS."""
+    m, k = A.shape
+    n = B.shape[1]
+    rows = max(1, _BLAS_ONE_THREAD_MNK // max(1, k * n))
+    if m <= rows:
+        return A @ B
+    out = np.empty((m, n), dtype=np.result_type(A, B))
+    for i in range(0, m, rows):
+        np.matmul(A[i:i + rows], B, out=out[i:i + rows])
+    return out
+
+
 class FrequencyModel:
     """Road-elevation frequency responses of a :class:`~linveh.models.VehicleStructure`.
 
@@ -140,6 +159,8 @@ class FrequencyModel:
             Gm = W[:, n:] @ self._MinvTt                          # (2n, nt)
             OF = O @ V[:n, :]                                     # (nout, 2n)
             self._R2 = OF[:, :, None] * Gm[None, :, :] * (lam ** 2)[None, :, None]
+            # (2n, nout·nt) for one matrix product per frequency grid
+            self._R2k = np.ascontiguousarray(self._R2.transpose(1, 0, 2).reshape(2 * n, -1))
             self._D0 = O @ self._MinvTt                           # (nout, nt)
 
     def response(self, f_hz, method=None):
@@ -166,7 +187,7 @@ class FrequencyModel:
             if not self._modal:
                 raise ValueError("method: 'modal' unavailable, eigenvectors are ill-conditioned")
             P = 1.0 / (1j * w[:, None] - self.poles[None, :])                    # (nf, 2n)
-            H = np.einsum("fk,oki->foi", P, self._R2) + self._D0[None]
+            H = _matmul(P, self._R2k).reshape((f.size,) + self._D0.shape) + self._D0[None]
         elif method == "direct":
             Z = (self.K[None] - (w ** 2)[:, None, None] * self.M[None]
                  + 1j * w[:, None, None] * self.C[None])
@@ -218,7 +239,9 @@ class FrequencyModel:
         ndarray, complex, shape (nf, nout, npos, ntracks)
             Output per inch of elevation (g or rad/s² per in).
         """
-        return np.einsum("foi,pti->fopt", self.response(f_hz), self._sel)
+        H = self.response(f_hz)                                            # (nf, nout, nt)
+        sel = self._sel.reshape(-1, self._sel.shape[-1]).T                 # (nt, npos·ntr)
+        return _matmul(H.reshape(-1, H.shape[-1]), sel).reshape(H.shape[:2] + self._sel.shape[:2])
 
     def _psd_speeds(self, f, Hpt, speeds_mph, coherence, input_filter):
         """Output PSDs (ns, nf, nout) for C = 1 ft at each speed.
@@ -252,10 +275,7 @@ class FrequencyModel:
             if not callable(input_filter):
                 raise ValueError("input_filter: expected a callable of wavenumber (cycles/ft), "
                                  f"got {input_filter!r}")
-            F = np.broadcast_to(np.asarray(input_filter(omega)), omega.shape)
-            if not np.all(np.isfinite(F)):
-                raise ValueError("input_filter: returned non-finite gains")
-            G = G * np.abs(F) ** 2
+            G = G * _filter_gain2(input_filter, omega)
         # S_u is positive semidefinite (|γ| ≤ 1 is checked): negative values are round-off.
         return np.maximum(P, 0.0) * G[:, :, None]
 
@@ -280,15 +300,74 @@ class FrequencyModel:
         return self._psd_speeds(f, self.track_response(f), [float(speed_mph)], coherence,
                                 input_filter)[0]
 
+    def _lag_kernels(self, Hpt, gamma):
+        """Speed-independent kernels of the output PSD, grouped by tire-position lag.
+
+        With Y_t = Σ_p H_pt·E_p (E_p = e^(−j2πf·x_p/V)), the PSD per unit G is
+        Σ_t |Y_t|² + Σ_(a<b) 2·Re(γ·Y_a·Y_b*) = Σ_d Re(E_d·A_d) + Σ_d 2·Re(γ·E_d·B_d),
+        d = x_p − x_q (in), A_d = Σ_(p,q: d) Σ_t H_pt·H_qt*, B_d = Σ_(p,q: d) Σ_(a<b) H_pa·H_qb*.
+
+        Parameters
+        ----------
+        Hpt : ndarray, complex, shape (nf, nout, npos, ntr)
+            :meth:`track_response`.
+        gamma : complex, None or "callable"
+            Constant coherence (folded into the static kernels), None (no cross
+            terms) or ``"callable"`` (cross kernels returned separately).
+
+        Returns
+        -------
+        static : dict
+            Lag d ≥ 0 (in) -> K_d (nf, nout); the PSD term is Re(E_d·K_d), the ±d
+            pairs combined (E_(−d) = E_d*).
+        cross : dict
+            Lag d (in, any sign) -> 2·B_d (nf, nout), to be multiplied by γ(Ω)·E_d
+            (only for a callable coherence; empty otherwise).
+        """
+        npos, ntr = Hpt.shape[2], Hpt.shape[3]
+        H = [[np.ascontiguousarray(Hpt[:, :, p, t]) for t in range(ntr)] for p in range(npos)]
+        Hc = [[np.conj(h) for h in row] for row in H]
+        A, B = {}, {}
+        for p in range(npos):
+            for q in range(npos):
+                d = round(float(self._x_pos_in[p] - self._x_pos_in[q]), 9)
+                if d >= 0:     # A_qp = A_pq*: the pairs of lag −d are the conjugates
+                    a_pq = sum(H[p][t] * Hc[q][t] for t in range(ntr))
+                    A[d] = A[d] + a_pq if d in A else a_pq
+                if ntr > 1 and gamma is not None:
+                    b_pq = sum(H[p][a] * Hc[q][b] for a in range(ntr) for b in range(a + 1, ntr))
+                    B[d] = B[d] + b_pq if d in B else b_pq
+        static, cross = {}, {}
+        for d, a in A.items():
+            k = a if d == 0 else 2.0 * a                                   # A_d + (A_(−d))*
+            if B and gamma != "callable":
+                k = k + (2 * gamma * B[d] if d == 0 else
+                         2 * gamma * B[d] + np.conj(2 * gamma * B[-d]))
+            static[d] = k
+        if gamma == "callable":
+            cross = {d: 2.0 * b for d, b in B.items()}
+        return static, cross
+
     def mean_square_unit_C(self, f_hz, speeds_mph, coherence=0.0, input_filter=None):
         """Band mean squares for C = 1 ft at many speeds on one grid (trapezoidal rule).
 
-        H is evaluated once; speeds go in chunks, each chunk a few array operations.
+        The structure's response H(f) is evaluated once on ``f_hz``; everything
+        that depends only on frequency is reduced to a few kernels per tire-position
+        lag d (:meth:`_lag_kernels`; for the truck d = 0 and ±wheelbase), so that
+
+            MS(V) = 144·V·Σ_d Re( Z_d(V, f) @ [w(f)/f² · K_d(f)] ),
+            Z_d = |F(Ω)|²·e^(−j2πf·d/V)  (and ·γ(Ω) for the cross kernels),
+
+        with w the trapezoid weights and Ω = f/V. Only Z is a (speed × frequency)
+        array; each block of speeds is one product with BLAS. Without lag, input
+        filter or callable coherence nothing depends on speed but the factor V.
+        Equal to integrating :meth:`psd_unit_C` on the same grid (tested, 1e-9).
 
         Parameters
         ----------
         f_hz : ndarray, shape (nf,)
-            Grid (Hz), increasing; its ends are the band edges.
+            Grid (Hz), increasing; its ends are the band edges. It must resolve the
+            lag ripple of the slowest speed (see :func:`default_grid`).
         speeds_mph : ndarray, shape (ns,)
             Speeds (mph), > 0.
         coherence, input_filter
@@ -299,18 +378,117 @@ class FrequencyModel:
         ndarray, shape (ns, nout)
             ∫ PSD df (output unit²) per ft of C.
         """
-        f = np.asarray(f_hz, dtype=float)
-        v = np.atleast_1d(np.asarray(speeds_mph, dtype=float))
-        Hpt = self.track_response(f)
+        from .units import IN_PER_FT, mph_to_ft_s
+        f = np.asarray(f_hz, dtype=float).ravel()
+        sp = np.atleast_1d(np.asarray(speeds_mph, dtype=float)).ravel()
+        if sp.size == 0 or not np.all(np.isfinite(sp)) or np.any(sp <= 0):
+            raise ValueError(f"speeds_mph: expected speeds > 0 mph, got {speeds_mph!r}")
+        v = mph_to_ft_s(sp)                                                # ft/s, (ns,)
+        gfun = coherence_function(coherence) if self._n_tracks > 1 else None
+        if gfun is None:
+            gamma = None
+        elif isinstance(coherence, numbers.Number):
+            gamma = complex(coherence) if isinstance(coherence, complex) else float(coherence)
+        else:
+            gamma = "callable"
+        if input_filter is not None and not callable(input_filter):
+            raise ValueError("input_filter: expected a callable of wavenumber (cycles/ft), "
+                             f"got {input_filter!r}")
+        static, cross = self._lag_kernels(self.track_response(f), gamma)
         q = np.zeros(f.size)                                               # trapezoid weights
         q[1:] += 0.5 * np.diff(f)
         q[:-1] += 0.5 * np.diff(f)
-        out = np.empty((v.size, len(self.outputs)))
-        chunk = max(1, int(4e5 // Hpt[0].size))
-        for k0 in range(0, v.size, chunk):
-            P = self._psd_speeds(f, Hpt, v[k0:k0 + chunk], coherence, input_filter)
-            out[k0:k0 + chunk] = np.einsum("sfo,f->so", P, q)
-        return out
+        wq = (q * IN_PER_FT ** 2 / f ** 2)[:, None]                        # in²/Hz per (ft·ft/s)
+        static = {d: wq * k for d, k in static.items()}
+        cross = {d: wq * k for d, k in cross.items()}
+        nout = len(self.outputs)
+        if input_filter is None and not cross and set(static) <= {0.0}:
+            return v[:, None] * static[0.0].sum(axis=0).real[None, :]
+        out = np.empty((v.size, nout))
+        rows = max(1, (1 << 16) // f.size)                                 # (speed, f) blocks
+        for k0 in range(0, v.size, rows):
+            vb = v[k0:k0 + rows]
+            omega = f[None, :] / vb[:, None]                               # cycles/ft, (nb, nf)
+            W = None if input_filter is None else _filter_gain2(input_filter, omega)
+            E = {0.0: None}
+            for d in set(static) | {abs(d) for d in cross}:
+                if d != 0.0:
+                    arg = (-2 * np.pi * d / IN_PER_FT) * omega
+                    E[d] = np.cos(arg) + 1j * np.sin(arg)
+            acc = np.zeros((vb.size, nout))
+            for d, K in static.items():
+                Z = E[d] if W is None or E[d] is None else E[d] * W
+                if Z is None:
+                    Z = W
+                acc += K.sum(axis=0).real[None, :] if Z is None else _matmul(Z, K).real
+            if cross:
+                g = np.asarray(gfun(omega), dtype=complex).reshape(omega.shape)
+                if W is not None:
+                    g = g * W
+                for d, K in cross.items():
+                    Ed = E[abs(d)]
+                    Z = g if Ed is None else g * (Ed if d > 0 else np.conj(Ed))
+                    acc += _matmul(Z, K).real
+            out[k0:k0 + rows] = vb[:, None] * acc
+        # S_u is positive semidefinite: a negative mean square is round-off of an exactly
+        # cancelled output (e.g. roll at coherence 1).
+        return np.maximum(out, 0.0)
+
+    def sweep_mean_square_unit_C(self, speeds_mph, band_hz=SEED_BAND_HZ, coherence=0.0,
+                                 input_filter=None, band_ratio=2.0):
+        """Band mean squares for C = 1 ft at any number of speeds, on shared grids.
+
+        Grid choice: the speeds are sorted and split into bands [V₀, band_ratio·V₀);
+        each band uses :func:`default_grid` of its slowest speed V₀ (fine enough for
+        V₀'s lag period, so every speed of the band gets 16 to 16·band_ratio points
+        per lag period and the same 400 log points per decade) and one evaluation of
+        H on it (:meth:`mean_square_unit_C`). A speed alone in its band (and any
+        single speed) gets exactly its own default grid, as in :func:`predict_psd`.
+        Without tire lag (trailer) the default grid does not depend on speed: one band.
+        Results equal one-speed-at-a-time values within the grid convergence
+        (tested ≤ 0.1 % for 1–30 mph).
+
+        Parameters
+        ----------
+        speeds_mph : array_like
+            Speeds (mph), > 0.
+        band_hz : (float, float)
+            Integration band (Hz).
+        coherence, input_filter
+            See :func:`predict_psd`.
+        band_ratio : float
+            Ratio of the fastest to the slowest speed of one grid band, > 1.
+
+        Returns
+        -------
+        ndarray, shape (ns, nout)
+            ∫ PSD df (output unit²) per ft of C, in the order of ``speeds_mph`` (flattened).
+        """
+        lo_hi = _check_band(band_hz)
+        sp = np.atleast_1d(np.asarray(speeds_mph, dtype=float)).ravel()
+        if sp.size == 0 or not np.all(np.isfinite(sp)) or np.any(sp <= 0):
+            raise ValueError(f"speeds_mph: expected speeds > 0 mph, got {speeds_mph!r}")
+        if not (np.isfinite(band_ratio) and band_ratio > 1):
+            raise ValueError(f"band_ratio: expected a number > 1, got {band_ratio!r}")
+        uniq, inv = np.unique(sp, return_inverse=True)
+        wb = float(np.ptp(self.tire_x_in))
+        out = np.empty((uniq.size, len(self.outputs)))
+        i = 0
+        while i < uniq.size:
+            j = uniq.size if wb == 0 else int(np.searchsorted(uniq, uniq[i] * band_ratio, "left"))
+            j = max(j, i + 1)
+            f = default_grid(uniq[i], lo_hi, wb)
+            out[i:j] = self.mean_square_unit_C(f, uniq[i:j], coherence, input_filter)
+            i = j
+        return out[inv.ravel()]
+
+
+def _filter_gain2(input_filter, omega):
+    """|F(Ω)|² of an input filter on an array of wavenumbers (cycles/ft), validated."""
+    F = np.broadcast_to(np.asarray(input_filter(omega)), np.shape(omega))
+    if not np.all(np.isfinite(F)):
+        raise ValueError("input_filter: returned non-finite gains")
+    return np.abs(F) ** 2
 
 
 _CACHE: "OrderedDict[tuple, FrequencyModel]" = OrderedDict()
@@ -628,13 +806,10 @@ def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ
         raise ValueError(f"C and speed: shapes {arrays['C'].shape} and {arrays['speed'].shape} "
                          "do not broadcast together") from None
     fm = frequency_model(vehicle, params, structure)
-    wb = float(np.ptp(fm.tire_x_in))
-    uniq, inv = np.unique(Vb.ravel(), return_inverse=True)
-    # One grid for all speeds: fine enough for the slowest (a single speed gets its own
-    # default grid, identical to predict_psd's).
-    f = default_grid(uniq[0], lo_hi, wb)
-    ms = fm.mean_square_unit_C(f, uniq, coherence, input_filter)
-    rms = np.sqrt(ms[inv] * Cb.ravel()[:, None])                 # (N, nout)
+    # Speed bands sharing a grid and one evaluation of H (a single speed gets its own
+    # default grid, identical to predict_psd's); C only scales.
+    ms = fm.sweep_mean_square_unit_C(Vb.ravel(), lo_hi, coherence, input_filter)
+    rms = np.sqrt(ms * Cb.ravel()[:, None])                      # (N, nout)
     scalar = Cb.ndim == 0
     return {ch: (float(rms[0, i]) if scalar else rms[:, i].reshape(Cb.shape))
             for i, ch in enumerate(fm.outputs)}

@@ -24,6 +24,12 @@ SECTIONS = ["terrain", "models", "frequency", "timedomain", "shake", "diagnosis"
 MARKER = ".linveh-report.json"
 
 
+def _anchor(title: str) -> str:
+    """GitHub-style Markdown anchor of a heading: lower case, punctuation dropped, spaces to hyphens."""
+    keep = "".join(c for c in title.lower() if c.isalnum() or c in " -_")
+    return keep.replace(" ", "-")
+
+
 def _check_outdir(outdir: Path, force: bool):
     if outdir.exists():
         if not outdir.is_dir():
@@ -83,7 +89,7 @@ def write_report(outdir="reports", force=False, sections=None, quick=False) -> P
              "printed value and their ratio; CSV copies are in `tables/`, figures in `figures/`.",
              "", "## Contents", ""]
     for i, sec in enumerate(built, 1):
-        anchor = sec.title.lower().replace(" ", "-")
+        anchor = _anchor(sec.title)
         lines.append(f"{i}. [{sec.title}](#{anchor})")
     lines.append("")
     for sec in built:

@@ -225,8 +225,8 @@ def build(ctx) -> Section:
     sec.text("Runs of `linveh.simulate` (exact piecewise-affine integrator, 1 ms internal step, "
              "tire force limited to compression, the dynamic soil of Section 4.1 / Appendix B on the "
              "'with soil' runs). Random inputs: the MIMIC generator of Table E-1 (Gaussian numbers "
-             f"held 0.01 s, integrated), 25 s with the first 5 s dropped as in the "
-             "seed, averaged over {_N_SEEDS} seeded realizations (numpy seeds {_SEED}..{_SEED + _N_SEEDS - 1}; the column spread_between_seeds_pct is the relative standard deviation between them); actual inputs: the seed's digitized traces (soft centre lane, hard trailer lane) "
+             "held 0.01 s, integrated), 25 s with the first 5 s dropped as in the "
+             f"seed, averaged over {_N_SEEDS} seeded realizations (numpy seeds {_SEED}..{_SEED + _N_SEEDS - 1}; the column spread_between_seeds_pct is the relative standard deviation between them); actual inputs: the seed's digitized traces (soft centre lane, hard trailer lane) "
              "over their length, 200 rad/s lag on every input. The PSD figure uses the first realization.")
     t2 = Table("table_2_soil", "Table 2 soil parameters from Table B-3 constants (linveh vs seed)",
                ["vehicle", "quantity", "unit", "linveh", "seed", "ratio"])
