@@ -6,7 +6,10 @@ Figures (targets from the issue):
 
 * model build: ``frequency_model("truck")`` from an empty cache (structure + eigen-decomposition);
 * one truck ``predict_rms`` after the model is built (target < 20 ms);
-* a sweep of 200 speeds (1–30 mph) in one ``predict_rms`` call (target < 0.5 s);
+* a sweep of 200 speeds (1–30 mph) in one ``predict_rms`` call (speed bands sharing
+  grids, per-lag kernels; target < 0.5 s), next to the per-speed loop (200 one-speed
+  calls, each on its own default grid) in the same run: ratio and the largest relative
+  RMS difference between the two;
 * the same single prediction by a naive loop over frequencies calling
   ``control.frequency_response`` at each one (the baseline), and the speed-up.
 """
@@ -58,7 +61,7 @@ def main():
     C = C_LINEAR["hard"]
 
     t0 = time.perf_counter()
-    st = models.structure("truck")
+    models.structure("truck")
     t_struct = time.perf_counter() - t0
     frequency._CACHE.clear()
     t0 = time.perf_counter()
@@ -67,7 +70,12 @@ def main():
 
     best1, med1, r1 = _best(lambda: frequency.predict_rms(C, 3.0, vehicle="truck"), 50)
     speeds = np.linspace(1.0, 30.0, 200)
-    bestS, medS, _ = _best(lambda: frequency.predict_rms(C, speeds, vehicle="truck"), 5)
+    bestS, medS, rS = _best(lambda: frequency.predict_rms(C, speeds, vehicle="truck"), 20)
+
+    def loop():
+        return [frequency.predict_rms(C, float(v), vehicle="truck") for v in speeds]
+    bestL, medL, rL = _best(loop, 3)
+    diff = max(abs(rS[ch][k] / rL[k][ch] - 1) for k in range(speeds.size) for ch in rS)
 
     f = frequency.default_grid(3.0, frequency.SEED_BAND_HZ, float(np.ptp(fm.tire_x_in)))
     t0 = time.perf_counter()
@@ -80,8 +88,11 @@ def main():
     print(f"  frequency_model('truck'), cold cache      {t_build * 1e3:8.2f} ms")
     print(f"  predict_rms, 1 speed (3 mph), {f.size} freqs  best {best1 * 1e3:7.2f} ms, "
           f"median {med1 * 1e3:7.2f} ms   (target < 20 ms)")
-    print(f"  predict_rms, 200 speeds 1-30 mph          best {bestS:7.3f} s,  "
+    print(f"  predict_rms, 200 speeds 1-30 mph, 1 call  best {bestS:7.3f} s,  "
           f"median {medS:7.3f} s    (target < 0.5 s)")
+    print(f"  per-speed loop, 200 one-speed calls       best {bestL:7.3f} s,  "
+          f"median {medL:7.3f} s    -> array call x{medL / medS:.1f} faster "
+          f"(max RMS difference {diff:.1e})")
     print(f"  naive loop, control.frequency_response    {t_naive:8.3f} s  for 1 speed "
           f"-> speed-up x{t_naive / med1:,.0f} (max RMS difference {agree:.1e})")
 

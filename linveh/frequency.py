@@ -27,11 +27,23 @@ Choices (and why)
   0.47 Hz at 3 mph for the M37). The band edges are grid points; integration is
   the trapezoidal rule. A test checks that doubling both densities changes no
   RMS by more than 0.1 %.
-* **C scaling.** Output PSDs are linear in C, so arrays of C cost nothing extra
-  (RMS ∝ √C at fixed speed). A sweep over speeds uses one grid (the default grid
-  of the slowest speed) and one evaluation of H
-  (:meth:`FrequencyModel.mean_square_unit_C`). Sweep values equal single-speed
-  values within the grid convergence (tested, 0.1 %).
+* **Arrays of C and speed.** Output PSDs are linear in C, so arrays of C cost
+  nothing extra (RMS ∝ √C at fixed speed). Speeds are sorted into bands
+  [V₀, 2·V₀) (:meth:`FrequencyModel.sweep_mean_square_unit_C`); each band shares
+  the default grid of its slowest speed V₀ (so every speed in it gets the 400 log
+  points per decade and 16–32 points per lag period) and one evaluation of H on
+  it. A single speed gets exactly its own default grid. On a grid, the mean square
+  is reduced to a few frequency kernels per tire-position lag d (truck: 0 and
+  ±wheelbase), PSD = G·Σ_d Re(E_d·K_d) with E_d = e^(−j2πf·d/V), so that all speeds
+  of a band are one (speed × frequency) array of E_d (times γ(Ω) and |F(Ω)|² where
+  those are given) and one matrix product with the kernels
+  (:meth:`FrequencyModel.mean_square_unit_C`). 200 truck speeds (1–30 mph) take
+  15–25 ms on the 2-core test machine, 9–13× faster than 200 one-speed calls
+  (``benchmarks/bench_frequency.py``), and equal them within 1e-4 (tested ≤ 0.1 %
+  for 1–30 mph, both vehicles, coherence 0, 0.5 and a callable).
+* **Small BLAS products.** Matrix products are split into row blocks below
+  OpenBLAS's threading threshold (:func:`_matmul`): on a loaded 2-core machine a
+  threaded (4006×14)·(14×12) product took ~8 ms instead of 0.07 ms.
 * **H·S_u·Hᴴ without the 4×4 matrix.** S_u[i, j] = Γ(track_i, track_j)·
   e^(−jω(τ_i − τ_j)), so diag(H·S_u·Hᴴ) = Σ_ab Γ_ab·Y_a·Y_b* with the per-track
   sums Y_t = Σ_{i on t} H_i·e^(−jωτ_i): nout·ntire work per frequency and speed.
@@ -591,6 +603,15 @@ def default_grid(speed_mph, band_hz=SEED_BAND_HZ, wheelbase_in=0.0,
     -------
     ndarray
         Increasing frequencies (Hz).
+
+    Notes
+    -----
+    The lag ripple has period V/wheelbase (Hz), so the linear part gets finer as the
+    speed drops (for the M37 in the seed's band: 801 log points plus about 3200
+    linear ones at 1 mph, 110 at 30 mph). A grid built for a speed V₀ also serves
+    every faster speed (more points per lag period);
+    :meth:`FrequencyModel.sweep_mean_square_unit_C` shares one between speeds in
+    [V₀, 2·V₀).
     """
     lo, hi = _check_band(band_hz)
     v_in_s = float(np.asarray(speed_mph)) * 5280.0 / 3600.0 * 12.0
@@ -788,6 +809,16 @@ def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ
     dict
         Channel (bounce, pitch, wheel | bounce, pitch, roll) -> RMS in g or rad/s²;
         floats for scalar inputs, arrays of the broadcast shape otherwise.
+
+    Notes
+    -----
+    Grid: a single speed is integrated on its own :func:`default_grid` (the grid of
+    :func:`predict_psd`, so ``predict_psd(...).rms()`` is the same number). Arrays of
+    speeds are vectorized (:meth:`FrequencyModel.sweep_mean_square_unit_C`): speeds
+    within a factor 2 of a band's slowest speed share that speed's default grid,
+    which resolves their lag ripple at least as finely as their own grids; the
+    results equal one-speed calls within the grid convergence (≤ 1e-4 measured,
+    0.1 % tested). Arrays of C only scale the mean squares.
     """
     lo_hi = _check_band(band_hz)
     arrays = {}

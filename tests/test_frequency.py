@@ -194,6 +194,77 @@ def test_arrays_sqrtC_and_sweep_consistency():
     assert t6["bounce"] / t3["bounce"] == pytest.approx(np.sqrt(2.0), rel=1e-9)
 
 
+def _coh_callable(om):
+    """A complex, wavenumber-dependent coherency (|γ| ≤ 0.6)."""
+    return 0.6 * np.exp(-3 * om) * np.exp(0.5j * om)
+
+
+@pytest.mark.parametrize("veh", ["trailer", "truck"])
+@pytest.mark.parametrize("coh", [0.0, 0.5, _coh_callable], ids=["0", "0.5", "callable"])
+def test_speed_array_equals_per_speed_calls(veh, coh):
+    """One call with 40 speeds (1-30 mph, shared grids per speed band) = 40 one-speed calls."""
+    speeds = np.concatenate([np.linspace(1.0, 30.0, 37), [1.05, 2.0, 29.9]])
+    arr = predict_rms(C_SOFT, speeds, vehicle=veh, coherence=coh)
+    for k, v in enumerate(speeds):
+        one = predict_rms(C_SOFT, float(v), vehicle=veh, coherence=coh)
+        for ch in one:
+            assert arr[ch][k] == pytest.approx(one[ch], rel=1e-3), (veh, v, ch)
+    # the slowest speed of the first band is computed on its own default grid: identical
+    first = predict_rms(C_SOFT, 1.0, vehicle=veh, coherence=coh)
+    for ch in first:
+        assert arr[ch][0] == pytest.approx(first[ch], rel=1e-12)
+
+
+def _lag_structures():
+    st = models.structure("truck")
+    return {"truck": st,
+            # three axle positions, 56 in apart: the lag 56 in comes from two position pairs
+            "three_positions": dataclasses.replace(st, tire_x_in=np.array([0.0, 0.0, 56.0, 112.0])),
+            # unequal lags and tracks of different lengths
+            "staggered": dataclasses.replace(st, tire_x_in=np.array([0.0, 20.0, 112.0, 150.0]))}
+
+
+@pytest.mark.parametrize("name", ["truck", "three_positions", "staggered"])
+def test_mean_square_kernels_equal_integrated_psd(name):
+    """The per-lag kernel products of mean_square_unit_C = ∫ psd_unit_C df on the same grid."""
+    st = _lag_structures()[name]
+    fm = frequency_model(structure=st)
+    f = default_grid(2.0, SEED_BAND_HZ, float(np.ptp(fm.tire_x_in)))
+    speeds = np.array([2.0, 3.3, 7.0, 25.0])
+    q = np.zeros(f.size)
+    q[1:] += 0.5 * np.diff(f)
+    q[:-1] += 0.5 * np.diff(f)
+    filt = lambda om: 1.0 / (1.0 + 1j * om / 0.3)
+    for coh, flt in ((0.0, None), (0.5, None), (-0.4 + 0.3j, None), (_coh_callable, None),
+                     (0.5, filt), (_coh_callable, filt)):
+        ms = fm.mean_square_unit_C(f, speeds, coh, flt)
+        for k, v in enumerate(speeds):
+            ref = q @ fm.psd_unit_C(f, v, coh, flt)
+            assert np.allclose(ms[k], ref, rtol=1e-9, atol=1e-14 * ref.max()), (name, coh, v)
+
+
+def test_sweep_bands_and_bad_arguments():
+    fm = frequency_model("truck")
+    sp = np.array([[6.0, 1.5], [3.0, 1.5]])
+    ms = fm.sweep_mean_square_unit_C(sp)
+    assert ms.shape == (4, len(fm.outputs))
+    assert np.array_equal(ms[1], ms[3])                           # repeated speeds
+    one_band = fm.sweep_mean_square_unit_C(sp, band_ratio=100.0)  # one grid (1.5 mph) for all
+    assert np.allclose(ms, one_band, rtol=1e-3)
+    with pytest.raises(ValueError, match="^band_ratio"):
+        fm.sweep_mean_square_unit_C(sp, band_ratio=1.0)
+    with pytest.raises(ValueError, match="^speeds_mph"):
+        fm.sweep_mean_square_unit_C([3.0, -1.0])
+    with pytest.raises(ValueError, match="^speeds_mph"):
+        fm.mean_square_unit_C(default_grid(3.0), [0.0])
+    with pytest.raises(ValueError, match="^input_filter"):
+        predict_rms(C_HARD, [3.0, 6.0], vehicle="truck", input_filter=lambda om: np.nan * om)
+    with pytest.raises(ValueError, match="^input_filter"):
+        predict_rms(C_HARD, [3.0, 6.0], vehicle="truck", input_filter=0.5)
+    with pytest.raises(ValueError, match="^coherence"):
+        predict_rms(C_HARD, [3.0, 6.0], vehicle="truck", coherence=lambda om: 1.5 + 0 * om)
+
+
 def test_input_filter_and_params():
     base = predict_rms(C_SOFT, 3.0, vehicle="truck")
     half = predict_rms(C_SOFT, 3.0, vehicle="truck", input_filter=lambda om: 0.5)
