@@ -261,3 +261,21 @@ def test_truck_fast_matches_ivp_with_rear_memory():
     for i, ch in enumerate(a.output_labels):
         assert _rms(a.outputs[i]) == pytest.approx(_rms(b.outputs[i]), rel=0.01), ch
         assert np.abs(a.outputs[i]).max() == pytest.approx(np.abs(b.outputs[i]).max(), rel=0.05), ch
+
+
+def test_result_statistics_use_the_shared_path():
+    """resp.psd / apd / constant_q_psd: Parseval against the RMS, Gaussian reference, named errors."""
+    import linveh
+    resp = linveh.simulate("trailer", 3.0, 0.000014, duration_s=25.0, seed=3)
+    rms = resp.rms()
+    s = resp.psd("bounce")
+    assert s.rms() == pytest.approx(rms["bounce"], rel=0.05)
+    a = resp.apd("wheel")
+    assert a.units == "g" and a.n == len(resp.time)
+    assert np.sqrt(a.std ** 2 + a.mean ** 2) == pytest.approx(rms["wheel"], rel=1e-9)
+    assert np.sum(a.density * np.diff(a.edges)) == pytest.approx(1.0)
+    fc = np.array([1.0, 2.0, 5.0])
+    cq = resp.constant_q_psd("bounce", fc)
+    assert np.all(np.isfinite(np.asarray(cq.psd))) and np.all(np.asarray(cq.psd) > 0)
+    with pytest.raises(ValueError, match="channel"):
+        resp.psd("roll")

@@ -170,6 +170,7 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     out.separation_fraction = {tn: float(sim.separated[i, idx].mean()) for i, tn in enumerate(st.tires)}
     rmsd = {k: float(np.sqrt(np.mean(outputs[k][idx] ** 2))) for k in names}
     out.rms = lambda _r=rmsd: dict(_r)
+    _attach_statistics(out, names, Y, dto)
     out.residual_profile = None
     if sp is not None:
         Vft = mph_to_ft_s(V)
@@ -184,3 +185,38 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
             note="profile after the 200 rad/s lag, relative to its first point; residual = "
                  "profile - Y_max (1 - P/R) (Table E-2 YRES); first tire's track")
     return out
+
+
+_UNITS = {"bounce": "g", "wheel": "g", "pitch": "rad/s^2", "roll": "rad/s^2"}
+
+
+def _attach_statistics(out, names, Y, dt_s):
+    """Give a simulation result the shared statistics of :mod:`linveh.stats` per channel.
+
+    ``out.psd(channel, nperseg=None)`` -> Welch PSD (Hamming window), (unit)²/Hz;
+    ``out.apd(channel, bins=40)`` -> amplitude probability distribution with its Gaussian reference;
+    ``out.constant_q_psd(channel, f_centers_hz, q=10)`` -> the seed's constant-Q analog scan (Appendix C).
+    The same functions process measurements, so simulation and field data are compared alike.
+    """
+    from linveh import stats
+    fs = 1.0 / dt_s
+    rows = dict(zip(names, Y))
+
+    def _series(channel):
+        if channel not in rows:
+            raise ValueError(f"channel: expected one of {names}, got {channel!r}")
+        return rows[channel]
+
+    def psd(channel, nperseg=None):
+        u = _UNITS.get(channel, "units")
+        return stats.welch_psd(_series(channel), fs, nperseg=nperseg, units=f"({u})^2/Hz", label=channel)
+
+    def apd(channel, bins=40):
+        return stats.apd(_series(channel), bins=bins, units=_UNITS.get(channel, "units"), label=channel)
+
+    def constant_q_psd(channel, f_centers_hz, q=10.0):
+        u = _UNITS.get(channel, "units")
+        return stats.constant_q_psd(_series(channel), fs, f_centers_hz, q=q, units=f"({u})^2/Hz",
+                                    label=channel)
+
+    out.psd, out.apd, out.constant_q_psd = psd, apd, constant_q_psd
