@@ -285,7 +285,7 @@ class Comparison:
     def plot_map(self, ax=None, vmax_db=None, title=None):
         """Heat map of the cell errors: rows run × channel (× input × level for shake), columns bands.
 
-        RMS cells go to a last column "RMS". Colour: error in dB, diverging,
+        RMS cells go to last columns, one per (surface, speed) condition. Colour: error in dB, diverging,
         symmetric (red = measured above predicted, i.e. model too low); grey = no cell.
 
         Returns
@@ -295,16 +295,19 @@ class Comparison:
         from matplotlib.figure import Figure
         band_cells = [c for c in self.cells if c["kind"] != "rms"]
         centres = sorted({round(c["band_hz"], 6) for c in band_cells})
-        has_rms = any(c["kind"] == "rms" for c in self.cells)
-        cols = [f"{fc:.3g}" for fc in centres] + (["RMS"] if has_rms else [])
+        def rms_col(c):
+            return f"RMS {c.get('surface')} {c.get('speed_mph', 0):g} mph"
+        rms_cols = list(dict.fromkeys(rms_col(c) for c in self.cells if c["kind"] == "rms"))
+        cols = [f"{fc:.3g}" for fc in centres] + rms_cols
         rows = list(dict.fromkeys(self._label(c) for c in self.cells))
         Z = np.full((len(rows), len(cols)), np.nan)
         for c in self.cells:
-            j = len(centres) if c["kind"] == "rms" else centres.index(round(c["band_hz"], 6))
+            j = (len(centres) + rms_cols.index(rms_col(c)) if c["kind"] == "rms"
+                 else centres.index(round(c["band_hz"], 6)))
             Z[rows.index(self._label(c)), j] = c["error_db"]
         v = vmax_db or max(1.0, float(np.nanmax(np.abs(Z))))
         if ax is None:
-            fig = Figure(figsize=(max(6.0, 0.45 * len(cols) + 3), max(3.0, 0.3 * len(rows) + 1.5)))
+            fig = Figure(figsize=(max(7.5, 0.45 * len(cols) + 4), max(3.0, 0.3 * len(rows) + 1.5)))
             ax = fig.add_subplot(1, 1, 1)
         else:
             fig = ax.figure

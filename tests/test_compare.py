@@ -167,3 +167,19 @@ def test_compare_is_fast_on_a_4_run_set():
     for _ in range(3):
         compare(ms, m)
     assert (time.perf_counter() - t0) / 3 < 2.0
+
+
+def test_error_map_keeps_each_rms_condition():
+    """Each (surface, speed) row of an rms run gets its own map column: none is overwritten."""
+    import numpy as np
+    from linveh.effects import VehicleModel
+    from linveh.io import seed_measurements
+    from linveh.compare import compare
+    c = compare(seed_measurements("trailer"), VehicleModel("trailer"))
+    fig = c.plot_map()
+    ax = fig.axes[0]
+    labels = [t.get_text() for t in ax.get_xticklabels()]
+    assert labels == ["RMS soft 3 mph", "RMS hard 3 mph", "RMS hard 6 mph"]
+    Z = ax.images[0].get_array()
+    n_cells = sum(1 for cell in c.cells if cell["kind"] == "rms")
+    assert int(np.ma.count(Z)) == n_cells == 8   # Table C-1 trailer: 9 values, one N/A
