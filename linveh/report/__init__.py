@@ -30,6 +30,22 @@ def _anchor(title: str) -> str:
     return keep.replace(" ", "-")
 
 
+def _findings_lines(built) -> list:
+    """Markdown lines of the "Key findings" list: each section's findings under a link to the section."""
+    with_f = [sec for sec in built if getattr(sec, "findings", None)]
+    lines = ["## Key findings", ""]
+    if not with_f:
+        return lines + ["No section reported findings.", ""]
+    lines += ["What the reproduction found, section by section (numbers computed by this run; details "
+              "and reasons in the sections below).", ""]
+    for sec in with_f:
+        lines.append(f"**[{sec.title}](#{_anchor(sec.title)})**")
+        lines.append("")
+        lines += [f"- {f}" for f in sec.findings]
+        lines.append("")
+    return lines
+
+
 def _check_outdir(outdir: Path, force: bool):
     if outdir.exists():
         if not outdir.is_dir():
@@ -92,6 +108,7 @@ def write_report(outdir="reports", force=False, sections=None, quick=False) -> P
         anchor = _anchor(sec.title)
         lines.append(f"{i}. [{sec.title}](#{anchor})")
     lines.append("")
+    lines += _findings_lines(built)
     for sec in built:
         lines += [f"## {sec.title}", ""]
         for item in sec.items:

@@ -83,6 +83,17 @@ class Table:
                 w.writerow(["" if c is None else (repr(c) if isinstance(c, float) else c) for c in r])
         return path
 
+    def column(self, name):
+        """The cells of column ``name`` (list, in row order); ``ValueError`` for an unknown column."""
+        if name not in self.columns:
+            raise ValueError(f"table {self.name}: no column {name!r}; columns: {self.columns}")
+        i = self.columns.index(name)
+        return [r[i] for r in self.rows]
+
+    def records(self):
+        """The rows as dicts keyed by column name (list of dict)."""
+        return [dict(zip(self.columns, r)) for r in self.rows]
+
     def markdown(self) -> str:
         head = "| " + " | ".join(self.columns) + " |"
         sep = "|" + "|".join("---" for _ in self.columns) + "|"
@@ -100,10 +111,23 @@ class Figure:
 
 @dataclass
 class Section:
-    """One report section: a title, Markdown paragraphs, tables and figures, in order."""
+    """One report section: a title, Markdown paragraphs, tables and figures, in order.
+
+    ``findings`` holds short plain-words results (Markdown, 1-2 sentences each) that the
+    index lists under "Key findings"; add them with :meth:`finding`, formatting the
+    numbers from the section's own results.
+    """
 
     title: str
     items: list = field(default_factory=list)
+    findings: list = field(default_factory=list)
+
+    def finding(self, md: str):
+        """Add one key finding (Markdown str, 1-2 sentences); returns the section."""
+        if not isinstance(md, str) or not md.strip():
+            raise ValueError(f"finding: expected a non-empty Markdown string, got {md!r}")
+        self.findings.append(md.strip())
+        return self
 
     def text(self, md: str):
         self.items.append(md)

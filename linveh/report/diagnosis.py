@@ -110,6 +110,15 @@ def build(ctx) -> Section:
         t0 = time.perf_counter()
         d = diagnose(seed_measurements(veh), progress=ctx.progress)
         el = time.perf_counter() - t0
+        if d.selected:
+            sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values): the diagnosis selects "
+                        f"**{', '.join(d.selected)}**, lowering the held-out discrepancy from "
+                        f"{d.baseline_error:.2f} to {d.final_heldout_error:.2f} dB "
+                        f"({1 - d.final_heldout_error / d.baseline_error:.0%}); suggestive only, with so few "
+                        "numbers.")
+        else:
+            sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values): no effect lowers the "
+                        f"held-out discrepancy ({d.baseline_error:.2f} dB) by the required margin.")
         sec.text(f"### Seed Table C-1, {veh}\n\n" + _selection_text(d) + f" ({el:.1f} s)")
         sec.table(_ranking_table(
             f"diagnosis_seed_{veh}", f"Table C-1 ({veh}): candidate effects ranked by held-out score", d,
@@ -165,4 +174,16 @@ def build(ctx) -> Section:
         for f in _figures(ctx, d, f"diagnosis_synthetic_{i}", f"synthetic {label}"):
             sec.figure(f)
     sec.table(hid)
+    hr = hid.records()
+    known = [r for r in hr if r["hidden_effect"] != "none (null set)"]
+    found = [r for r in known if r["ranked_first"] == r["hidden_effect"]
+             and r["hidden_effect"] in r["selected"].split(", ")]
+    null = [r for r in hr if r["hidden_effect"] == "none (null set)"]
+    txt = (f"Synthetic sets with a known hidden effect: {len(found)} of {len(known)} recovered (ranked first and "
+           "selected: " + "; ".join(f"{r['hidden_effect']} true {r['true_params']}, fitted {r['fitted_params']}"
+                                   for r in found) + ")" if found else
+           f"Synthetic sets with a known hidden effect: 0 of {len(known)} recovered")
+    if null:
+        txt += f"; the null set (noise only) selects {null[0]['selected']}"
+    sec.finding(txt + ".")
     return sec

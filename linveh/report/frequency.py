@@ -284,4 +284,46 @@ def build(ctx) -> Section:
     ctx.progress("frequency: figures D-3..D-11")
     for fig in _figures(ctx, sv, predict_psd, cs):
         sec.figure(fig)
+    _findings(sec, sv, t5, got, lanes if cs is not None else None)
     return sec
+
+
+def _findings(sec, sv, t5, got, lanes):
+    """Key findings from Table D-5, its √C consistency and the lane-correlation table."""
+    rec = t5.records()
+    tr = max(abs(r["ratio"] - 1) for r in rec if r["vehicle"] == "trailer")
+    tk = max(abs(r["ratio"] - 1) for r in rec if r["vehicle"] == "truck" and r["speed_mph"] == 3.0
+             and r["channel"] in ("pitch", "roll"))
+    p6 = next(r["ratio"] for r in rec if r["vehicle"] == "truck" and r["surface"] == "hard"
+              and r["speed_mph"] == 6.0 and r["channel"] == "pitch")
+    sec.finding(f"Table D-5 (linear RMS, uncorrelated tracks): every trailer entry within {100 * tr:.1f} % of the "
+                f"seed; truck pitch and roll at 3 mph within {100 * tk:.1f} %; truck pitch at 6 mph (hard) is "
+                f"{p6:.2f} × the seed's, a difference whose cause the printed data do not identify.")
+    sq = float(np.sqrt(sv.C_LINEAR["soft"] / sv.C_LINEAR["hard"]))
+    d5 = sv.TABLE_D5["truck"]
+    seed_sh = d5[("soft", 3.0)]["bounce"] / d5[("hard", 3.0)]["bounce"]
+    lin_sh = got[("truck", "soft", 3.0)]["bounce"] / got[("truck", "hard", 3.0)]["bounce"]
+    hb = got[("truck", "hard", 3.0)]["bounce"]
+    soft_r = got[("truck", "soft", 3.0)]["bounce"] / d5[("soft", 3.0)]["bounce"]
+    consistent = abs(seed_sh / sq - 1) <= 0.03
+    sec.finding(f"Truck bounce on the hard course: linveh {hb:.3f} g against the seed's "
+                f"{d5[('hard', 3.0)]['bounce']:.3f} g at 3 mph. Any linear model's RMS scales with √C, so "
+                f"soft/hard must be √(C_soft/C_hard) = {sq:.2f} (linveh: {lin_sh:.2f}); the seed's own "
+                f"table gives {seed_sh:.2f}"
+                + (", consistent." if consistent else
+                   f", so its hard-course truck bounce is inconsistent with its soft one (which linveh "
+                   f"matches: ratio {soft_r:.2f}), most likely an error in the seed's entry."))
+    if lanes is None:
+        return
+    lr = lanes.records()
+    ch_m = max(abs(r["measured_coherency"] / r["uncorrelated"] - 1) for r in lr)
+    roll = [r for r in lr if r["channel"] == "roll"]
+    roll_rho = [r[k] / r["uncorrelated"] for r in roll for k in ("rho_A5_outer", "rho_traces")]
+    meas = max(r["seed_measured_C1"] / r["uncorrelated"] for r in roll)
+    sec.finding(f"Left/right lane correlation: with the traces' measured coherency γ(Ω) the truck RMS moves at "
+                f"most {100 * ch_m:.0f} % from the uncorrelated prediction (a constant ρ, from Table A-5 or from the "
+                f"traces, as in the seed's Table A-6 reasoning, would scale roll by {min(roll_rho):.2f}-"
+                f"{max(roll_rho):.2f}, overstating the effect: the correlation sits in waves longer than the "
+                f"band sees), while the measured roll (Table C-1) is at most {meas:.2f} × linveh's: lane "
+                "correlation " + ("does not explain" if meas < 1 - ch_m else "could account for")
+                + " the linear model's over-prediction of roll.")

@@ -226,4 +226,28 @@ def build(ctx) -> Section:
         f"({upto((0.1, 'truck'))} at 0.1) — so the seed's trailer had little inertia about its c.g. or its coupling "
         "measure was different.")
     sec.table(ct)
+
+    # key findings (from the values computed above)
+    sec.finding(f"Truck body modes (bounce, pitch, roll) agree with Table D-2 within {100 * dev_body:.1f} % "
+                "(coupled undamped frequencies); the axle modes come out "
+                f"{100 * ax_lo:+.0f} to {100 * ax_hi:+.0f} % from Table D-2 with every frequency definition, most likely "
+                "because ref. 23's 'very similar' M37 model had different axle data.")
+    d_sp, d_us = sp_.damped_hz / sp_.seed_hz - 1, us_.damped_hz / us_.seed_hz - 1
+    sec.finding(f"Trailer: the coupled damped frequencies match Table D-4 (sprung {100 * d_sp:+.1f} %, unsprung "
+                f"{100 * d_us:+.1f} %), the undamped wheel-hop frequency does not "
+                f"({100 * (us_.undamped_hz / us_.seed_hz - 1):+.1f} %): the seed's value is most likely a damped "
+                f"or measured one (wheel-mode ζ = {us_.damping_ratio:.2f}).")
+    meas_front = (t3["fl"] + t3["fr"]) / sum(t3.values())
+    swap_closer = abs(front_sw - meas_front) < abs(front - meas_front)
+    sec.finding(f"Static loads: Table D-1's geometry puts {100 * front:.1f} % of the truck's weight on the front "
+                f"tires, the scales of Table 3 {100 * meas_front:.1f} %; swapping a and b gives "
+                f"{100 * front_sw:.1f} %, "
+                + ("so Table D-1's a/b labels may be interchanged. " if swap_closer else
+                   "no closer, so the swap does not explain it. ")
+                + f"linveh keeps Table D-1 as printed (the model also weighs {100 * (w_ratio - 1):+.1f} % against "
+                "the scales).")
+    if (0.1, "truck") in stats:
+        sec.finding(f"Truck-trailer coupling: with Table D-3's point sprung mass the hitch passes no force (the "
+                    "seed: under 1 % effect); giving the trailer body 10 % of its effective mass as pitch "
+                    f"inertia already changes truck RMS by up to {max(stats[(0.1, 'truck')]):.1f} %.")
     return sec

@@ -53,6 +53,35 @@ def _ceiling_rows(res, ceiling_g_peak=1.0):
     return sub
 
 
+def _bounce_peaks(d, inp=None):
+    """{level: bounce gain-peak frequency (Hz)} of a diagnosis, for one input (the first if None)."""
+    rows = [r for r in d.resonance_rows if r["channel"] == "bounce"]
+    inp = rows[0]["input"] if (inp is None and rows) else inp
+    return {r["level"]: r["peak_freq_hz"] for r in rows if r["input"] == inp}
+
+
+def _findings(sec, lin_tab, flag_tab, results, f_locked):
+    """Key findings from the linear check, the amplitude flags and the friction model's resonance shift."""
+    lr = lin_tab.records()
+    sec.finding(f"Linear equality: the sine simulation of the seed's shake sequences equals the linear frequency "
+                f"response within {max(r['max_gain_diff_pct'] for r in lr):.2g} % in gain and "
+                f"{max(r['max_phase_diff_deg'] for r in lr):.2g}° in phase (test tolerance 0.5 %).")
+    fl = flag_tab.records()
+    sec.finding("Amplitude diagnostics on the simulated sequences: "
+                + "; ".join(f"{r['vehicle']} {r['model']} model → *{r['flag']}*" for r in fl)
+                + ". The flag rule tells the three model kinds apart; the seed's measured curves have no "
+                "numbers, so its vehicles cannot be flagged here.")
+    lin_pk = _bounce_peaks(results[("trailer", "linear")][1])
+    fr_pk = _bounce_peaks(results[("trailer", "friction")][1])
+    if fr_pk and lin_pk:
+        levs = list(fr_pk)
+        lo, hi = levs[0], levs[-1]
+        sec.finding(f"Trailer with {FRICTION_LB['trailer']:g} lb suspension friction (an assumed value): the "
+                    f"body resonance moves from {fr_pk[hi]:.2f} Hz at {hi} p-p to {fr_pk[lo]:.2f} Hz at {lo} "
+                    f"(linear model {lin_pk[lo]:.2f} Hz; suspension locked: {f_locked:.2f} Hz), the seed's "
+                    "qualitative observation (departure from the linear model at small amplitude).")
+
+
 def build(ctx) -> Section:
     import matplotlib
     matplotlib.use("Agg")
@@ -210,6 +239,7 @@ def build(ctx) -> Section:
     sec.table(refit_tab)
     d_tr = results[("trailer", "friction")][1]
     sec.text("Trailer friction model, diagnostics report:\n\n```\n" + d_tr.report() + "\n```")
+    _findings(sec, lin_tab, flag_tab, results, f_locked)
     sec.text(
         "Comparison with the seed (qualitative: its figures carry no numbers). The seed's trailer data "
         "depart from the linear model at small displacement and approach it as the displacement grows; "

@@ -153,7 +153,7 @@ def _table_a4(ctx):
         "Removing more low-frequency content after trimming (filtering the 300 ft again, or a quadratic "
         f"fit) gives {hd['extra'][0]:.2f}-{hd['extra'][1]:.2f} times the seed's values: consistent with the seed's residual lacking those "
         "wavelengths, but which step (if any) the seed used cannot be told from the text.")
-    return t, res
+    return t, res, hd
 
 
 def _table_a2():
@@ -362,6 +362,48 @@ def _figures(ctx, sec):
                                "(the Gaussian with the same mean and standard deviation is the straight line)."))
 
 
+def _findings(sec, a4res, hd, trand, tfilt):
+    """Key findings from the Table A-4 results, the hard-course diagnostics and the random-profile table."""
+    def count(surface):
+        rows = [ok for row, _, ok in a4res if row["surface"] == surface]
+        return sum(rows), len(rows)
+    (s_ok, s_n), (h_ok, h_n) = count("soft"), count("hard")
+    sec.finding(f"Table A-4 (roughness statistics): {s_ok} of {s_n} soft-course rows and {h_ok} of {h_n} "
+                f"hard-course rows agree with the seed within tolerance (RMS and AA ±{TOL['rms']:.0%}, "
+                f"RMS/AA ±{TOL['ratio']}, C ±{TOL['C']:.0%}).")
+    soft15 = [(r.rms_ft / row["rms_ft"], r.ratio - row["ratio"]) for row, r, _ in a4res
+              if row["surface"] == "soft" and row["spacing_in"] == 15 and row["decimate"] == 1]
+    if soft15:
+        lo, hi = min(q for q, _ in soft15), max(q for q, _ in soft15)
+        dr = max(abs(d) for _, d in soft15)
+        within = "within" if max(abs(lo - 1), abs(hi - 1)) <= TOL["rms"] else "outside"
+        soft_rows = [row for row in S.TABLE_A4 if row["surface"] == "soft"]
+        avg = [rec["average"] for row, rec in zip(soft_rows, tfilt.records())
+               if row["spacing_in"] == 15 and row["decimate"] == 1]
+        sec.finding(f"Soft course, the 15 in lanes (left, right): linveh's RMS differs from the seed's by "
+                    f"{100 * (lo - 1):+.1f} to {100 * (hi - 1):+.1f} % ({within} the ±{TOL['rms']:.0%} "
+                    f"tolerance) with the RMS/AA ratio within {dr:.2f} of the seed's. The seed's discrete filter "
+                    "form is the likely cause: the `average` form gives {100 * (min(avg) - 1):+.1f} to {100 * (max(avg) - 1):+.1f} % (filter-forms "
+                    "table; reported, not adopted).")
+    full = [r.rms_ft / row["rms_ft"] for row, r, _ in a4res if row["surface"] == "hard" and not row["trim_ft"]]
+    cent = [r.rms_ft / row["rms_ft"] for row, r, _ in a4res if row["surface"] == "hard" and row["trim_ft"]]
+    if full and cent:
+        verdict = ("**linveh disagrees with the seed**" if h_ok < h_n else "linveh agrees with the seed")
+        sec.finding(f"Hard course: {verdict}: RMS {min(full):.2f}-{max(full):.2f} × the seed's over 400 ft and "
+                    f"{min(cent):.2f}-{max(cent):.2f} × over the centre 300 ft. Most likely reason: the hill's "
+                    "grade break (x ≈ 150-250 ft) leaves a slow residual that Equation 2's filter cannot remove "
+                    f"(50 ft window RMS {hd['win_break'][0]:.3f}-{hd['win_break'][1]:.3f} ft there, "
+                    f"{hd['win_other'][0]:.3f}-{hd['win_other'][1]:.3f} ft elsewhere); the seed's detrended "
+                    "traces evidently lacked it (a different filter or data, not identifiable from the text).")
+    rec = {row[0]: row for row in trand.rows}
+    mean_row = next(r for k, r in rec.items() if k.startswith("mean C_est/C"))
+    std_row = next(r for k, r in rec.items() if k.startswith("spread of C_est/C"))
+    ok = abs(mean_row[1] - mean_row[2]) <= mean_row[3]
+    sec.finding(f"`random_profile` re-estimated through the seed's own method gives C_est/C = {mean_row[1]:.3f} "
+                f"on average ({'within' if ok else 'OUTSIDE'} ±{mean_row[3]:.0%}), with a spread of {std_row[1]:.0%} "
+                "for a single 2000 ft trace: one trace's C is itself uncertain by that much.")
+
+
 def build(ctx) -> Section:
     """Build the terrain section (tables A-1, A-4, A-2, 1, A-5, filter forms, random profiles, ISO 8608; Figures A-2..A-6)."""
     sec = Section("Terrain: profiles, roughness and spectra (Appendix A)")
@@ -379,16 +421,17 @@ def build(ctx) -> Section:
     t1.notes = "flagged_points: values marked `repaired` or `interpolated` by the digitization (PROVENANCE.md)."
     sec.table(t1)
     ctx.progress("terrain: Table A-4")
-    t4, a4res = _table_a4(ctx)
+    t4, a4res, hd = _table_a4(ctx)
     sec.table(t4)
     ctx.progress("terrain: Table A-2, Table 1, Table A-5")
     sec.table(_table_a2())
     sec.table(_table_1(a4res))
     sec.table(_table_a5())
-    sec.table(_table_filter())
+    tfilt = sec.table(_table_filter())
     ctx.progress("terrain: random profiles, ISO 8608")
-    sec.table(_table_random(ctx))
+    trand = sec.table(_table_random(ctx))
     sec.table(_table_iso())
+    _findings(sec, a4res, hd, trand, tfilt)
     ctx.progress("terrain: figures A-2..A-6")
     _figures(ctx, sec)
     return sec

@@ -218,6 +218,44 @@ def _psd_fig(ctx, rand):
     return f, t
 
 
+def _findings(sec, e3, t6, sim_lin, c_lo, c_hi):
+    """Key findings from Tables E-3 and 6 and the seed's own simulation/linear ratios."""
+    rec = e3.records()
+    rr = [r["ratio"] for r in rec if r["input"] == "random" and r["condition"] != "soft"]
+    if rr:
+        body = [sim_lin[ch] for ch in ("bounce", "pitch")]
+        wheel_follows = abs(sim_lin["wheel"] - np.sqrt(2)) <= 0.1
+        sec.finding(
+            f"Random-input runs on a rigid surface: median linveh/seed RMS ratio {np.median(rr):.2f}. linveh's "
+            "simulation equals its linear model (tested), which reproduces the trailer's Table D-5; the seed's own "
+            "simulation "
+            "is not its linear model: its trailer soft no-soil simulation / Table D-5 = "
+            + ", ".join(f"{ch} {v:.2f}" for ch, v in sim_lin.items())
+            + f" (body {min(body):.2f}-{max(body):.2f} against √2 = {np.sqrt(2):.2f}), as if its random "
+            "generator had twice the variance (one- vs two-sided PSD)"
+            + ("." if wheel_follows else "; the wheel channel does not follow, so this stays a hypothesis."))
+    t6r = [r for r in t6.records() if r["linveh_soil_over_rigid"] is not None]
+    if t6r:
+        n_low = sum(r["linveh_soil_over_rigid"] < 1 for r in t6r)
+        n_seed = sum(r["seed_soil_over_rigid"] < 1 for r in t6r)
+        lv = [r["linveh_soil_over_rigid"] for r in t6r]
+        sd = [r["seed_soil_over_rigid"] for r in t6r]
+        sec.finding(f"Soil (Table 6, 3 mph soft): the soil model lowers {n_low} of {len(t6r)} linveh RMS values "
+                    f"(soil/rigid {min(lv):.2f}-{max(lv):.2f}); the seed's soil lowers {n_seed} of {len(t6r)} "
+                    f"({min(sd):.2f}-{max(sd):.2f})"
+                    + (": in both the soft ground isolates the vehicle." if n_low == n_seed == len(t6r) else "."))
+    act = {}
+    for r in rec:
+        if r["input"] == "actual":
+            act.setdefault("hard" if r["condition"] == "hard" else "soft", []).append(r["ratio"])
+    if "hard" in act and "soft" in act:
+        sec.finding(f"Trailer on the seed's digitized traces: linveh/seed RMS {min(act['hard']):.2f}-"
+                    f"{max(act['hard']):.2f} on the hard trailer lane but {min(act['soft']):.2f}-"
+                    f"{max(act['soft']):.2f} on the soft centre lane. Most likely reason: the soft trace departs "
+                    f"from CΩ⁻² at short wavelengths (Ω²·PSD {c_hi:.2e} ft at 0.3-1.2 cycle/ft against "
+                    f"{c_lo:.2e} ft at 0.1-0.3, {c_hi / c_lo:.1f}×), which the seed's undescribed tape preprocessing may have removed.")
+
+
 def build(ctx) -> Section:
     """Build the time-domain section (about 20-60 s; ``ctx.quick`` shortens the runs)."""
     from ..nonlinear import table_2_check
@@ -281,6 +319,7 @@ def build(ctx) -> Section:
         "towards its end, Appendix B).")
     t6.notes += (f" With soil every linveh RMS is {'lower' if soil_dir else 'NOT always lower'} than "
                  "without (the seed's direction: the soil isolates).")
+    _findings(sec, e3, t6, sim_lin, c_lo, c_hi)
     sec.text(f"Figure 55 (240-250 ft): mean predicted sinkage {s55['mean_sinkage_in']:.2f} in, mean "
              f"residual rut {s55['mean_rut_in']:.2f} in (= Y_max (1 - P/R)), max sinkage "
              f"{s55['max_sinkage_in']:.2f} in. The seed's measured sinkage exists only as a plot; the seed "
