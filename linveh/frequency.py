@@ -81,7 +81,7 @@ _PSD_UNIT = {"g": "g^2/Hz", "rad/s^2": "(rad/s^2)^2/Hz", "rad/s²": "(rad/s^2)^2
 #: Largest M·N·K of one matrix product in :func:`_matmul`: OpenBLAS runs smaller products
 #: on one thread (its threshold is 4·65536); a threaded product of this size waits for a
 #: second core and took 4-8 ms instead of 0.07 ms on a loaded 2-core machine.
-_BLAS_ONE_THREAD_MNK = 1 << 18
+_BLAS_ONE_THREAD_MNK = 1 << 15
 
 
 def _matmul(A, B):

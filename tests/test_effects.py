@@ -232,3 +232,77 @@ def test_bad_inputs():
                        "channel": ["roll"]})
     with pytest.raises(ValueError, match="vehicle"):
         VehicleModel("bus")
+
+
+# --------------------------------------------------------------------------- predict_rms paths
+RMS_CASES = [
+    ("trailer", ()), ("truck", ()),
+    ("trailer", (("suspension_friction", {"friction_lb": 75.0}),)),
+    ("truck", (("suspension_friction", {"friction_lb": 225.0}),)),
+    ("trailer", (("tire_envelopment", {"length_in": 27.0}),)),
+    ("truck", (("lane_coherence", {"gamma": 0.5}), ("input_scale", {"C_scale": 0.5, "exponent_change": -0.5}))),
+    ("truck", (("bump_stop", {"gap_in": 0.15, "k_lb_in": 2500.0}),)),
+    ("trailer", (("soil_compliance", {"k_lb_in": 300.0, "c_lb_s_in": 75.0}),)),
+]
+
+
+@pytest.mark.parametrize("veh,effects", RMS_CASES)
+def test_predict_rms_fast_path_equals_psd_path(veh, effects):
+    """The fast frequency path of predict_rms equals the PSD path (200 points/decade) within 0.1 %
+    at the seed's Table C-1 conditions, and both are within 0.1 % of a converged integral (4000 points/decade;
+    measured: ≤ 0.04 %, the largest with stiff equivalent-linear elements)."""
+    m = VehicleModel(veh, effects=effects)
+    assert m._rms_fast_path_ok()
+    fref = np.geomspace(0.318, 31.8, 8001)
+    for surf, v in ((HARD, 3.0), (HARD, 6.0), (SOFT, 3.0)):
+        new, old = m.predict_rms(surf, v), m._predict_rms_psd_path(surf, v)
+        assert set(new) == set(old) == set(effects_base.CHANNELS[veh])
+        ref = {c: math.sqrt(np.trapezoid(p, fref))
+               for c, p in m.predict_psd(surf, v, fref, with_processing=False).items()}
+        for c in old:
+            assert new[c] == pytest.approx(old[c], rel=1e-3)
+            assert new[c] == pytest.approx(ref[c], rel=1e-3)
+            assert old[c] == pytest.approx(ref[c], rel=1e-3)
+
+
+def test_predict_rms_fast_path_resolves_truck_lag_at_low_speed():
+    """At 0.5 mph the truck's wheelbase-lag ripple (period V/wheelbase = 0.08 Hz) is finer than the
+    200 points/decade log grid at the band's top; the fast path's lag-resolving grid converges."""
+    m = VehicleModel("truck")
+    from linveh.frequency import default_grid
+    wb = float(np.ptp(m.structure().tire_x_in))
+    f = default_grid(0.5, wheelbase_in=wb, points_per_decade=1600, points_per_lag_period=64)
+    ref = {c: math.sqrt(np.trapezoid(p, f)) for c, p in m.predict_psd(HARD, 0.5, f).items()}
+    new = m.predict_rms(HARD, 0.5)
+    for c in ref:
+        assert new[c] == pytest.approx(ref[c], rel=1e-3)
+
+
+@pytest.mark.parametrize("veh", ["trailer", "truck"])
+def test_predict_rms_base_model_is_frequency_predict_rms(veh):
+    """Without effects, on a rigid surface, the workbench's RMS is linveh.frequency.predict_rms (Table D-5)."""
+    from linveh.frequency import predict_rms
+    for v in (3.0, 6.0):
+        got = VehicleModel(veh).predict_rms(HARD, v)
+        ref = predict_rms(HARD["C_ft"], v, vehicle=veh)
+        assert set(got) == set(ref)
+        for c in ref:
+            assert got[c] == pytest.approx(ref[c], rel=1e-12)
+
+
+def test_predict_rms_extra_psd_keeps_psd_path():
+    """An extra_psd hook (hitch coupling) cannot be expressed as a mean square: the PSD path is used."""
+    m = VehicleModel("trailer").with_effect("hitch_coupling", transfer=1.0)
+    assert not m._rms_fast_path_ok()
+    assert m.predict_rms(HARD, 3.0) == m._predict_rms_psd_path(HARD, 3.0)
+    assert m.predict_rms(HARD, 3.0)["pitch"] > VehicleModel("trailer").predict_rms(HARD, 3.0)["pitch"]
+
+
+def test_predict_rms_bad_input():
+    m = VehicleModel("truck")
+    with pytest.raises(ValueError, match="speed_mph"):
+        m.predict_rms(HARD, 0.0)
+    with pytest.raises(ValueError, match="band_hz"):
+        m.predict_rms(HARD, 3.0, band_hz=(10.0, 1.0))
+    with pytest.raises(ValueError, match="C_ft"):
+        m.predict_rms({"name": "x", "C_ft": -1.0}, 3.0)

@@ -44,6 +44,10 @@ Prediction path (fast, frequency domain). For one surface and speed:
 5. additional input paths (``extra_psd``, e.g. hitch motion) and the processing
    (``process_psd`` hooks, then the ``processing`` argument).
 
+RMS values (:meth:`VehicleModel.predict_rms`) take steps 1–3, then
+:func:`linveh.frequency.predict_rms` on the linearized structure (no PSD
+processing; models with an ``extra_psd`` hook integrate the PSDs of step 5).
+
 References: seed = NASA CR-1399 (1969). Equivalent linearization: Caughey, T. K.
 (1963) "Equivalent linearization techniques", J. Acoust. Soc. Am. 35, 1706;
 Roberts & Spanos (1990) *Random Vibration and Statistical Linearization*.
@@ -739,11 +743,66 @@ class VehicleModel:
         return psd
 
     def predict_rms(self, surface, speed_mph, band_hz=SEED_BAND_HZ, processing=None):
-        """RMS accelerations in a band (g, rad/s²): √∫ PSD df (trapezoid, log grid of 200 points/decade).
+        """RMS accelerations in a band, with all effects.
 
-        RMS values are properties of the motion (the seed read them from APDs of the
-        records), so processing effects (the analyser's smoothing) and ``processing``
-        do not apply.
+        Parameters
+        ----------
+        surface : Surface
+            As :meth:`predict_psd`.
+        speed_mph : float
+            Speed (mph), > 0.
+        band_hz : (float, float)
+            Integration band (Hz), default the seed's 0.318–31.8 Hz (2–200 rad/s).
+        processing : None, callable or dict, optional
+            Accepted for the workbench contract and ignored: RMS values are properties
+            of the motion (the seed read them from APDs of the records), so processing
+            effects (the analyser's smoothing) and ``processing`` do not apply.
+
+        Returns
+        -------
+        dict
+            Channel (bounce, pitch, wheel | bounce, pitch, roll) -> RMS (g, rad/s²).
+
+        Notes
+        -----
+        Path. The structure with soil, the input filter and the coherence
+        (:meth:`_linear_parts`) and, for amplitude-dependent effects, the structure
+        linearized at its equivalent-linear fixed point (:meth:`_equivalent_random`,
+        unchanged) are passed to :func:`linveh.frequency.predict_rms`, the cached
+        fast path (lag-kernel mean squares on :func:`linveh.frequency.default_grid`:
+        400 log points per decade plus a lag-resolving linear grid). Processing
+        hooks (``process_psd``) act on PSDs only and do not enter an RMS, so they do
+        not stop the fast path. Effects that add further input paths as PSDs
+        (an ``extra_psd`` hook, e.g. hitch coupling) cannot be expressed there:
+        such models keep the PSD path of :meth:`_predict_rms_psd_path` (log grid of
+        200 points per decade, trapezoid). The two paths agree within 0.1 % on the
+        seed's Table C-1 conditions for every catalog effect at default and other
+        values (measured ≤ 0.044 %, tested); both are within 0.04 % of a converged
+        integral there. Below about 1 mph the 200-per-decade log grid under-resolves
+        the truck's wheelbase-lag ripple (period V/wheelbase in Hz; 1.4 % error at
+        0.5 mph), which the fast path's grid resolves (≤ 0.02 %, tested).
+        """
+        if not self._rms_fast_path_ok():
+            return self._predict_rms_psd_path(surface, speed_mph, band_hz)
+        from linveh.frequency import predict_rms
+        speed = float(speed_mph)
+        if not (math.isfinite(speed) and speed > 0):
+            raise ValueError(f"speed_mph: expected a number > 0, got {speed_mph!r}")
+        _band_grid(band_hz)                                   # validate, naming the argument
+        C = _surface_C(surface)
+        s, filt, coh = self._linear_parts(surface)
+        s, _ = self._equivalent_random(s, C, speed, filt, coh)
+        r = predict_rms(C, speed, coherence=coh, band_hz=band_hz, structure=s, input_filter=filt)
+        return {ch: float(r[ch]) for ch in CHANNELS[self.vehicle] if ch in r}
+
+    def _rms_fast_path_ok(self) -> bool:
+        """Whether :meth:`predict_rms` can use :func:`linveh.frequency.predict_rms` (no ``extra_psd`` hook)."""
+        return all(type(e).extra_psd is Effect.extra_psd for e, _ in self._effects)
+
+    def _predict_rms_psd_path(self, surface, speed_mph, band_hz=SEED_BAND_HZ):
+        """RMS (g, rad/s²) through :meth:`predict_psd`: √∫ PSD df, trapezoid on a log grid of 200 points/decade.
+
+        The general path (any hook, including ``extra_psd``); processing does not apply.
         """
         f = _band_grid(band_hz)
         psd = self.predict_psd(surface, speed_mph, f, with_processing=False)
