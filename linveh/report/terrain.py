@@ -383,7 +383,7 @@ def _findings(sec, a4res, hd, trand, tfilt):
         sec.finding(f"Soft course, the 15 in lanes (left, right): linveh's RMS differs from the seed's by "
                     f"{100 * (lo - 1):+.1f} to {100 * (hi - 1):+.1f} % ({within} the ±{TOL['rms']:.0%} "
                     f"tolerance) with the RMS/AA ratio within {dr:.2f} of the seed's. The seed's discrete filter "
-                    "form is the likely cause: the `average` form gives {100 * (min(avg) - 1):+.1f} to {100 * (max(avg) - 1):+.1f} % (filter-forms "
+                    f"form is the likely cause: the `average` form gives {100 * (min(avg) - 1):+.1f} to {100 * (max(avg) - 1):+.1f} % (filter-forms "
                     "table; reported, not adopted).")
     full = [r.rms_ft / row["rms_ft"] for row, r, _ in a4res if row["surface"] == "hard" and not row["trim_ft"]]
     cent = [r.rms_ft / row["rms_ft"] for row, r, _ in a4res if row["surface"] == "hard" and row["trim_ft"]]
