@@ -141,6 +141,15 @@ def _apply_processing(f, psd, processing):
                      f"got {processing!r}")
 
 
+def _accepts_run_kind(model) -> bool:
+    """Whether ``model.predict_psd`` takes ``run_kind=`` (linveh's VehicleModel does)."""
+    import inspect
+    try:
+        return "run_kind" in inspect.signature(model.predict_psd).parameters
+    except (TypeError, ValueError):
+        return False
+
+
 def _chain_processing(model, f, meas):
     """Apply the model's measurement-chain effects (``process_psd`` hooks) to a measured ride PSD.
 
@@ -424,8 +433,13 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None) -
             progress(f"compare: run {run.id} ({run.kind})")
         if run.kind == "ride":
             f, meas, _ = measured_ride_psd(run, processing)
-            meas = _chain_processing(model, f, meas)
-            pred = model.predict_psd(mset.surfaces[run.surface], run.speed_mph, f, processing=processing)
+            surf = mset.surfaces[run.surface]
+            if _accepts_run_kind(model):
+                # the model leaves out measurement-chain effects that a ride record does not pass through
+                pred = model.predict_psd(surf, run.speed_mph, f, processing=processing, run_kind="ride")
+            else:
+                meas = _chain_processing(model, f, meas)
+                pred = model.predict_psd(surf, run.speed_mph, f, processing=processing)
             n0 = len(cells)
             _spectral_cells(run, f, meas, {c: np.asarray(pred[c], float) for c in meas}, bands, band_hz,
                             cells, chans, skipped)
