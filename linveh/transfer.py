@@ -28,6 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._validate import positive
+
 __all__ = ["elevation_response", "road_tf", "road_tfs", "bode", "coupling_check", "CouplingRow", "BodeData", "as_system", "acceleration_output_names"]
 
 _CHUNK = 4096
@@ -310,8 +312,7 @@ class CouplingRow:
 
 def _band_rms(H, S_u, G, f):
     """sqrt(int diag(H S_u H^H) G df): H (no, nt, nf), S_u (nf, nt, nt), G (nf,)."""
-    Y = np.einsum("otf,fts,ost->of", H, S_u, np.conj(H).transpose(0, 2, 1).transpose(0, 2, 1)).real \
-        if False else np.einsum("otf,fts,osf->of", H, S_u, np.conj(H)).real
+    Y = np.einsum("otf,fts,osf->of", H, S_u, np.conj(H)).real
     return np.sqrt(np.trapezoid(Y * G[None, :], f, axis=-1))
 
 
@@ -350,10 +351,8 @@ def coupling_check(speed_mph=3.0, C_ft=0.000232, band_hz=(0.318, 31.8), n_f=8000
     """
     from .models import structure
     from .spectral_inputs import elevation_psd_in2, input_csd
-    if not (np.isfinite(speed_mph) and speed_mph > 0):
-        raise ValueError(f"speed_mph must be > 0, got {speed_mph!r}")
-    if not (np.isfinite(C_ft) and C_ft > 0):
-        raise ValueError(f"C_ft must be > 0, got {C_ft!r}")
+    speed_mph = positive(speed_mph, "speed_mph", "mph")
+    C_ft = positive(C_ft, "C_ft", "ft")
     lo, hi = band_hz
     if not (0 < lo < hi):
         raise ValueError(f"band_hz must be (lo, hi) with 0 < lo < hi, got {band_hz!r}")

@@ -60,6 +60,7 @@ from dataclasses import replace as _dc_replace
 
 import numpy as np
 
+from linveh._validate import positive
 from linveh.params import ParameterSet
 from linveh.units import G_IN_S2
 
@@ -710,9 +711,7 @@ class VehicleModel:
             (g²/Hz, (rad/s²)²/Hz) on ``f_hz``.
         """
         from linveh.frequency import predict_psd
-        speed = float(speed_mph)
-        if not (math.isfinite(speed) and speed > 0):
-            raise ValueError(f"speed_mph: expected a number > 0, got {speed_mph!r}")
+        speed = positive(speed_mph, "speed_mph", "mph")
         f = np.asarray(f_hz, dtype=float).ravel()
         C = _surface_C(surface)
         s, filt, coh = self._linear_parts(surface)
@@ -785,9 +784,7 @@ class VehicleModel:
         if not self._rms_fast_path_ok():
             return self._predict_rms_psd_path(surface, speed_mph, band_hz)
         from linveh.frequency import predict_rms
-        speed = float(speed_mph)
-        if not (math.isfinite(speed) and speed > 0):
-            raise ValueError(f"speed_mph: expected a number > 0, got {speed_mph!r}")
+        speed = positive(speed_mph, "speed_mph", "mph")
         _band_grid(band_hz)                                   # validate, naming the argument
         C = _surface_C(surface)
         s, filt, coh = self._linear_parts(surface)
