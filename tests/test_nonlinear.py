@@ -253,6 +253,27 @@ def test_constant_q_scan_of_white_noise_is_flat():
     assert np.allclose(flat.psd, 1.0, rtol=0.01)
 
 
+def test_truck_rear_memory_starts_at_the_front_static_memory():
+    """Regression: the delayed-memory inputs were read from uninitialized memory at t = 0,
+    so the static start (and every later sample) changed from run to run."""
+    from linveh.models import structure
+    from linveh.nonlinear.core import rear_pairs
+    from linveh.nonlinear.simulate import resolve_soil
+    st = structure("truck")
+    sp = resolve_soil("truck", "seed")
+    t = np.arange(301) * 0.001
+    rng = np.random.default_rng(1)
+    zr = np.cumsum(rng.standard_normal((4, t.size)), axis=1) * 1e-3
+    vr = np.gradient(zr, t, axis=1)
+    runs = [run(st, t, zr, vr, soil=sp, speed_mph=3.0) for _ in range(3)]
+    pairs = rear_pairs(st)
+    for sim in runs:
+        for k, ir in enumerate(sorted(pairs)):
+            # the rear wheel starts on soil compacted to the front wheel's static Y_max
+            assert sim.old_in[k, 0] == pytest.approx(sim.ymax_in[pairs[ir], 0], abs=1e-12)
+        np.testing.assert_array_equal(sim.states, runs[0].states)
+
+
 @pytest.mark.slow
 def test_truck_fast_matches_ivp_with_rear_memory():
     kw = dict(duration_s=2.6, discard_s=0.5, seed=5, soil="seed")

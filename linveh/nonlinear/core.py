@@ -654,23 +654,30 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
     n_samp = t.size
     n_steps = (n_samp - 1) * nsub
     # inputs on the internal grid (linear interpolation = FOH of the samples)
+    # (zeros: the delayed-memory rows are filled below and on the fly)
     if nsub > 1:
         ti = t[0] + h * np.arange(n_steps + 1)
-        U = np.empty((lay.nu, n_steps + 1))
+        U = np.zeros((lay.nu, n_steps + 1))
         for i in range(nt_t):
             U[i] = np.interp(ti, t, zr[i])
             U[nt_t + i] = np.interp(ti, t, vr[i])
     else:
-        U = np.empty((lay.nu, n_steps + 1))
+        U = np.zeros((lay.nu, n_steps + 1))
         U[:nt_t] = zr
         U[nt_t:2 * nt_t] = vr
     # initial state
     u0 = U[:, 0].copy()
     if rear_list:
-        # rear soil meets soil compacted by the front wheel at static equilibrium
-        xs, _ = static_state(sysw, u0)
-        for k, ir in enumerate(rear_list):
-            u0[2 * nt_t + k] = xs[soils[pairs[ir]].i_m]
+        # rear soil meets soil compacted by the front wheel at static equilibrium: a
+        # fixed point (the front memory depends on the rear load through the body),
+        # started from virgin soil under the rear wheels
+        front_m = [soils[pairs[ir]].i_m for ir in rear_list]
+        for _ in range(20):
+            xs, _ = static_state(sysw, u0)
+            prev = u0[2 * nt_t:].copy()
+            u0[2 * nt_t:] = xs[front_m]
+            if np.abs(u0[2 * nt_t:] - prev).max() <= 1e-12 * (1.0 + np.abs(prev).max()):
+                break
         U[2 * nt_t:, :] = u0[2 * nt_t:, None]
     if x0 is None:
         xi, modes = static_state(sysw, u0)
