@@ -142,6 +142,32 @@ def test_friction_equivalent_damping_fixed_point():
     assert m.nonlinear_options() == {"susp_friction_lb": Fr}
 
 
+def test_friction_sine_describing_function_is_the_first_harmonic_of_the_hysteresis_loop():
+    """k_eq, c_eq against a direct Fourier analysis of the elasto-plastic force under x = X sin(ωt)."""
+    from linveh.effects.suspension_friction import sine_describing_function
+    F_lb, k, w = 30.0, 5000.0, 2 * np.pi * 2.0
+    xy = F_lb / k
+    n = 20000
+    th = np.linspace(0, 4 * np.pi, 2 * n, endpoint=False)      # two cycles: the second is periodic
+    for X in (0.5 * xy, 1.2 * xy, 3.0 * xy, 40.0 * xy):
+        x = X * np.sin(th)
+        e, f = 0.0, np.empty_like(x)
+        for i in range(x.size):                                   # stick spring + slider, return mapping
+            de = x[i] - (x[i - 1] if i else 0.0)
+            e = np.clip(e + de, -xy, xy)
+            f[i] = k * e
+        th2, f2 = th[n:], f[n:]
+        a1 = 2 * np.mean(f2 * np.sin(th2)) / X                    # in phase with x: stiffness
+        b1 = 2 * np.mean(f2 * np.cos(th2)) / (X * w)              # in phase with x': damping
+        k_eq, c_eq = sine_describing_function(F_lb, k, np.array([X]), np.array([w]))
+        assert k_eq[0] == pytest.approx(a1, rel=2e-3, abs=1e-3 * k)
+        assert c_eq[0] == pytest.approx(b1, rel=2e-3, abs=1e-6 * k / w)
+    # large amplitude: the pure Coulomb limit 4F/(π ω X)
+    k_eq, c_eq = sine_describing_function(F_lb, k, np.array([1e4 * xy]), np.array([w]))
+    assert c_eq[0] == pytest.approx(4 * F_lb / (math.pi * w * 1e4 * xy), rel=1e-3)
+    assert k_eq[0] < 1e-3 * k
+
+
 def test_bump_stop_equivalent_stiffness():
     from scipy.special import erfc
     m = VehicleModel("trailer").with_effect("bump_stop", gap_in=0.2, k_lb_in=2000.0)

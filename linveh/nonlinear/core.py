@@ -56,6 +56,11 @@ __all__ = ["run", "SimData", "SwitchingElement", "TireContact", "SoilElement",
            "SuspensionFriction", "BumpStop", "PWASystem", "SimulationError"]
 
 
+#: Default stick stiffness of the suspension friction element, as a multiple of the
+#: suspension spring rate (shared with the workbench's describing function).
+STICK_STIFFNESS_FACTOR = 100.0
+
+
 class SimulationError(RuntimeError):
     """The simulation became unstable or produced non-finite numbers."""
 
@@ -540,7 +545,7 @@ def build_system(struct, *, soil=None, speed_mph=None, lift_off=True, susp_frict
     if susp_friction_lb is not None:
         Fc = np.broadcast_to(np.asarray(susp_friction_lb, float), (ns,))
         ks = np.broadcast_to(np.asarray(
-            susp_k_stick if susp_k_stick is not None else 100.0 * np.asarray(struct.k_susp, float),
+            susp_k_stick if susp_k_stick is not None else STICK_STIFFNESS_FACTOR * np.asarray(struct.k_susp, float),
             float), (ns,))
         for j in range(ns):
             elements.append(SuspensionFriction(struct.susp[j], S[j], Fc[j], ks[j]))

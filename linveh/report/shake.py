@@ -183,12 +183,13 @@ def build(ctx) -> Section:
     df_tab = Table("shake_df_check", "Friction model: workbench describing function vs sine simulation (bounce)",
                    ["vehicle", "level", "input", "max_gain_diff_pct", "median_gain_diff_pct"],
                    notes="`linveh.effects` VehicleModel with the same suspension_friction force, "
-                         "`shake_gains` (describing-function linearization, c_eq = 4F/(π·ω·X)) against the "
-                         "elasto-plastic friction simulation of this section. The describing function keeps only "
-                         "the fundamental and adds only an equivalent damping: where the suspension sticks for "
-                         "part of the cycle (the truck's 100 lb at 0.1-0.3 g) the real element also stiffens, so "
-                         "the two part by tens of per cent there; with mostly slipping friction (the trailer) "
-                         "they agree within a few per cent.")
+                         "`shake_gains` (describing-function linearization of the elasto-plastic element: stick "
+                         "spring in series with the slider, the element the sine simulation runs; see "
+                         "linveh/effects/suspension_friction.py) against the friction simulation of this section. "
+                         "The describing function keeps only the fundamental: the largest gaps sit on the sharp, "
+                         "lightly damped resonance of the suspension-locked vehicle (truck near 3 Hz), where the "
+                         "gain is most sensitive to how much of each cycle the suspension slips; elsewhere the "
+                         "two agree within about 1 %.")
     try:
         from linveh.effects.base import VehicleModel
     except ImportError:  # pragma: no cover - the workbench is optional here
