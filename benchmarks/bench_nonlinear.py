@@ -5,7 +5,9 @@ In one run:
    method="fast" vs method="ivp" (control.input_output_response with its defaults) -> ratio;
 2. truck, same course and soil, 25 s: fast wall time;
 3. accuracy of fast (and ivp defaults) against a tight-tolerance reference
-   (the same nlsys, LSODA rtol 1e-8, atol 1e-10) on a 3 s run: RMS and peak errors (%).
+   (the same nlsys, LSODA rtol 1e-8, atol 1e-10) on a 3 s run: RMS and peak errors (%);
+4. trailer, rigid soft course at 6 mph with 30 lb suspension friction and bump stops
+   (0.15 in, 3000 lb/in), 10 s: fast vs ivp defaults -> ratio and RMS difference.
 
 Run: ``python benchmarks/bench_nonlinear.py`` (prints a table; about 1-2 minutes).
 """
@@ -57,6 +59,15 @@ def main():
 
     for Cx, dur in ((C, 3.0), (4 * C, 2.0)):
         _accuracy(Cx, dur)
+
+    opts = dict(susp_friction_lb=30.0, bump_stop=dict(gap_in=0.15, k_lb_in=3000.0))
+    kw2 = dict(duration_s=10.0, discard_s=1.0, seed=3, **opts)
+    ff, t_ff = _t(lambda: linveh.simulate("trailer", 6.0, C, method="fast", **kw2))
+    fi, t_fi = _t(lambda: linveh.simulate("trailer", 6.0, C, method="ivp", **kw2))
+    dr = max(abs(fi.rms()[k] / v - 1) for k, v in ff.rms().items()) * 100
+    print(f"trailer rigid 6 mph, friction 30 lb + bump stops, 10 s: fast {t_ff:.3f} s, ivp(defaults) "
+          f"{t_fi:.3f} s, ratio {t_fi / t_ff:.1f}x; max RMS difference {dr:.3f} % "
+          f"({ff.sim.n_events} mode switches)")
 
 
 def _accuracy(C, dur):

@@ -116,7 +116,6 @@ def test_fast_matches_ivp_defaults():
 
 @pytest.mark.slow
 def test_fast_matches_tight_reference():
-    import control
     from linveh.nonlinear.nlsys import vehicle_nlsys
     st = structure("trailer")
     soil = SoilParams.from_seed("trailer")
@@ -124,14 +123,38 @@ def test_fast_matches_tight_reference():
     zr, vr, _ = road_inputs(st, 3.0, t, 4 * sv.C_SIMULATION["soft"], rng=np.random.default_rng(11))
     d = run(st, t, zr, vr, soil=soil, speed_mph=3.0)
     assert d.n_events > 0
-    sysn = vehicle_nlsys(st, soil, 3.0)
-    ref = control.input_output_response(sysn, t, np.vstack([zr, vr]), X0=d.states[:, 0],
-                                        solve_ivp_method="LSODA",
+    _assert_matches_tight_reference(st, t, np.vstack([zr, vr]), d, vehicle_nlsys(st, soil, 3.0), skip=200)
+
+
+def _assert_matches_tight_reference(st, t, U, d, sysn, skip):
+    """The fast run ``d`` against the nlsys under LSODA rtol 1e-8: RMS within 1 %, peaks within 5 %."""
+    import control
+    ref = control.input_output_response(sysn, t, U, X0=d.states[:, 0], solve_ivp_method="LSODA",
                                         solve_ivp_kwargs=dict(rtol=1e-8, atol=1e-10))
     for i, ch in enumerate(st.outputs):
-        a, b = d.outputs[ch][200:], ref.outputs[i][200:]
+        a, b = d.outputs[ch][skip:], ref.outputs[i][skip:]
         assert _rms(a) == pytest.approx(_rms(b), rel=0.01), ch
         assert np.abs(a).max() == pytest.approx(np.abs(b).max(), rel=0.05), ch
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("vehicle", ["trailer", "truck"])
+def test_fast_matches_tight_reference_with_friction_and_bump_stops(vehicle):
+    """The nlsys (smooth-blend) friction and bump stop against the exact hybrid core, on a road that
+    makes the suspensions stick, slip and hit their stops."""
+    from linveh.nonlinear.nlsys import vehicle_nlsys
+    st = structure(vehicle)
+    t = np.arange(0, 1.5 + 1e-9, 0.001)
+    zr, vr, _ = road_inputs(st, 6.0, t, sv.C_SIMULATION["soft"], rng=np.random.default_rng(3))
+    opts = dict(susp_friction_lb=30.0, bump_stop=dict(gap_in=0.15, k_lb_in=3000.0))
+    d = run(st, t, zr, vr, **opts)
+    assert d.n_events > 20
+    assert np.any(np.abs(d.susp_defl_in) > 0.15)                   # the stops are hit
+    _assert_matches_tight_reference(st, t, np.vstack([zr, vr]), d, vehicle_nlsys(st, **opts), skip=300)
+    # and through simulate(method="ivp")
+    r = simulate(vehicle, 6.0, sv.C_SIMULATION["soft"], duration_s=0.6, discard_s=0.1, seed=3,
+                 method="ivp", **opts)
+    assert np.all(np.isfinite(r.outputs))
 
 
 @pytest.mark.slow

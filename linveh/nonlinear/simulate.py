@@ -30,6 +30,10 @@ __all__ = ["simulate", "resolve_soil"]
 _DT_INT_S = 1e-3
 
 
+#: ``run`` options that the ``ivp`` method's nlsys also models.
+_IVP_OPTIONS = {"susp_friction_lb", "susp_k_stick", "bump_stop"}
+
+
 def resolve_soil(vehicle, soil):
     """``None`` | ``"seed"`` | SoilParams -> SoilParams or None (ValueError otherwise)."""
     if soil is None:
@@ -137,10 +141,11 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     notes = []
     outputs = sim.outputs
     if method == "ivp":
-        if run_kwargs:
-            raise ValueError(f"method: 'ivp' supports tire lift-off and soil only, not {sorted(run_kwargs)}")
+        unsupported = sorted(set(run_kwargs) - _IVP_OPTIONS)
+        if unsupported:
+            raise ValueError(f"method: 'ivp' supports {sorted(_IVP_OPTIONS)}, not {unsupported}")
         from .nlsys import vehicle_nlsys
-        sysn = vehicle_nlsys(st, sp, V, lift_off=lift_off)
+        sysn = vehicle_nlsys(st, sp, V, lift_off=lift_off, **run_kwargs)
         U = [zr, vr]
         if sp is not None and sim.old_in is not None and sim.old_in.shape[0]:
             U += [sim.old_in, np.gradient(sim.old_in, t, axis=1)]
