@@ -227,6 +227,10 @@ def build(ctx) -> Section:
         "measure was different.")
     sec.table(ct)
 
+    ctx.progress("models: a/b swap check")
+    swap_tab, swap_votes = _ab_swap_table(mt_tk)
+    sec.table(swap_tab)
+
     # key findings (from the values computed above)
     sec.finding(f"Truck body modes (bounce, pitch, roll) agree with Table D-2 within {100 * dev_body:.1f} % "
                 "(coupled undamped frequencies); the axle modes come out "
@@ -245,9 +249,61 @@ def build(ctx) -> Section:
                 + ("so Table D-1's a/b labels may be interchanged. " if swap_closer else
                    "no closer, so the swap does not explain it. ")
                 + f"linveh keeps Table D-1 as printed (the model also weighs {100 * (w_ratio - 1):+.1f} % against "
-                "the scales).")
+                "the scales). "
+                + (f"The seed's own model results side with the printed a/b: of its {sum(swap_votes.values())} "
+                   f"body-mode and linear-RMS numbers that depend on a/b, {swap_votes['printed']} are closer "
+                   f"with a/b as printed, {swap_votes['swapped']} with them swapped (a/b swap table), so its "
+                   "analyses most likely used the printed geometry."
+                   if swap_votes["printed"] > swap_votes["swapped"] else
+                   f"The seed's own model results side with the swapped a/b on {swap_votes['swapped']} of "
+                   f"{sum(swap_votes.values())} numbers that depend on a/b (a/b swap table)."))
     if (0.1, "truck") in stats:
         sec.finding(f"Truck-trailer coupling: with Table D-3's point sprung mass the hitch passes no force (the "
                     "seed: under 1 % effect); giving the trailer body 10 % of its effective mass as pitch "
                     f"inertia already changes truck RMS by up to {max(stats[(0.1, 'truck')]):.1f} %.")
     return sec
+
+
+def _ab_swap_table(mt_printed):
+    """The truck with Table D-1's a and b as printed and swapped, against the seed's model results.
+
+    Returns the Table and the vote count {"printed": n, "swapped": n} (which geometry comes closer to
+    each seed number: Table D-2 body modes, Table D-5 truck RMS).
+    """
+    from ..frequency import predict_rms
+    from ..models import modal_table, structure
+    from ..data import seed_values as sv
+    st = structure("truck")
+    a, b = st.params.value("a"), st.params.value("b")
+    swapped = st.params.replace(a=b, b=a)
+    mt_sw = modal_table("truck", params=swapped)
+    tab = Table("ab_swap_check", "Truck with Table D-1's a/b as printed and swapped, against the seed's own "
+                "model results", ["quantity", "seed", "printed_ab", "swapped_ab", "ratio_printed",
+                                  "ratio_swapped", "closer"],
+                notes=f"Table D-1: a = {a:g} in (c.g. behind the front axle), b = {b:g} in. Swapping them moves "
+                      "the static front load to the scales' value (static loads table); this table asks which "
+                      "geometry the seed's own model results (Table D-2 body modes, coupled undamped; Table D-5 "
+                      "truck RMS, uncorrelated tracks, C of Table D-5) agree with. Diagnostic only: linveh keeps "
+                      "Table D-1 as printed either way.")
+    votes = {"printed": 0, "swapped": 0}
+
+    def add(name, seed, x0, x1, counted=True):
+        r0, r1 = x0 / seed, x1 / seed
+        if counted:
+            closer = "printed" if abs(np.log(r0)) <= abs(np.log(r1)) else "swapped"
+            votes[closer] += 1
+        else:
+            closer = "not counted: the seed's entry is not sqrt(C)-consistent (frequency section)"
+        tab.add(name, seed, x0, x1, r0, r1, closer)
+
+    for mode in ("body_bounce", "body_pitch"):          # roll does not depend on a/b
+        r0, r1 = mt_printed.row(mode), mt_sw.row(mode)
+        add(f"Table D-2 {mode} (Hz)", r0.seed_hz, r0.undamped_hz, r1.undamped_hz)
+    for (surface, speed), ref in sv.TABLE_D5["truck"].items():
+        C = sv.C_LINEAR[surface]
+        p0 = predict_rms(C, speed, vehicle="truck")
+        p1 = predict_rms(C, speed, vehicle="truck", params=swapped)
+        for ch in ("bounce", "pitch"):
+            add(f"Table D-5 {surface} {speed:g} mph {ch}", ref[ch], float(p0[ch]), float(p1[ch]),
+                counted=not (surface == "hard" and ch == "bounce"))
+    return tab, votes
