@@ -13,6 +13,6 @@ def test_terrain_section_builds(tmp_path):
     assert len(tables["table_A4"].rows) == 13 and len(tables["table_A2"].rows) == 10
     assert any(c.startswith("seed_") for c in tables["table_A4"].columns)
     figs = [it for it in sec.items if isinstance(it, Figure)]
-    assert len(figs) == 5
+    assert len(figs) == 6
     for f in figs:
         assert (tmp_path / f.path).is_file()

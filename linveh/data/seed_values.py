@@ -82,9 +82,11 @@ TABLE_1 = {
 #: row labels; rows are read as (left-T, right-T, left-right), T the trailer lane:
 #: the adjacent pairs first, the outer (left-right) pair, least correlated, last.
 #: The seed's own normalized co-spectra (Tables A-14/A-15, columns CO-LR, CO-LT,
-#: CO-RT) support this order: averaged below 0.05 cycle/ft, where the detrended
-#: variance lies, they rank LT > RT > LR on both courses (soft .75/.51/.46, hard
-#: .84/.73/.71, as read from the OCR). surface -> list of 3.
+#: CO-RT; digitized in linveh/data/cross_spectra) support this order: averaged
+#: below 0.05 cycle/ft, where the detrended variance lies, they rank LT > RT > LR
+#: on both courses (soft .877/.701/.532, hard .876/.728/.726 -- on the hard course
+#: RT exceeds LR by only .002, and including the .0500 row reverses the two).
+#: surface -> list of 3.
 TABLE_A5 = {"hard": [0.798, 0.788, 0.574], "soft": [0.390, 0.350, 0.285]}
 
 #: Table A-6: left-right correlation -> (normalized roll, normalized bounce).

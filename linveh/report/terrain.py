@@ -404,6 +404,94 @@ def _findings(sec, a4res, hd, trand, tfilt):
                 "for a single 2000 ft trace: one trace's C is itself uncertain by that much.")
 
 
+def _table_a14_a15():
+    """Tables A-14/A-15: linveh's normalized cross spectra of the lane pairs against the seed's."""
+    from linveh.terrain import seed_cross as SC
+    t = Table("table_A14_A15", "Tables A-14/A-15: normalized cross spectral densities of the lane pairs, "
+              "linveh against the seed (frequency by frequency, f = k/300 cycle/ft, k = 1..120)",
+              ["surface", "seed_table", "pair", "n_co", "n_quad", "median_abs_dco", "median_abs_dquad",
+               "frac_co_within_0p1", "frac_quad_within_0p1", "corr_co", "median_abs_dco_below_0p05",
+               "mean_co_below_0p05_seed", "mean_co_below_0p05_linveh"])
+    cmps = {}
+    for surface in ("soft", "hard"):
+        cmps[surface] = SC.compare(surface)
+        for p, c in cmps[surface].items():
+            lo = (c.f_cycles_per_ft < 0.05) & np.isfinite(c.co_seed)
+            t.add(surface, SC.SEED_TABLES[surface][0], p, c.n_co, c.n_quad, c.median_abs_dco,
+                  c.median_abs_dquad, c.frac_co_within_0p1, c.frac_quad_within_0p1, c.corr_co,
+                  float(np.median(np.abs(c.co_linveh - c.co_seed)[lo])), c.low_f_mean_co_seed,
+                  c.low_f_mean_co_linveh)
+    # record-length check: the whole 241-point soft traces (grid k/301.25) compared bin by bin
+    L, R = (T.detrend(T.seed_profile("soft", ln)) for ln in ("left", "right"))
+    co241 = T.cross_spectrum(L, R).co[:120]
+    sLR = cmps["soft"]["LR"]
+    m = np.isfinite(sLR.co_seed)
+    d241 = float(np.median(np.abs(co241 - sLR.co_seed)[m]))
+    t.notes = ("Traces: detrended (λ = 16.4040 ft) 15 in lanes L (left), R (right), T (soft: the centre "
+               "lane = trailer lane, decimated to 15 in from index 0; hard: the 15 in trailer lane), "
+               "soft over [0, 300) ft (240 points), hard over the centre [50, 350) ft after filtering "
+               "(240 points), as the seed's Section A.3 states; linveh.terrain.cross_spectrum (one "
+               "segment, Hamming spectral window). The printed grid is k/300 exactly, so the seed's "
+               "record was 240 points × 1.25 ft; the soft traces have 241 points and the first 240 are "
+               f"used (the whole 241-point trace, grid k/301.25, gives soft LR median |Δco| {d241:.3f} "
+               f"instead of {sLR.median_abs_dco:.3f}). Sign: the seed's QUD = −(linveh quad) for the same "
+               "lane order on every pair, i.e. the seed's cross spectrum is A·conj(B) where linveh's is "
+               "conj(A)·B (equivalently all lanes swapped; the data cannot tell which); median_abs_dquad "
+               "uses the seed's sign. Unreadable printed values (soft 23, hard 64 of 720; "
+               "linveh/data/cross_spectra/PROVENANCE.md) are left out. The soft left-right pair agrees "
+               "over the whole band; below 0.05 cycle/ft every pair agrees (median |Δco| ≤ "
+               f"{max(r[10] for r in t.rows):.3f}). Above it the pairs with the trailer lane, and the hard "
+               "left-right pair, agree only partly: the phase difference seed − linveh of LT and RT "
+               "follows the same course on both (a difference of the T trace itself, common to both "
+               "pairs), most likely the digitizing damage of the trailer-lane tables (A-12: many "
+               "repaired and interpolated points; A-8) and, on the hard course, of A-7 rows 42-46, "
+               "where the coherence is low and single misread points move the phase. Using the hard "
+               "5 in centre lane as T does not fix it (it is not one of the seed's lanes).")
+    return t, cmps
+
+
+def _figure_a14_a15(ctx, sec, cmps):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from linveh.terrain import seed_cross as SC
+
+    fig, axes = plt.subplots(2, 3, figsize=(13, 6.5), sharex=True, sharey=True)
+    for i, surface in enumerate(("soft", "hard")):
+        for j, (p, c) in enumerate(cmps[surface].items()):
+            ax = axes[i, j]
+            f = c.f_cycles_per_ft
+            ax.plot(f, c.co_linveh, "b-", lw=0.8, label="co, linveh")
+            ax.plot(f, c.quad_linveh, "r-", lw=0.8, label="quad, linveh (seed's sign)")
+            ax.plot(f, c.co_seed, "bo", ms=2.5, label="CO, seed")
+            ax.plot(f, c.quad_seed, "r^", ms=2.5, label="QUD, seed")
+            ax.axhline(0, color="k", lw=0.4)
+            ax.set_title(f"{surface} {p} (Table {SC.SEED_TABLES[surface][0]}): median |Δco| "
+                         f"{c.median_abs_dco:.2f}", fontsize=8)
+            ax.grid(True, alpha=0.3)
+            if i == 1:
+                ax.set_xlabel("spatial frequency (cycle/ft)")
+            if j == 0:
+                ax.set_ylabel("normalized cross spectral density (dimensionless)", fontsize=7)
+    axes[0, 0].legend(fontsize=6, loc="lower left")
+    sec.figure(ctx.savefig(fig, "figure_A14_A15_cross_spectra",
+                           "Tables A-14 (soft) and A-15 (hard): normalized co-spectra (blue) and quadrature "
+                           "spectra (red) of the lane pairs LR, LT, RT; points: the seed's table values as "
+                           "digitized (unreadable ones omitted), lines: linveh's cross_spectrum of the "
+                           "detrended traces, quadrature in the seed's sign convention (−1 × linveh's)."))
+
+
+def _finding_a14_a15(sec, t):
+    rec = {(r[0], r[2]): r for r in t.rows}
+    s = rec[("soft", "LR")]
+    others = [r for k, r in rec.items() if k != ("soft", "LR")]
+    sec.finding(f"Tables A-14/A-15 (cross spectra): the soft left-right co-spectrum agrees frequency by "
+                f"frequency (median |Δ| {s[5]:.3f}, correlation {s[9]:.2f}); below 0.05 cycle/ft all six "
+                f"pairs agree (median |Δco| ≤ {max(r[10] for r in rec.values()):.3f}), above it the other "
+                f"five only partly (median |Δco| {min(r[5] for r in others):.2f}-{max(r[5] for r in others):.2f}). "
+                "The seed's quadrature has the opposite sign convention (A·conj(B)).")
+
+
 def build(ctx) -> Section:
     """Build the terrain section (tables A-1, A-4, A-2, 1, A-5, filter forms, random profiles, ISO 8608; Figures A-2..A-6)."""
     sec = Section("Terrain: profiles, roughness and spectra (Appendix A)")
@@ -432,6 +520,11 @@ def build(ctx) -> Section:
     trand = sec.table(_table_random(ctx))
     sec.table(_table_iso())
     _findings(sec, a4res, hd, trand, tfilt)
+    ctx.progress("terrain: Tables A-14/A-15")
+    t1415, cmps = _table_a14_a15()
+    sec.table(t1415)
+    _finding_a14_a15(sec, t1415)
     ctx.progress("terrain: figures A-2..A-6")
     _figures(ctx, sec)
+    _figure_a14_a15(ctx, sec, cmps)
     return sec

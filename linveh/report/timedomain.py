@@ -218,7 +218,39 @@ def _psd_fig(ctx, rand):
     return f, t
 
 
-def _findings(sec, e3, t6, sim_lin, c_lo, c_hi):
+def _spacing_table(ctx, quick):
+    """Trailer on the soft course, actual profile: the 5 in centre trace beside 15 in versions of it.
+
+    Returns the Table and {trace label: max ratio to the seed over the channels, with soil}.
+    """
+    from ..nonlinear import simulate
+    from ..terrain import seed_profile
+    p5 = seed_profile("soft", "center")
+    traces = [("centre lane, 5 in (linveh's input)", p5)]
+    traces += [(f"centre lane, every 3rd point from {k} (15 in)", p5.decimate(3, offset=k)) for k in range(3)]
+    traces += [(f"{lane} lane, 15 in", seed_profile("soft", lane)) for lane in ("left", "right")]
+    t = Table("actual_profile_spacing", "Trailer, soft course, actual profile: sensitivity to the trace's "
+              "point spacing (linveh vs Table E-3)",
+              ["trace", "soil", "channel", "linveh_rms", "seed_rms", "ratio"],
+              notes="The same simulation as Table E-3's actual-profile rows (3 mph, linear interpolation between "
+                    "the surveyed points, 200 rad/s lag) on the 5 in centre-lane trace, on the three 15 in traces "
+                    "obtained by keeping every third of its points (Table A-4 lists one of them), and on the 15 in "
+                    "left and right lanes. Diagnostic only: linveh's Table E-3 rows keep the 5 in trace, the "
+                    "seed's trailer lane as surveyed; the seed does not say which spacing its MIMIC input used.")
+    out = {}
+    dur = 65.0          # the whole 300 ft trace at 3 mph, also in quick mode (a part would not compare)
+    for label, pr in traces:
+        for soil, cond in (("seed", "soft"), (None, "soft-nosoil")):
+            ctx.progress(f"timedomain: spacing check {label} {cond}")
+            r = simulate("trailer", 3.0, pr, soil=soil, duration_s=dur, discard_s=5.0).rms()
+            ref = sv.TABLE_E3_ACTUAL["trailer"][(cond, 3.0)]
+            for ch in _CH["trailer"]:
+                t.add(label, "seed" if soil else "rigid", ch, r[ch], ref[ch], r[ch] / ref[ch])
+                out.setdefault((label, cond), []).append(r[ch] / ref[ch])
+    return t, out
+
+
+def _findings(sec, e3, t6, sim_lin, c_lo, c_hi, spacing=None):
     """Key findings from Tables E-3 and 6 and the seed's own simulation/linear ratios."""
     rec = e3.records()
     rr = [r["ratio"] for r in rec if r["input"] == "random" and r["condition"] != "soft"]
@@ -253,7 +285,19 @@ def _findings(sec, e3, t6, sim_lin, c_lo, c_hi):
                     f"{max(act['hard']):.2f} on the hard trailer lane but {min(act['soft']):.2f}-"
                     f"{max(act['soft']):.2f} on the soft centre lane. Most likely reason: the soft trace departs "
                     f"from CΩ⁻² at short wavelengths (Ω²·PSD {c_hi:.2e} ft at 0.3-1.2 cycle/ft against "
-                    f"{c_lo:.2e} ft at 0.1-0.3, {c_hi / c_lo:.1f}×), which the seed's undescribed tape preprocessing may have removed.")
+                    f"{c_lo:.2e} ft at 0.1-0.3, {c_hi / c_lo:.1f}×), which the seed's undescribed tape preprocessing may have removed."
+                    + _spacing_sentence(spacing))
+
+
+def _spacing_sentence(spacing):
+    if not spacing:
+        return ""
+    r15 = [x for (label, _), v in spacing.items() if label.startswith("centre lane, every 3rd") for x in v]
+    r5 = [x for (label, _), v in spacing.items() if label.startswith("centre lane, 5 in") for x in v]
+    return (f" Measured: the same runs on the 15 in versions of that trace (every third point) give "
+            f"{min(r15):.2f}-{max(r15):.2f} of the seed instead of {min(r5):.2f}-{max(r5):.2f} (spacing table): "
+            "the seed's simulation most likely saw the profile at 15 in spacing or smoothed; linveh keeps the "
+            "5 in trace as surveyed.")
 
 
 def build(ctx) -> Section:
@@ -319,7 +363,9 @@ def build(ctx) -> Section:
         "towards its end, Appendix B).")
     t6.notes += (f" With soil every linveh RMS is {'lower' if soil_dir else 'NOT always lower'} than "
                  "without (the seed's direction: the soil isolates).")
-    _findings(sec, e3, t6, sim_lin, c_lo, c_hi)
+    tsp, spacing = _spacing_table(ctx, ctx.quick)
+    sec.table(tsp)
+    _findings(sec, e3, t6, sim_lin, c_lo, c_hi, spacing)
     sec.text(f"Figure 55 (240-250 ft): mean predicted sinkage {s55['mean_sinkage_in']:.2f} in, mean "
              f"residual rut {s55['mean_rut_in']:.2f} in (= Y_max (1 - P/R)), max sinkage "
              f"{s55['max_sinkage_in']:.2f} in. The seed's measured sinkage exists only as a plot; the seed "

@@ -17,9 +17,10 @@ from .roughness import Roughness, roughness
 from .spectra import psd, apd, cross_spectrum, CrossSpectrum
 from .random import random_profile
 from .iso8608 import iso8608_class, C_to_Gd, Gd_to_C, CLASSES as ISO8608_CLASSES
+from .seed_cross import seed_cross_spectra
 
 __all__ = ["Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS",
            "detrend", "detrend_heights", "highpass_gain", "LAMBDA_SEED_FT",
            "variance_from_C", "C_from_variance", "Roughness", "roughness",
            "psd", "apd", "cross_spectrum", "CrossSpectrum", "random_profile",
-           "iso8608_class", "C_to_Gd", "Gd_to_C", "ISO8608_CLASSES"]
+           "iso8608_class", "C_to_Gd", "Gd_to_C", "ISO8608_CLASSES", "seed_cross_spectra"]
