@@ -731,14 +731,46 @@ def _psd_unit_C(fm, speed_mph, f, coherence, input_filter):
     return fm.psd_unit_C(f, speed_mph, coherence, input_filter)
 
 
+def _road_input(C, coherence, input_filter):
+    """Resolve ``C`` = a roughness (ft) or measured profile(s) to (C_ft, coherence, input_filter).
+
+    A Profile, a (left, right) pair or a {"left", "right"} dict: the spectrum of the linearly
+    interpolated trace(s) (:class:`linveh.terrain.input_spectrum.ProfileSpectrum`) as the gain F on
+    C·Ω⁻² with the traces' C, and, for a pair, their measured coherency (one trace: the same profile
+    on every track, γ = 1); ``coherence`` must then be left at its default.
+    """
+    from .terrain.input_spectrum import cached_profile_spectrum, is_profile_input
+    if not is_profile_input(C):
+        return positive(C, "C", "ft"), coherence, input_filter
+    if not (isinstance(coherence, numbers.Number) and coherence == 0.0):
+        raise ValueError("coherence: measured profiles carry their own left/right coherency; leave "
+                         f"coherence at its default with a profile input, got {coherence!r}")
+    sp = cached_profile_spectrum(C)
+    F = sp.input_filter()
+    if input_filter is not None:
+        if not callable(input_filter):
+            raise ValueError(f"input_filter: expected a callable of wavenumber (cycles/ft), got {input_filter!r}")
+        user = input_filter
+
+        def F(omega, _a=F, _b=user):
+            return _a(omega) * np.asarray(_b(omega))
+    coh = 1.0 if sp.n_tracks == 1 else sp.coherency
+    return sp.C_ft, coh, F
+
+
 def predict_psd(C, speed, vehicle="trailer", f_hz=None, coherence=0.0, params=None,
                 structure=None, input_filter=None, band_hz=SEED_BAND_HZ) -> PredictedPSD:
     """Output PSDs of a vehicle on a road of roughness C at a speed (the seed's Figures D-3 to D-11).
 
     Parameters
     ----------
-    C : float
-        Roughness coefficient (ft) of P(Ω) = C·Ω⁻², > 0 (seed: .000232 soft, .000014 hard).
+    C : float, Profile or (Profile, Profile)
+        Roughness coefficient (ft) of P(Ω) = C·Ω⁻², > 0 (seed: .000232 soft, .000014 hard);
+        or a measured trace (every track) or a (left, right) pair / ``{"left", "right"}``
+        dict of traces: their measured spectrum as linearly interpolated between the
+        samples, and for a pair their coherency
+        (:class:`linveh.terrain.input_spectrum.ProfileSpectrum`; ``coherence`` stays at
+        its default then).
     speed : float
         Speed (mph), > 0.
     vehicle : {"trailer", "truck"}
@@ -764,7 +796,7 @@ def predict_psd(C, speed, vehicle="trailer", f_hz=None, coherence=0.0, params=No
     PredictedPSD
         PSDs in g²/Hz and (rad/s²)²/Hz; ``.rms(band_hz)``, ``.plot()``.
     """
-    C_ft = positive(C, "C", "ft")
+    C_ft, coherence, input_filter = _road_input(C, coherence, input_filter)
     speed_mph = positive(speed, "speed", "mph")
     coherence_function(coherence)                  # validate early, naming the argument
     fm = frequency_model(vehicle, params, structure)
@@ -790,8 +822,8 @@ def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ
 
     Parameters
     ----------
-    C : float or array_like
-        Roughness coefficient (ft), > 0.
+    C : float, array_like, Profile or (Profile, Profile)
+        Roughness coefficient (ft), > 0; or measured trace(s) (see :func:`predict_psd`).
     speed : float or array_like
         Speed (mph), > 0; broadcast against ``C``.
     vehicle : {"trailer", "truck"}
@@ -821,6 +853,9 @@ def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ
     0.1 % tested). Arrays of C only scale the mean squares.
     """
     lo_hi = _check_band(band_hz)
+    from .terrain.input_spectrum import is_profile_input
+    if is_profile_input(C):
+        C, coherence, input_filter = _road_input(C, coherence, input_filter)
     arrays = {}
     for name, raw in (("C", C), ("speed", speed)):
         try:

@@ -395,7 +395,9 @@ def _attr(obj, name, default=None):
 
 
 def _surface_C(surface):
-    """Roughness coefficient of a surface (ft): ``C_ft`` or, for a profile surface, its fitted C."""
+    """Roughness coefficient of a surface (ft): ``C_ft`` or, for a profile surface, its fitted C
+    (the mean over its traces of Equation 2's C; the label of its measured spectrum, see
+    :func:`_surface_spectrum`)."""
     C = _attr(surface, "C_ft")
     if C is None:
         C = _attr(surface, "roughness_C_ft")
@@ -407,13 +409,26 @@ def _surface_C(surface):
     prof = _attr(surface, "profile")
     if prof is None:
         raise ValueError(f"surface {_attr(surface, 'name', '?')!r}: needs roughness_C_ft or a profile")
-    from linveh import terrain
-    profs = prof if isinstance(prof, (tuple, list)) else (prof,)
-    vals = []
-    for pr in profs:
-        r = terrain.roughness(pr)
-        vals.append(float(getattr(r, "C_ft", r)))
-    return float(np.mean(vals))
+    from linveh.terrain.input_spectrum import cached_profile_spectrum
+    return cached_profile_spectrum(tuple(prof) if isinstance(prof, list) else prof).C_ft
+
+
+def _surface_spectrum(surface):
+    """(input filter F(Ω), coherency) of a profile surface's measured spectrum, or (None, None).
+
+    A surface with a roughness C has none (the seed's C·Ω⁻²); a surface with a profile
+    (or a left/right pair) is driven by the spectrum of its linearly interpolated traces
+    (:class:`linveh.terrain.input_spectrum.ProfileSpectrum`) on the C of
+    :func:`_surface_C`, with the pair's measured coherency (one trace: γ = 1).
+    """
+    if surface is None or _attr(surface, "C_ft") is not None or _attr(surface, "roughness_C_ft") is not None:
+        return None, None
+    prof = _attr(surface, "profile")
+    if prof is None:
+        return None, None
+    from linveh.terrain.input_spectrum import cached_profile_spectrum
+    sp = cached_profile_spectrum(tuple(prof) if isinstance(prof, list) else prof)
+    return sp.input_filter(), (1.0 if sp.n_tracks == 1 else sp.coherency)
 
 
 def _rows_table(rows):
@@ -587,9 +602,12 @@ class VehicleModel:
         if soil is not None:
             s = with_series_soil(s, soil["k_lb_in"], soil["c_lb_s_in"], soil["m_e_lb_s2_in"])
         gains = [(e, v) for e, v in self._effects if type(e).input_gain is not Effect.input_gain]
-        if gains:
-            def input_filter(omega, _g=gains, _s=s):
+        surf_filter, surf_coh = _surface_spectrum(surface)
+        if gains or surf_filter is not None:
+            def input_filter(omega, _g=gains, _s=s, _sf=surf_filter):
                 F = np.ones(np.shape(omega), dtype=complex)
+                if _sf is not None:
+                    F = F * _sf(omega)
                 for e, v in _g:
                     g = e.input_gain(_s, v, omega)
                     if g is not None:
@@ -597,7 +615,7 @@ class VehicleModel:
                 return F
         else:
             input_filter = None
-        coh = 0.0
+        coh = 0.0 if surf_coh is None else surf_coh
         for e, v in self._effects:
             c = e.coherence(s, v)
             if c is not None:

@@ -218,6 +218,40 @@ def _psd_fig(ctx, rand):
     return f, t
 
 
+def _fd_actual_table(act):
+    """Frequency-domain prediction on the actual traces beside the simulation on them (rigid runs)."""
+    from ..frequency import predict_rms
+    from ..terrain import seed_profile
+    from ..terrain.input_spectrum import cached_profile_spectrum
+    t = Table("actual_profile_frequency_domain", "Trailer on the seed's traces, rigid ground: frequency-domain "
+              "prediction on the measured spectrum beside the time-domain simulation",
+              ["condition", "speed_mph", "lane", "channel", "simulation_rms", "frequency_domain_rms",
+               "ratio_fd_to_sim", "separation_fraction", "seed_E3_rms"],
+              notes="frequency_domain_rms: `linveh.predict_rms` driven by the trace's own spectrum as the "
+                    "simulation sees it (`linveh.terrain.ProfileSpectrum`: Welch density of the raw heights, "
+                    "64 ft Hann segments, linear interpolation between the points = sinc^4 and the images of "
+                    "the sampled spectrum above its Nyquist wavenumber) and the simulation's 200 rad/s input "
+                    "lag. simulation_rms: the Table E-3 actual-profile run on the same trace. While the tire "
+                    "stays on the ground the two are the same linear system on the same input: they differ "
+                    "by the Welch estimate of one 300-400 ft trace (on long random profiles they agree within "
+                    "3 %, tested).")
+    out = []
+    for (cond, speed), (surf, lane, v, soil, _dur) in _ACTUAL.items():
+        if soil is not None:
+            continue
+        pr = seed_profile(surf, lane)
+        sp = cached_profile_spectrum(pr)
+        fd = predict_rms(sp.C_ft, v, vehicle="trailer", input_filter=sp.input_filter(v, lag_rad_s=200.0))
+        r = act[("trailer", cond, speed)]
+        rms = r.rms()
+        sep = float(max(r.separation_fraction.values()))
+        for ch in _CH["trailer"]:
+            t.add(cond, v, lane, ch, rms[ch], fd[ch], fd[ch] / rms[ch], sep,
+                  sv.TABLE_E3_ACTUAL["trailer"][(cond, speed)][ch])
+            out.append(fd[ch] / rms[ch])
+    return t, out
+
+
 def _spacing_table(ctx, quick):
     """Trailer on the soft course, actual profile: the 5 in centre trace beside 15 in versions of it.
 
@@ -365,6 +399,13 @@ def build(ctx) -> Section:
                  "without (the seed's direction: the soil isolates).")
     tsp, spacing = _spacing_table(ctx, ctx.quick)
     sec.table(tsp)
+    tfd, fd_ratios = _fd_actual_table(act)
+    sec.table(tfd)
+    sec.finding(f"Frequency domain on the actual traces (`linveh.predict_rms(profile, speed)`): the linear "
+                "prediction driven by each trace's measured spectrum gives "
+                f"{min(fd_ratios):.2f}-{max(fd_ratios):.2f} of the simulation on the same trace (rigid runs), "
+                "so the soft centre lane's high actual-profile RMS is a property of the trace's spectrum, "
+                "visible without a time-domain run.")
     _findings(sec, e3, t6, sim_lin, c_lo, c_hi, spacing)
     sec.text(f"Figure 55 (240-250 ft): mean predicted sinkage {s55['mean_sinkage_in']:.2f} in, mean "
              f"residual rut {s55['mean_rut_in']:.2f} in (= Y_max (1 - P/R)), max sinkage "
