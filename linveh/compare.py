@@ -24,6 +24,15 @@ Cells (the unit of error)
   Effects of the model that describe the measurement chain (``process_psd``
   hooks, e.g. constant-Q analysis) are applied to the measured ride PSD as well
   (like with like; see :func:`_chain_processing`).
+* **measurement noise floor** (ride and psd runs): a white floor per channel, the
+  smallest mean of measured − predicted PSD over four equal parts of the
+  frequencies above the analysis bands (from the top band edge, 35.5 Hz, to 0.75 ×
+  the grid's last frequency, below an anti-alias roll-off; at least 16 grid
+  points, otherwise no floor), clipped at zero, is added to the prediction: a record holds its sensor and recorder noise,
+  which no vehicle effect describes, and which otherwise dominates the top bands
+  where the response is small (a trace's own band limit, a short tire footprint).
+  It is a nuisance fitted in closed form for every model compared (``noise_floor=False``
+  turns it off), reported per channel as ``noise_floor_psd``.
 * **psd** run: the same on the file's frequency grid (the PSD is band-integrated
   as given; bands the grid does not cover are listed in
   :attr:`Comparison.skipped`, never dropped silently).
@@ -344,8 +353,36 @@ def _cell(run, kind, channel, lo, fc, hi, meas, pred, e, surface=None, speed=Non
                 surface=surface, speed_mph=speed)
 
 
-def _spectral_cells(run, f, meas, pred, bands, band_hz, cells, chans_out, skipped):
+#: Fewest grid points above the analysis bands for a noise-floor estimate.
+_FLOOR_MIN_POINTS = 16
+
+
+def noise_floor_psd(f, meas, pred, edge_hz, n_sub=4):
+    """White measurement floor (unit²/Hz) from the grid above the analysis bands.
+
+    The region edge_hz < f < 0.75·f_max is cut into ``n_sub`` equal parts; the floor is
+    the smallest of their mean residuals measured − predicted, clipped at 0: white
+    noise gives the same residual in every part, a response the model misses (which
+    falls or rises with frequency) does not, and the smallest part keeps it out.
+
+    Returns None where the grid has fewer than ``_FLOOR_MIN_POINTS`` points there.
+    """
+    idx = np.flatnonzero((f > edge_hz) & (f < 0.75 * f[-1]))
+    if idx.size < _FLOOR_MIN_POINTS:
+        return None
+    parts = np.array_split(idx, n_sub)
+    return max(0.0, min(float(np.mean(meas[p] - pred[p])) for p in parts))
+
+
+def _spectral_cells(run, f, meas, pred, bands, band_hz, cells, chans_out, skipped, noise_floor=True):
     fmin, fmax = f[0], f[-1]
+    floors = {}
+    if noise_floor:
+        for ch in meas:
+            fl = noise_floor_psd(f, meas[ch], pred[ch], bands[-1, 2])
+            if fl is not None:
+                floors[ch] = fl
+                pred = dict(pred, **{ch: pred[ch] + fl})
     ok = (bands[:, 0] >= fmin - 1e-12) & (bands[:, 2] <= fmax + 1e-12)
     for b in bands[~ok]:
         skipped.append(f"run {run.id}: band {b[0]:.3g}–{b[2]:.3g} Hz outside the data grid "
@@ -366,7 +403,8 @@ def _spectral_cells(run, f, meas, pred, bands, band_hz, cells, chans_out, skippe
         rp = float(np.sqrt(band_powers(f, pred[ch], br)[0]))
         chans_out.append(dict(run=run.id, kind=run.kind, channel=ch, lsd_db=lsd,
                               lsd_points=int(m.sum()), lsd_points_dropped=int(inband.sum() - m.sum()),
-                              rms_measured=rm, rms_predicted=rp, rms_ratio=rm / rp if rp > 0 else float("nan")))
+                              rms_measured=rm, rms_predicted=rp, rms_ratio=rm / rp if rp > 0 else float("nan"),
+                              noise_floor_psd=floors.get(ch)))
 
 
 def measured_ride_psd(run, processing=None):
@@ -400,7 +438,7 @@ def measured_ride_psd(run, processing=None):
     return f, out, nper
 
 
-def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None) -> Comparison:
+def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None, noise_floor=True) -> Comparison:
     """Compare every run of a measurement set with a model.
 
     Parameters
@@ -418,6 +456,9 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None) -
         Analysis band (Hz): bands have centres inside it; rms predictions over it.
     progress : callable, optional
         Called with a message per run (e.g. ``ctx.progress``).
+    noise_floor : bool
+        Add each ride/psd channel's white measurement floor, estimated above the
+        analysis bands, to the prediction (see the module docstring); default True.
 
     Returns
     -------
@@ -442,7 +483,7 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None) -
                 pred = model.predict_psd(surf, run.speed_mph, f, processing=processing)
             n0 = len(cells)
             _spectral_cells(run, f, meas, {c: np.asarray(pred[c], float) for c in meas}, bands, band_hz,
-                            cells, chans, skipped)
+                            cells, chans, skipped, noise_floor)
             T = run.data.duration_s
             for c in cells[n0:]:
                 # sampling scatter of a band power estimated from T seconds: ≈ 4.34/sqrt(B·T) dB
@@ -454,7 +495,7 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None) -
             meas = {c: p[m] for c, p in d.channels.items()}
             pred = model.predict_psd(mset.surfaces[run.surface], run.speed_mph, f, processing=processing)
             _spectral_cells(run, f, meas, {c: np.asarray(pred[c], float) for c in meas}, bands, band_hz,
-                            cells, chans, skipped)
+                            cells, chans, skipped, noise_floor)
         elif run.kind == "rms":
             groups = {}
             for s, v, c, x in run.data.rows:

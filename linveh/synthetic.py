@@ -51,7 +51,10 @@ multiples of 200 Hz keep the aliasing of the sampled outputs small), the first
 measurement noise of standard deviation ``noise`` × the channel's RMS. No
 200 rad/s input lag (that is the seed's MIMIC artefact, not reality).
 
-Surfaces: random roads of the surface's ``roughness_C_ft``. A surface declared
+Surfaces: random roads of the surface's ``roughness_C_ft``, or a measured
+``profile`` (one trace, or a left/right pair for the truck: the records then are
+the responses to that very trace, as linearly interpolated; lane_coherence and
+hitch_coupling cannot be hidden on one). A surface declared
 with ``"soil"`` is simulated with core.run's *nonlinear* soil (consolidation P,
 recovery R, running maximum penetration); the diagnosis linearizes it, so a set
 on such a surface is not a pure null set even without a hidden effect. The
@@ -188,16 +191,52 @@ def _tracks(vehicle, C_ft, length_ft, spacing_ft, rng, effect, p):
     profs = list(prof) if ntrack == 2 else [prof]
     x = np.asarray(profs[0].x_ft, float)
     zs = _shape_tracks([np.asarray(q.z_ft, float) for q in profs], spacing_ft, dw)
-    if effect == "tire_envelopment" and p["length_in"] > 0:
-        # exact moving average of the piecewise-linear profile over the footprint L,
-        # centred on the contact point: (Z(x + L/2) - Z(x - L/2)) / L, Z = ∫ z dx
-        L = p["length_in"] / IN_PER_FT
-        out = []
-        for z in zs:
-            Z = np.concatenate([[0.0], np.cumsum(0.5 * (z[1:] + z[:-1]) * spacing_ft)])
-            out.append((np.interp(x + L / 2, x, Z) - np.interp(x - L / 2, x, Z)) / L)
-        zs = out
-    return x, zs
+    return x, _envelop(x, zs, spacing_ft, effect, p)
+
+
+def _envelop(x, zs, spacing_ft, effect, p):
+    """The tire_envelopment truth: each track replaced by its moving average over the footprint."""
+    if effect != "tire_envelopment" or not p["length_in"] > 0:
+        return zs
+    # exact moving average of the piecewise-linear profile over the footprint L,
+    # centred on the contact point: (Z(x + L/2) - Z(x - L/2)) / L, Z = ∫ z dx
+    L = p["length_in"] / IN_PER_FT
+    out = []
+    for z in zs:
+        Z = np.concatenate([[0.0], np.cumsum(0.5 * (z[1:] + z[:-1]) * spacing_ft)])
+        out.append((np.interp(x + L / 2, x, Z) - np.interp(x - L / 2, x, Z)) / L)
+    return out
+
+
+def _profile_tracks(vehicle, profile, length_ft, spacing_ft, effect, p, name):
+    """Tracks (ft) from a measured profile: its linear interpolation sampled every ``spacing_ft``.
+
+    The same piecewise-linear profile that :func:`linveh.simulate` drives over (and whose
+    spectrum :class:`linveh.terrain.ProfileSpectrum` gives the model), with the simulation's
+    own interpolation droop pre-compensated as for random roads; then the hidden road effects:
+    input_scale (heights × √C_scale, increments reshaped by exponent_change) and
+    tire_envelopment. lane_coherence cannot be hidden in a measured pair.
+    """
+    from linveh.terrain.input_spectrum import _as_pair
+    if effect == "lane_coherence":
+        raise ValueError(f"effect: lane_coherence needs random surfaces; surface {name!r} is a measured profile")
+    prs = _as_pair(profile)
+    if vehicle == "truck" and len(prs) == 1:
+        prs = (prs[0], prs[0])
+    if vehicle == "trailer" and len(prs) != 1:
+        raise ValueError(f"surfaces: {name!r}: the trailer runs on one trace, got {len(prs)}")
+    avail = min(pr.length_ft for pr in prs)
+    if length_ft > avail:
+        raise ValueError(f"surfaces: {name!r}: the profile covers {avail:g} ft but the run needs {length_ft:.1f} ft "
+                         f"(duration_s + {_SETTLE_S:g} s settling at the run's speed, the wheelbase and "
+                         f"{_MARGIN_FT:g} ft margins); shorten duration_s")
+    x = prs[0].x0_ft + spacing_ft * np.arange(int(length_ft / spacing_ft) + 1)
+    zs = [np.interp(x, pr.x_ft, np.asarray(pr.z_ft, float)) for pr in prs]
+    if effect == "input_scale":
+        zs = [z * math.sqrt(p["C_scale"]) for z in zs]
+    dw = p.get("exponent_change", 0.0) if effect == "input_scale" else 0.0
+    zs = _shape_tracks(zs, spacing_ft, dw)
+    return x, _envelop(x, zs, spacing_ft, effect, p)
 
 
 def _tire_track(z, start, n):
@@ -251,8 +290,11 @@ def _run_options(effect, p):
 
 
 def _simulate_road(vehicle, struct, C_ft, soil, speed_mph, duration_s, rng, effect, p, lift_off,
-                   track_effect=True):
-    """Simulate one road run; returns (outputs dict at SIM_RATE_HZ after settling, SimData)."""
+                   track_effect=True, profile=None, name=""):
+    """Simulate one road run; returns (outputs dict at SIM_RATE_HZ after settling, SimData).
+
+    ``C_ft``: a random road of that roughness; or ``profile`` (C_ft None): the measured trace(s).
+    """
     from linveh.nonlinear.core import run
     V = mph_to_ft_s(speed_mph)
     fs = SIM_RATE_HZ
@@ -261,7 +303,10 @@ def _simulate_road(vehicle, struct, C_ft, soil, speed_mph, duration_s, rng, effe
     tire_x_ft = np.asarray(struct.tire_x_in, float) / IN_PER_FT
     margin = _MARGIN_FT          # fixed, so that every effect sees the same random numbers
     length = V * T + tire_x_ft.max() + 2 * margin
-    x, zs = _tracks(vehicle, C_ft, length, ds, rng, effect if track_effect else None, p)
+    if profile is not None:
+        x, zs = _profile_tracks(vehicle, profile, length, ds, effect if track_effect else None, p, name)
+    else:
+        x, zs = _tracks(vehicle, C_ft, length, ds, rng, effect if track_effect else None, p)
     n = int(round(T * fs)) + 1
     t = np.arange(n) / fs
     y = np.asarray(getattr(struct, "tire_y_in", np.zeros(tire_x_ft.size)), float)
@@ -295,8 +340,8 @@ def _decimate(x, q):
 def _record(vehicle, struct, surf, speed_mph, duration_s, rng, effect, p, noise, fs_hz, lift_off, ctx):
     """One measured record: dict channel -> samples at fs_hz (seed units), noisy."""
     soil = _soil_params(vehicle, surf.get("soil"), effect, p)
-    out, _, _ = _simulate_road(vehicle, struct, surf["roughness_C_ft"], soil, speed_mph, duration_s, rng,
-                               effect, p, lift_off)
+    out, _, _ = _simulate_road(vehicle, struct, surf.get("roughness_C_ft"), soil, speed_mph, duration_s, rng,
+                               effect, p, lift_off, profile=surf.get("profile"), name=surf.get("_name", ""))
     if effect == "hitch_coupling":
         soil_t = _soil_params("truck", surf.get("soil"), None, {}) if surf.get("soil") is not None else None
         a_h = _hitch_acc(ctx["truck_struct"](), surf["roughness_C_ft"], soil_t, speed_mph, duration_s, rng)
@@ -476,9 +521,11 @@ def make_set(vehicle, effect=None, params=None, runs=None, noise=0.005, seed=0, 
     path : str or Path, optional
         Write the set there (``overwrite`` as in :meth:`MeasurementSet.save`).
     surfaces : dict, optional
-        Manifest-style surfaces ``name -> {"roughness_C_ft": C, "soil": ...}``;
-        default ``{"hard": {"roughness_C_ft": 1.4e-5}}`` (+ ``soft`` C = 2.32e-4 if
-        a run names it).
+        Manifest-style surfaces ``name -> {"roughness_C_ft": C, "soil": ...}`` (random
+        roads) or ``name -> {"profile": Profile or (left, right), "soil": ...}`` (measured
+        roads, driven over as linearly interpolated; every record must fit on the
+        trace); default ``{"hard": {"roughness_C_ft": 1.4e-5}}`` (+ ``soft`` C =
+        2.32e-4 if a run names it).
     duration_s : float
         Length of each ride/psd/rms record (s), default 100; a run may override it.
     fs_hz : float
@@ -513,8 +560,13 @@ def make_set(vehicle, effect=None, params=None, runs=None, noise=0.005, seed=0, 
                                 for r in runs):
         surfs["soft"] = {"roughness_C_ft": 2.32e-4}
     for name, s in surfs.items():
-        if "roughness_C_ft" not in s:
-            raise ValueError(f"surfaces: {name!r} needs roughness_C_ft (the generator makes random roads)")
+        if ("roughness_C_ft" in s) == ("profile" in s):
+            raise ValueError(f"surfaces: {name!r} needs exactly one of roughness_C_ft (ft, a random road) or "
+                             "profile (a linveh.terrain.Profile or a (left, right) pair: a measured road)")
+        if "profile" in s and effect == "hitch_coupling":
+            raise ValueError(f"effect: hitch_coupling needs random surfaces (the towing truck's own road); "
+                             f"surface {name!r} is a measured profile")
+    surfs = {name: dict(s, _name=name) for name, s in surfs.items()}
     rng = np.random.default_rng(seed)
     struct = models.structure(vehicle)
     cache = {}
@@ -582,7 +634,8 @@ def make_set(vehicle, effect=None, params=None, runs=None, noise=0.005, seed=0, 
                 j += 1
             r.id = f"{r.id}-{j}"              # a repeated condition gets a numbered id
         timings[r.id] = time.perf_counter() - t0
-    sset = {n: Surface(n, C_ft=float(s["roughness_C_ft"]), soil=s.get("soil")) for n, s in surfs.items()}
+    sset = {n: (Surface(n, C_ft=float(s["roughness_C_ft"]), soil=s.get("soil")) if "roughness_C_ft" in s else
+                Surface(n, profile=s["profile"], soil=s.get("soil"))) for n, s in surfs.items()}
     mset = MeasurementSet(vehicle, None, sset, out_runs,
                           notes="synthetic set from linveh.synthetic (time-domain truth; hidden effect not recorded)")
     if path is not None:

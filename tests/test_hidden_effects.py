@@ -9,12 +9,18 @@ basis); a null set (noise only) must select nothing. Parameters, speeds,
 vehicles and noise levels vary between cases. Generated sets are cached per
 session in a temporary folder.
 
-Limits found while building these cases (stated, not hidden): (1) with 1 % white
-measurement noise the truck's top bands under a 6 in footprint are noise-dominated
-(the comparison has no noise-floor term) and input_scale's exponent wins; the
-case uses 0.2 % noise. (2) A bump stop hit often on a ride record adds impact
-harmonics above 15 Hz (+7 dB) that no equivalent-linear model gives; the case
-reveals it with three shake levels.
+Limits found while building these cases (stated, not hidden): (1) white measurement
+noise dominates the truck's top bands under a 6 in footprint; before the comparison
+estimated each channel's noise floor above the analysis bands (linveh.compare), 1 %
+noise let input_scale's exponent win and the case needed 0.2 %; it now runs at 2 %.
+(2) A bump stop hit often on a ride record adds impact harmonics above 15 Hz (+7 dB)
+that no equivalent-linear model gives; the case reveals it with three shake levels.
+(3) Measured-profile surfaces (the seed's traces, cases ``*-profile``): the model is
+driven by the trace's own estimated spectrum, so even the null set has a baseline of
+about 2 dB (the Welch estimate of one 400 ft trace against the response to that very
+trace). On the soft centre lane the trailer leaves the ground (6 % of the time at
+3 mph): a nonlinearity no frequency-domain candidate has, which defeats a hidden
+footprint there; the cases use the hard centre lane, where the tire stays down.
 """
 
 import time
@@ -31,7 +37,7 @@ CASES = [
     # where white measurement noise of 1 % of the RMS would dominate the top bands
     dict(id="envelopment-truck", vehicle="truck", effect="tire_envelopment", params={"length_in": 6.0},
          runs=[{"kind": "ride", "surface": "hard", "speed_mph": 6.0},
-               {"kind": "psd", "surface": "hard", "speed_mph": 4.5}], noise=0.002, seed=12),
+               {"kind": "psd", "surface": "hard", "speed_mph": 4.5}], noise=0.02, seed=12),
     dict(id="coherence-truck", vehicle="truck", effect="lane_coherence", params={"gamma": 0.6},
          runs=[{"kind": "ride", "surface": "hard", "speed_mph": 4.0},
                {"kind": "psd", "surface": "soft", "speed_mph": 3.0}], noise=0.03, seed=13),
@@ -52,6 +58,15 @@ CASES = [
     dict(id="constantq-trailer", vehicle="trailer", effect="constant_q_processing", params={"q": 4.0},
          runs=[{"kind": "psd", "surface": "hard", "speed_mph": 3.0},
                {"kind": "psd", "surface": "hard", "speed_mph": 6.0}], noise=0.02, seed=18),
+    # measured road: the seed's hard centre lane (5 in, 400 ft), records as long as the trace allows
+    dict(id="envelopment-profile", vehicle="trailer", effect="tire_envelopment", params={"length_in": 8.0},
+         runs=[{"kind": "ride", "surface": "course", "speed_mph": 3.0, "duration_s": 78.0},
+               {"kind": "ride", "surface": "course", "speed_mph": 6.0, "duration_s": 37.0}],
+         noise=0.005, seed=20, surfaces=("hard", "center")),
+    dict(id="null-profile", vehicle="trailer", effect=None, params={},
+         runs=[{"kind": "ride", "surface": "course", "speed_mph": 3.0, "duration_s": 78.0},
+               {"kind": "ride", "surface": "course", "speed_mph": 6.0, "duration_s": 37.0}],
+         noise=0.005, seed=21, surfaces=("hard", "center")),
     dict(id="null-trailer", vehicle="trailer", effect=None, params={},
          runs=[{"kind": "ride", "surface": "hard", "speed_mph": 3.0},
                {"kind": "psd", "surface": "hard", "speed_mph": 6.0},
@@ -66,8 +81,12 @@ def get_set(case, folder):
     path = Path(folder) / case["id"]
     if (path / "manifest.json").exists():
         return load_measurements(path)
+    surfaces = None
+    if "surfaces" in case:
+        from linveh.terrain import seed_profile
+        surfaces = {"course": {"profile": seed_profile(*case["surfaces"])}}
     make_set(case["vehicle"], case["effect"], params=case["params"], runs=case["runs"], noise=case["noise"],
-             seed=case["seed"], path=path)
+             seed=case["seed"], path=path, surfaces=surfaces)
     return load_measurements(path)
 
 
