@@ -95,6 +95,31 @@ def main():
           f"(max RMS difference {diff:.1e})")
     print(f"  naive loop, control.frequency_response    {t_naive:8.3f} s  for 1 speed "
           f"-> speed-up x{t_naive / med1:,.0f} (max RMS difference {agree:.1e})")
+    _profile_case()
+
+
+def _profile_case():
+    """predict_rms on the seed's soft left/right traces (their own spectrum): first and cached calls,
+    against the simulation on the same traces (the time-domain alternative)."""
+    import linveh
+    from linveh.terrain import seed_profile
+    from linveh.terrain import input_spectrum
+    pair = (seed_profile("soft", "left"), seed_profile("soft", "right"))
+    input_spectrum._CACHE.clear()
+    t0 = time.perf_counter()
+    linveh.predict_rms(pair, 3.0, vehicle="truck")
+    t_first = time.perf_counter() - t0
+    ts = []
+    for _ in range(20):
+        t0 = time.perf_counter()
+        linveh.predict_rms(pair, 3.0, vehicle="truck")
+        ts.append(time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    linveh.simulate("truck", 3.0, {"left": pair[0], "right": pair[1]}, duration_s=60.0, discard_s=5.0,
+                    lift_off=False)
+    t_sim = time.perf_counter() - t0
+    print(f"  predict_rms on the soft L/R traces (truck)  first {t_first * 1e3:7.2f} ms (Welch spectra), cached "
+          f"best {min(ts) * 1e3:7.2f} ms; simulate on the same traces {t_sim:.2f} s -> x{t_sim / min(ts):,.0f}")
 
 
 if __name__ == "__main__":

@@ -38,14 +38,41 @@ def _cmd_report(args):
     return 0
 
 
+def _seed_profiles(arg, option="--profile"):
+    """``SURFACE:LANE`` -> a seed Profile; ``SURFACE:LANE,SURFACE:LANE`` -> a (left, right) pair."""
+    from linveh.terrain import seed_profile
+    out = []
+    for item in arg.split(","):
+        try:
+            surf, lane = item.split(":")
+        except ValueError:
+            raise SystemExit(f"{option}: expected SURFACE:LANE such as soft:center (or two, comma-separated, "
+                             f"left then right), got {arg!r}")
+        try:
+            out.append(seed_profile(surf, lane))
+        except ValueError as err:
+            raise SystemExit(f"{option}: {err}")
+    if len(out) > 2:
+        raise SystemExit(f"{option}: expected one SURFACE:LANE or a left,right pair, got {len(out)}")
+    return out[0] if len(out) == 1 else tuple(out)
+
+
 def _cmd_predict(args):
     from linveh.frequency import predict_rms
-    rms = predict_rms(args.C, args.speed, vehicle=args.vehicle, coherence=args.coherence)
+    if (args.C is None) == (args.profile is None):
+        raise SystemExit("linveh predict: give exactly one of --C (roughness, ft) or --profile SURFACE:LANE")
+    road = args.C if args.C is not None else _seed_profiles(args.profile)
+    if args.profile is not None and args.coherence != 0.0:
+        raise SystemExit("linveh predict: --coherence does not apply to --profile (a pair carries its own)")
+    rms = predict_rms(road, args.speed, vehicle=args.vehicle, coherence=args.coherence)
     units = {"bounce": "g", "wheel": "g", "pitch": "rad/s^2", "roll": "rad/s^2"}
     if args.json:
         print(json.dumps({k: float(v) for k, v in rms.items()}))
     else:
-        print(f"{args.vehicle}, C = {args.C:g} ft, {args.speed:g} mph, coherence {args.coherence:g}")
+        if args.profile is not None:
+            print(f"{args.vehicle}, measured profile {args.profile} (its own spectrum), {args.speed:g} mph")
+        else:
+            print(f"{args.vehicle}, C = {args.C:g} ft, {args.speed:g} mph, coherence {args.coherence:g}")
         for k, v in rms.items():
             print(f"  {k:<7} {float(v):.4f} {units.get(k, '')} RMS")
     return 0
@@ -64,12 +91,9 @@ def _cmd_simulate(args):
     if args.C is not None:
         surface = args.C
     else:
-        from linveh.terrain import seed_profile
-        try:
-            surf, lane = args.profile.split(":")
-        except ValueError:
-            raise SystemExit(f"--profile: expected SURFACE:LANE such as soft:center, got {args.profile!r}")
-        surface = seed_profile(surf, lane)
+        surface = _seed_profiles(args.profile)
+        if isinstance(surface, tuple):
+            surface = {"left": surface[0], "right": surface[1]}
     resp = simulate(args.vehicle, args.speed, surface, soil=args.soil, duration_s=args.duration,
                     discard_s=args.discard, seed=args.seed)
     out = {"rms": {k: float(v) for k, v in resp.rms().items()},
@@ -103,7 +127,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     q = sub.add_parser("predict", help="linear random-response RMS for roughness C and speed")
     q.add_argument("--vehicle", choices=_VEHICLES, default="trailer")
-    q.add_argument("--C", type=_positive("--C"), required=True, help="roughness coefficient C, ft")
+    q.add_argument("--C", type=_positive("--C"), default=None, help="roughness coefficient C, ft")
+    q.add_argument("--profile", default=None,
+                   help="surveyed seed profile SURFACE:LANE (its own spectrum), or LEFT,RIGHT for the truck, "
+                        "e.g. soft:left,soft:right")
     q.add_argument("--speed", type=_positive("--speed"), required=True, help="speed, mph")
     q.add_argument("--coherence", type=float, default=0.0, help="left/right coherence in [-1, 1] (truck)")
     q.add_argument("--json", action="store_true", help="print JSON")
@@ -117,7 +144,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--vehicle", choices=_VEHICLES, default="trailer")
     s.add_argument("--speed", type=_positive("--speed"), required=True, help="speed, mph")
     s.add_argument("--C", type=_positive("--C"), default=None, help="random profile of roughness C, ft")
-    s.add_argument("--profile", default=None, help="surveyed seed profile SURFACE:LANE, e.g. soft:center")
+    s.add_argument("--profile", default=None,
+                   help="surveyed seed profile SURFACE:LANE, e.g. soft:center, or LEFT,RIGHT for the truck's tracks")
     s.add_argument("--soil", default=None, help="'seed' for the seed's soft-course soil (default rigid)")
     s.add_argument("--duration", type=_positive("--duration"), default=25.0, help="simulated time, s")
     s.add_argument("--discard", type=float, default=5.0, help="start-up time dropped, s (default 5)")

@@ -63,3 +63,21 @@ def test_predict_and_simulate_commands(capsys):
         main(["simulate", "--speed", "3"])  # neither --C nor --profile
     assert main(["simulate", "--speed", "3", "--C", "1e-5", "--duration", "3"]) == 2  # 3 s <= 5 s discarded
     assert "discard_s" in capsys.readouterr().err
+
+
+def test_predict_on_a_measured_profile(capsys):
+    import json
+    import linveh
+    from linveh.terrain import seed_profile
+    assert main(["predict", "--profile", "hard:trailer", "--speed", "3", "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    want = linveh.predict_rms(seed_profile("hard", "trailer"), 3.0)
+    assert got == pytest.approx(want, rel=1e-12)
+    assert main(["predict", "--vehicle", "truck", "--profile", "soft:left,soft:right", "--speed", "3"]) == 0
+    assert "measured profile soft:left,soft:right" in capsys.readouterr().out
+    for bad, msg in ((["--profile", "hard:nolane"], "lane"), (["--profile", "hard"], "SURFACE:LANE"),
+                     (["--profile", "hard:left", "--C", "1e-5"], "exactly one"),
+                     (["--profile", "soft:left,soft:right", "--coherence", "0.5", "--vehicle", "truck"],
+                      "coherence")):
+        with pytest.raises(SystemExit, match=msg):
+            main(["predict", "--speed", "3"] + bad)

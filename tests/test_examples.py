@@ -14,6 +14,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
     "add_degree_of_freedom.py",
     pytest.param("quickstart.py", marks=pytest.mark.slow),
     pytest.param("shake_friction.py", marks=pytest.mark.slow),
+    pytest.param("actual_profile.py", marks=pytest.mark.slow),
 ])
 def test_example_runs(name, tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg")
