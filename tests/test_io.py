@@ -301,3 +301,24 @@ def test_seed_sets_are_table_C1(vehicle):
     assert len(got) == 9 - n_na
     assert "N/A" in ms.notes
     assert (ms.path / "SOURCE.md").is_file()
+
+
+def test_seed_measurements_on_the_surveyed_traces():
+    """road='traces': Table A-1's lanes under the tires, soils kept; the seed's Table 5 observation that the
+    actual hard profile brings the trailer's wheel close to the measurement (3 mph) holds for the linear
+    model on the trace's spectrum: within 2 dB (measured 1.1 dB; on C·Ω⁻² it is 11.8 dB too high)."""
+    from linveh.compare import compare
+    from linveh.effects import VehicleModel
+    from linveh.io import seed_measurements
+    ms = seed_measurements("truck", road="traces")
+    assert [p.name for p in ms.surfaces["soft"].profile] == ["soft_left", "soft_right"]
+    assert ms.surfaces["soft"].soil == "seed" and ms.surfaces["hard"].soil is None
+    tr = seed_measurements("trailer", road="traces")
+    assert tr.surfaces["hard"].profile.name == "hard_trailer"
+    cell = {(c["surface"], c["speed_mph"], c["channel"]): c for c in compare(tr, VehicleModel("trailer")).cells}
+    assert abs(cell[("hard", 3.0, "wheel")]["error_db"]) < 2.0
+    cC = {(c["surface"], c["speed_mph"], c["channel"]): c
+          for c in compare(seed_measurements("trailer"), VehicleModel("trailer")).cells}
+    assert cC[("hard", 3.0, "wheel")]["error_db"] < -6.0
+    with pytest.raises(ValueError, match="road"):
+        seed_measurements("trailer", road="profile")

@@ -18,26 +18,51 @@ from .writer import save_measurements
 
 __all__ = ["load_measurements", "save_measurements", "seed_measurements", "MeasurementSet", "Surface",
            "Run", "RideData", "PsdData", "RmsData", "MeasurementError", "VEHICLE_CHANNELS",
-           "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "UNIFORM_RTOL", "SEED_SET_DIR"]
+           "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "UNIFORM_RTOL", "SEED_SET_DIR",
+           "SEED_TRACE_LANES"]
 
 #: Folder of the seed's measurement sets (package data).
 SEED_SET_DIR = Path(__file__).resolve().parent.parent / "data" / "measurements"
 
 
-def seed_measurements(vehicle) -> MeasurementSet:
+#: The seed's surveyed traces under each vehicle's tires (Table A-1): vehicle -> surface -> lanes.
+SEED_TRACE_LANES = {"trailer": {"hard": ("trailer",), "soft": ("center",)},
+                    "truck": {"hard": ("left", "right"), "soft": ("left", "right")}}
+
+
+def seed_measurements(vehicle, road="C") -> MeasurementSet:
     """The seed's field RMS values (Table C-1) as a measurement set.
 
     Parameters
     ----------
     vehicle : {"trailer", "truck"}
+    road : {"C", "traces"}
+        ``"C"`` (default): the surfaces as the seed's linear model saw them,
+        roughness C of P(Ω) = C·Ω⁻²; ``"traces"``: the surveyed traces of
+        Table A-1 under the vehicle's tires (trailer: the hard trailer lane and the
+        soft centre lane; truck: the left and right lanes), whose own spectra and
+        coherency then drive the model (:class:`linveh.terrain.ProfileSpectrum`).
 
     Returns
     -------
     MeasurementSet
         One ``rms`` run ("table_C1"); surfaces hard (C = 0.000014 ft, rigid) and
         soft (C = 0.000232 ft, soil "seed"), the C values of the seed's linear
-        model (Table D-5). Entries the seed marks N/A are absent.
+        model (Table D-5), or the traces with the same soils. Entries the seed
+        marks N/A are absent.
     """
     if vehicle not in VEHICLE_CHANNELS:
         raise ValueError(f"vehicle: expected one of {tuple(VEHICLE_CHANNELS)}, got {vehicle!r}")
-    return load_measurements(SEED_SET_DIR / f"seed_{vehicle}")
+    if road not in ("C", "traces"):
+        raise ValueError(f"road: expected 'C' or 'traces', got {road!r}")
+    ms = load_measurements(SEED_SET_DIR / f"seed_{vehicle}")
+    if road == "traces":
+        from linveh.terrain import seed_profile
+        surfaces = {}
+        for name, s in ms.surfaces.items():
+            prs = tuple(seed_profile(name, lane) for lane in SEED_TRACE_LANES[vehicle][name])
+            surfaces[name] = Surface(name, profile=prs[0] if len(prs) == 1 else prs, soil=s.soil,
+                                     notes=f"the seed's surveyed {'/'.join(SEED_TRACE_LANES[vehicle][name])} "
+                                           f"lane trace(s) of the {name} course (Table A-1)")
+        ms.surfaces = surfaces
+    return ms

@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+
 from .core import Section, Table
 
 __all__ = ["build", "SYNTHETIC_CASES"]
@@ -144,6 +146,7 @@ def build(ctx) -> Section:
                  + _SEED_SUSPECTS[veh])
         for f in _figures(ctx, d, f"diagnosis_seed_{veh}", f"Table C-1 {veh}"):
             sec.figure(f)
+    _traces_table(ctx, sec)
     # --- synthetic hidden-effect sets
     from linveh.synthetic import make_set
     cases = SYNTHETIC_CASES[:1] if ctx.quick else SYNTHETIC_CASES
@@ -187,3 +190,54 @@ def build(ctx) -> Section:
         txt += f"; the null set (noise only) selects {null[0]['selected']}"
     sec.finding(txt + ".")
     return sec
+
+
+def _traces_table(ctx, sec):
+    """Table C-1 against the linear baseline on C·Ω⁻² and on the surveyed traces' own spectra."""
+    from linveh.compare import compare
+    from linveh.effects import VehicleModel
+    from linveh.io import seed_measurements, SEED_TRACE_LANES
+    from linveh.units import mph_to_ft_s
+    ctx.progress("diagnosis: Table C-1 on the surveyed traces")
+    t = Table("table_C1_on_traces", "Table C-1 against linveh's linear model driven by C·Ω⁻² and by the surveyed "
+              "traces' own spectra (no added effect)",
+              ["vehicle", "surface", "speed_mph", "channel", "seed_measured", "linveh_on_C", "error_on_C_dB",
+               "linveh_on_traces", "error_on_traces_dB"],
+              notes="error = 20·log10(measured/predicted) (positive: model too low). Traces: Table A-1's lanes "
+                    "under the tires (trailer: hard trailer lane, soft centre lane; truck: left and right "
+                    "lanes, with their measured coherency), `linveh.io.seed_measurements(vehicle, "
+                    "road='traces')`, linear interpolation between the surveyed points. Caveat: the 15 in lanes "
+                    "resolve waves down to 30 in only (at 3 mph their Nyquist wavenumber is 1.76 Hz): above "
+                    "that the traces hold only the images of the interpolation, far below C·Ω⁻², so on the "
+                    "wheel-hop band 'on traces' says that the measured vehicle saw much less short-wave input "
+                    "than C·Ω⁻², not how much (a real tire's envelopment acts the same way).")
+    D = {}
+    for veh in ("trailer", "truck"):
+        cC = compare(seed_measurements(veh), VehicleModel(veh))
+        cT = compare(seed_measurements(veh, road="traces"), VehicleModel(veh))
+        tr = {(c["surface"], c["speed_mph"], c["channel"]): c for c in cT.cells}
+        for c in cC.cells:
+            k = (c["surface"], c["speed_mph"], c["channel"])
+            t.add(veh, *k, c["measured"], c["predicted"], c["error_db"], tr[k]["predicted"], tr[k]["error_db"])
+        for surf in ("hard", "soft"):
+            D[(veh, surf, "C")] = float(np.sqrt(np.mean([c["error_db"] ** 2 for c in cC.cells if c["surface"] == surf])))
+            D[(veh, surf, "traces")] = float(np.sqrt(np.mean([c["error_db"] ** 2 for c in cT.cells
+                                                              if c["surface"] == surf])))
+    sec.table(t)
+    nyq = mph_to_ft_s(3.0) / (2 * 1.25)
+
+    def verdict(veh, surf):
+        a, b = D[(veh, surf, "traces")], D[(veh, surf, "C")]
+        word = "better than" if a < b - 0.3 else ("worse than" if a > b + 0.3 else "no better than")
+        return f"{a:.1f} dB on the traces, {word} {b:.1f} dB on C·Ω⁻²"
+
+    sec.finding(
+        "Table C-1 on the surveyed traces (the linear model driven by the traces' own spectra, no added effect): "
+        f"hard course, trailer {verdict('trailer', 'hard')}; truck {verdict('truck', 'hard')}; soft course, "
+        f"trailer {verdict('trailer', 'soft')}, truck {verdict('truck', 'soft')}. "
+        + ("The trailer's hard-course gain is the seed's own Table 5 observation (the actual profile close to "
+           "the measurements at 3 mph), obtained without a simulation. "
+           if D[("trailer", "hard", "traces")] < D[("trailer", "hard", "C")] - 0.3 else "")
+        + "The 15 in traces carry no waves shorter than 30 in (above "
+        f"{nyq:.2f} Hz at 3 mph), so on the wheel this says only that the measured vehicle saw far less "
+        "short-wave input than C·Ω⁻² (the role tire_envelopment takes on Table C-1 with C).")
