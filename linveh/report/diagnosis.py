@@ -103,7 +103,9 @@ def build(ctx) -> Section:
         "linveh compares a measurement set with the model (overall discrepancy D, dB: root of the mean over runs "
         "of each run's mean-square band/row error), fits each candidate effect's bounded parameters, scores it "
         "on held-out data with a parameter penalty (score = D_heldout·√(1+2k/n)), ranks, and adds effects "
-        "greedily while the score falls by ≥ 10 % and by more than the data's own scatter. The seed did this "
+        "greedily while the score falls by ≥ 10 % and by more than the data's own scatter. Ride and psd records "
+        "carry sensor noise: each channel's white floor, estimated above the analysis bands for every model "
+        "compared, is added to the prediction (linveh.compare). The seed did this "
         "by hand (Sections 5–6): its suspects were suspension friction, tire envelopment, left/right profile "
         "correlation, hitch and tow-arm motion, and the soil parameters.")
     # --- the seed's Table C-1
