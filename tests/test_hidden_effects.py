@@ -62,11 +62,16 @@ CASES = [
     dict(id="envelopment-profile", vehicle="trailer", effect="tire_envelopment", params={"length_in": 8.0},
          runs=[{"kind": "ride", "surface": "course", "speed_mph": 3.0, "duration_s": 78.0},
                {"kind": "ride", "surface": "course", "speed_mph": 6.0, "duration_s": 37.0}],
-         noise=0.005, seed=20, surfaces=("hard", "center")),
+         noise=0.005, seed=20, surfaces=[("hard", "center")]),
+    # the truck on the measured left/right pair (its coherency measured, not assumed)
+    dict(id="envelopment-truck-profile", vehicle="truck", effect="tire_envelopment", params={"length_in": 7.0},
+         runs=[{"kind": "ride", "surface": "course", "speed_mph": 3.0, "duration_s": 78.0},
+               {"kind": "psd", "surface": "course", "speed_mph": 6.0, "duration_s": 37.0}],
+         noise=0.01, seed=3, surfaces=[("hard", "left"), ("hard", "right")]),
     dict(id="null-profile", vehicle="trailer", effect=None, params={},
          runs=[{"kind": "ride", "surface": "course", "speed_mph": 3.0, "duration_s": 78.0},
                {"kind": "ride", "surface": "course", "speed_mph": 6.0, "duration_s": 37.0}],
-         noise=0.005, seed=21, surfaces=("hard", "center")),
+         noise=0.005, seed=21, surfaces=[("hard", "center")]),
     dict(id="null-trailer", vehicle="trailer", effect=None, params={},
          runs=[{"kind": "ride", "surface": "hard", "speed_mph": 3.0},
                {"kind": "psd", "surface": "hard", "speed_mph": 6.0},
@@ -84,7 +89,8 @@ def get_set(case, folder):
     surfaces = None
     if "surfaces" in case:
         from linveh.terrain import seed_profile
-        surfaces = {"course": {"profile": seed_profile(*case["surfaces"])}}
+        prs = tuple(seed_profile(*lane) for lane in case["surfaces"])
+        surfaces = {"course": {"profile": prs[0] if len(prs) == 1 else prs}}
     make_set(case["vehicle"], case["effect"], params=case["params"], runs=case["runs"], noise=case["noise"],
              seed=case["seed"], path=path, surfaces=surfaces)
     return load_measurements(path)
