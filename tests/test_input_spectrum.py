@@ -117,6 +117,9 @@ def test_bad_input():
         ProfileSpectrum((pr, seed_profile("soft", "center")))
     with pytest.raises(ValueError, match="profiles"):
         ProfileSpectrum([1.0, 2.0])
+    import dataclasses
+    with pytest.raises(ValueError, match="same stations"):
+        ProfileSpectrum((pr, dataclasses.replace(seed_profile("soft", "right"), x0_ft=0.6)))
     with pytest.raises(ValueError, match="coherence"):
         linveh.predict_rms((pr, seed_profile("soft", "right")), 3.0, vehicle="truck", coherence=0.5)
     with pytest.raises(ValueError, match="no height variation"):

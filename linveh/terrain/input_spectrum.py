@@ -107,6 +107,9 @@ class ProfileSpectrum:
             if abs(a.spacing_ft - b.spacing_ft) > 1e-9 * d or a.n != b.n:
                 raise ValueError(f"profiles: the right trace ({b.n} points at {b.spacing_ft:g} ft) must match "
                                  f"the left ({a.n} points at {a.spacing_ft:g} ft)")
+            if abs(a.x0_ft - b.x0_ft) > 1e-6 * d:
+                raise ValueError(f"profiles: the right trace starts at x = {b.x0_ft:g} ft, the left at "
+                                 f"{a.x0_ft:g} ft: a pair must be surveyed at the same stations")
         n = pr[0].n
         nseg = int(min(n, max(8, round(seg / d))))
         kw = dict(fs=1.0 / d, window="hann", nperseg=nseg, noverlap=nseg // 2, detrend="linear",
