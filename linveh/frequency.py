@@ -689,6 +689,31 @@ class PredictedPSD:
             out[ch] = float(np.sqrt(np.trapezoid(pb, fb)))
         return out
 
+    def weighted_rms(self, channel="bounce", weighting="Wk", band_hz=None):
+        """ISO 2631-1 frequency-weighted RMS of an acceleration channel in g (m/s²).
+
+        Parameters
+        ----------
+        channel : str
+            A channel in g (``bounce``, ``wheel``).
+        weighting : str
+            ISO 2631-1 weighting (:data:`linveh.comfort.WEIGHTINGS`), default Wk (vertical).
+        band_hz : (float, float), optional
+            Integration band (Hz); default the grid.
+
+        Returns
+        -------
+        float
+            a_w in m/s² (see :func:`linveh.comfort.weighted_rms`).
+        """
+        from .comfort import weighted_rms
+        if channel not in self.psd:
+            raise ValueError(f"channel: expected one of {sorted(self.psd)}, got {channel!r}")
+        if self.rms_units.get(channel) != "g":
+            raise ValueError(f"channel: {channel!r} is in {self.rms_units.get(channel)}, not a linear "
+                             "acceleration in g")
+        return weighted_rms(self.f_hz, self.psd[channel], weighting, band_hz)
+
     def plot(self, channels=None, ax=None, label=None, **kw):
         """Log-log plot of the PSDs, one panel per channel (or on ``ax`` for one channel).
 

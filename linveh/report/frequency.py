@@ -285,6 +285,7 @@ def build(ctx) -> Section:
     for fig in _figures(ctx, sv, predict_psd, cs):
         sec.figure(fig)
     _findings(sec, sv, t5, got, lanes if cs is not None else None)
+    _comfort_table(sec, sv)
     return sec
 
 
@@ -327,3 +328,34 @@ def _findings(sec, sv, t5, got, lanes):
                 f"band sees), while the measured roll (Table C-1) is at most {meas:.2f} × linveh's: lane "
                 "correlation " + ("does not explain" if meas < 1 - ch_m else "could account for")
                 + " the linear model's over-prediction of roll.")
+
+
+def _comfort_table(sec, sv):
+    """ISO 2631-1 Wk-weighted body acceleration at the seed's Table D-5 conditions (beyond the seed)."""
+    from linveh.comfort import comfort_reaction
+    from linveh.frequency import predict_psd
+    f = np.geomspace(0.5, 80.0, 4000)
+    t = Table("iso2631_comfort", "ISO 2631-1 frequency-weighted vertical body acceleration (Wk) at the seed's "
+              "Table D-5 conditions (linear model, uncorrelated tracks)",
+              ["vehicle", "surface", "speed_mph", "bounce_rms_g_0p318_31p8Hz", "a_w_Wk_m_s2_0p5_80Hz",
+               "comfort_reaction_ISO2631_C23"],
+              notes="Beyond the seed, which reports unweighted RMS: a_w = sqrt(∫ |W_k|² PSD df) over 0.5-80 Hz "
+                    "(linveh.comfort; the weighting is tested against ISO 8041's reference values), and the "
+                    "comfort reaction of ISO 2631-1 Annex C.2.3. The channel is the body c.g. vertical "
+                    "acceleration (the seed's bounce), not the seat surface ISO 2631-1 asks for; the trailer "
+                    "carries no occupant, its row shows the severity of the course.")
+    rows = []
+    for veh in ("trailer", "truck"):
+        for (surface, speed) in sv.TABLE_D5[veh]:
+            r = predict_psd(sv.C_LINEAR[surface], speed, vehicle=veh, f_hz=f)
+            aw = r.weighted_rms("bounce", "Wk")
+            rms_seed_band = predict_psd(sv.C_LINEAR[surface], speed, vehicle=veh).rms()["bounce"]
+            t.add(veh, surface, speed, rms_seed_band, aw, comfort_reaction(aw))
+            rows.append((veh, surface, speed, aw))
+    sec.table(t)
+    tk = [r for r in rows if r[0] == "truck"]
+    lo, hi = min(tk, key=lambda r: r[3]), max(tk, key=lambda r: r[3])
+    sec.finding(f"ISO 2631-1 (beyond the seed): the truck body's Wk-weighted vertical acceleration ranges from "
+                f"{lo[3]:.2f} m/s² ({lo[1]}, {lo[2]:g} mph: '{comfort_reaction(lo[3])}') to {hi[3]:.2f} m/s² "
+                f"({hi[1]}, {hi[2]:g} mph: '{comfort_reaction(hi[3])}') in the linear model, at the body c.g. "
+                "rather than the seat.")
