@@ -22,3 +22,19 @@ def test_example_runs(name, tmp_path):
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.strip(), f"{name} printed nothing"
+
+
+@pytest.mark.slow
+def test_readme_python_blocks_run(monkeypatch, tmp_path):
+    """The README's Python blocks run (diagnosis paths replaced by the seed's Table C-1 set)."""
+    import re
+    import linveh
+    from linveh.io import seed_measurements
+    monkeypatch.chdir(tmp_path)
+    text = (EXAMPLES.parent / "README.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert len(blocks) >= 2
+    real = linveh.diagnose
+    monkeypatch.setattr(linveh, "diagnose", lambda path, **kw: real(seed_measurements("trailer"), progress=False))
+    for i, code in enumerate(blocks):
+        exec(compile(code, f"README block {i}", "exec"), {})
