@@ -3,7 +3,7 @@
 Subclass :class:`linveh.effects.Effect`, give it a ``name``, the kinds of data
 that can reveal it, the vehicles it applies to and bounded parameters, override
 the hooks its physics needs, and register it. It then composes with the
-catalog's effects and takes part in :func:`linveh.diagnose.diagnose`.
+catalog's effects and takes part in :func:`linveh.diagnosis.diagnose`.
 
 Run: ``python examples/custom_effect.py``
 """

@@ -26,8 +26,8 @@ _LAZY = {
     "shake_test": ("linveh.shake", "shake_test"),
     "plot_shake": ("linveh.shake", "plot_shake"),
     "load_measurements": ("linveh.io", "load_measurements"),
-    "compare": ("linveh.compare", "compare"),
-    "diagnose": ("linveh.diagnose", "diagnose"),
+    "compare": ("linveh.comparison", "compare"),
+    "diagnose": ("linveh.diagnosis", "diagnose"),
     "write_report": ("linveh.report", "write_report"),
     "terrain": ("linveh.terrain", None),
 }

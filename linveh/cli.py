@@ -104,7 +104,7 @@ def _cmd_simulate(args):
 
 
 def _cmd_diagnose(args):
-    from linveh.diagnose import run_cli
+    from linveh.diagnosis import run_cli
     run_cli(args.dir, json_out=args.json, report_out=args.report, force=args.force)
     return 0
 

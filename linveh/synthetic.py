@@ -67,7 +67,7 @@ Runs (``runs`` argument; ids default to ``<surface>-<speed>`` etc.):
 
 * ``{"kind": "ride", "surface": "hard", "speed_mph": 3.0}`` -- a time series;
 * ``{"kind": "psd", ...}`` -- the Welch PSD (Hamming, the segment rule of
-  :func:`linveh.compare.ride_segment_length`) of such a series, or the constant-Q
+  :func:`linveh.comparison.ride_segment_length`) of such a series, or the constant-Q
   scan when that effect is hidden;
 * ``{"kind": "rms", "conditions": [["hard", 3.0], ["hard", 6.0]]}`` -- RMS over
   0.318–31.8 Hz (√∫ Welch PSD) of one record per condition and channel;
@@ -543,7 +543,7 @@ def make_set(vehicle, effect=None, params=None, runs=None, noise=0.005, seed=0, 
     """
     from linveh import models
     from linveh.io import MeasurementSet, PsdData, RideData, RmsData, Run, Surface
-    from linveh.compare import ride_segment_length
+    from linveh.comparison import ride_segment_length
     from linveh.stats import welch_psd, band_rms
     t_start = time.perf_counter()
     if vehicle not in ("trailer", "truck"):

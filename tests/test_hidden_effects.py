@@ -11,7 +11,7 @@ session in a temporary folder.
 
 Limits found while building these cases (stated, not hidden): (1) white measurement
 noise dominates the truck's top bands under a 6 in footprint; before the comparison
-estimated each channel's noise floor above the analysis bands (linveh.compare), 1 %
+estimated each channel's noise floor above the analysis bands (linveh.comparison), 1 %
 noise let input_scale's exponent win and the case needed 0.2 %; it now runs at 2 %.
 (2) A bump stop hit often on a ride record adds impact harmonics above 15 Hz (+7 dB)
 that no equivalent-linear model gives; the case reveals it with three shake levels.
@@ -104,7 +104,7 @@ def set_folder(tmp_path_factory):
 @pytest.mark.slow
 @pytest.mark.parametrize("case", CASES, ids=[c["id"] for c in CASES])
 def test_hidden_effect(case, set_folder):
-    from linveh.diagnose import diagnose
+    from linveh.diagnosis import diagnose
     ms = get_set(case, set_folder)
     t0 = time.perf_counter()
     d = diagnose(ms, progress=False)

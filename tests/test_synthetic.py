@@ -10,7 +10,7 @@ import time
 import numpy as np
 import pytest
 
-from linveh.compare import band_powers, compare
+from linveh.comparison import band_powers, compare
 from linveh.effects import VehicleModel
 from linveh.stats import third_octave_bands
 from linveh.synthetic import DEFAULT_PARAMS, EFFECTS, make_set

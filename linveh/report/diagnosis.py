@@ -4,7 +4,7 @@ The seed compared its models with field RMS values (Table C-1, the "Measured"
 rows of Table 4) and named its suspects by hand: suspension friction, the
 point-contact tire (no envelopment), left/right profile correlation, tow-arm
 bending and hitch motion, soil parameters. This section lets
-:func:`linveh.diagnose.diagnose` rank those suspects on
+:func:`linveh.diagnosis.diagnose` rank those suspects on
 
 * the seed's Table C-1 for each vehicle (``linveh/data/measurements/seed_trailer``
   and ``seed_truck``): 8 (trailer, hard 6 mph bounce is N/A) and 9 (truck) RMS
@@ -95,7 +95,7 @@ def _figures(ctx, d, stem, what):
 
 
 def build(ctx) -> Section:
-    from linveh.diagnose import diagnose
+    from linveh.diagnosis import diagnose
     from linveh.io import seed_measurements
     from linveh.data.seed_values import TABLE_D5
     sec = Section("Diagnosis: which effect is the model missing? (workbench)")
@@ -105,7 +105,7 @@ def build(ctx) -> Section:
         "on held-out data with a parameter penalty (score = D_heldout·√(1+2k/n)), ranks, and adds effects "
         "greedily while the score falls by ≥ 10 % and by more than the data's own scatter. Ride and psd records "
         "carry sensor noise: each channel's white floor, estimated above the analysis bands for every model "
-        "compared, is added to the prediction (linveh.compare). The seed did this "
+        "compared, is added to the prediction (linveh.comparison). The seed did this "
         "by hand (Sections 5–6): its suspects were suspension friction, tire envelopment, left/right profile "
         "correlation, hitch and tow-arm motion, and the soil parameters.")
     # --- the seed's Table C-1
@@ -196,7 +196,7 @@ def build(ctx) -> Section:
 
 def _traces_table(ctx, sec):
     """Table C-1 against the linear baseline on C·Ω⁻² and on the surveyed traces' own spectra."""
-    from linveh.compare import compare
+    from linveh.comparison import compare
     from linveh.effects import VehicleModel
     from linveh.io import seed_measurements, SEED_TRACE_LANES
     from linveh.units import mph_to_ft_s

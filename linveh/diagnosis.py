@@ -1,7 +1,7 @@
 """Diagnosis: which physical effect is the model missing? (workbench issue, item 4)
 
 :func:`diagnose` compares a measurement set with the seed's model
-(:func:`linveh.compare.compare`, overall discrepancy D in dB), then, for every
+(:func:`linveh.comparison.compare`, overall discrepancy D in dB), then, for every
 candidate effect of :mod:`linveh.effects` that applies to the vehicle and can be
 seen in the set's kinds of data:
 
@@ -77,7 +77,7 @@ __all__ = ["diagnose", "Diagnosis", "run_cli", "METRIC", "MARGIN"]
 #: Relative fall of the held-out score required to add an effect.
 MARGIN = 0.10
 #: Description of the metric, as in the JSON.
-METRIC = ("overall discrepancy D (dB) of linveh.compare: root of the mean over runs of each run's mean-square "
+METRIC = ("overall discrepancy D (dB) of linveh.comparison: root of the mean over runs of each run's mean-square "
           "1/3-octave band / shake-band / RMS error in dB; ranking score = held-out D x sqrt(1 + 2k/n)")
 _BAD_RESIDUAL_DB = 60.0
 
@@ -156,7 +156,7 @@ def noise_floor(comparison):
 
     Parameters
     ----------
-    comparison : linveh.compare.Comparison
+    comparison : linveh.comparison.Comparison
 
     Returns
     -------
@@ -231,7 +231,7 @@ def _round(x, nd=6):
 # ----------------------------------------------------------------------------- the fitter
 class _Fitter:
     def __init__(self, mset, processing, n_cells):
-        from linveh.compare import compare
+        from linveh.comparison import compare
         self._compare = compare
         self.mset = mset
         self.processing = processing
@@ -436,7 +436,7 @@ def diagnosis_figures(d: Diagnosis, max_runs=4) -> dict:
     * ``rms``: measured, baseline and final RMS values of rms runs.
     """
     from matplotlib.figure import Figure
-    from linveh.compare import measured_ride_psd
+    from linveh.comparison import measured_ride_psd
     figs = {}
     vmax = None
     if d.step_comparisons:
@@ -538,7 +538,7 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
     base_model : VehicleModel, optional
         The model to diagnose (default: the seed's vehicle, no effects).
     processing : None or dict or callable
-        Passed to :func:`linveh.compare.compare`.
+        Passed to :func:`linveh.comparison.compare`.
     max_selected : int
         At most this many effects are selected.
     margin : float
@@ -548,7 +548,7 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
     -------
     Diagnosis
     """
-    from linveh.compare import compare
+    from linveh.comparison import compare
     from linveh.effects import VehicleModel, catalog
     t0 = time.perf_counter()
     say = _Progress(progress)

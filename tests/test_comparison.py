@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from linveh.compare import band_powers, compare, ride_segment_length
+from linveh.comparison import band_powers, compare, ride_segment_length
 from linveh.effects import VehicleModel
 from linveh.io import MeasurementSet, PsdData, RideData, RmsData, Run, Surface
 from linveh.shake.result import ShakeResult
@@ -174,7 +174,7 @@ def test_error_map_keeps_each_rms_condition():
     import numpy as np
     from linveh.effects import VehicleModel
     from linveh.io import seed_measurements
-    from linveh.compare import compare
+    from linveh.comparison import compare
     c = compare(seed_measurements("trailer"), VehicleModel("trailer"))
     fig = c.plot_map()
     ax = fig.axes[0]
