@@ -159,14 +159,14 @@ def test_psd_grid_not_covering_a_band_is_reported():
     assert c.overall < 1e-6
 
 
-def test_compare_is_fast_on_a_4_run_set():
-    import time
+def test_repeated_compare_is_identical():
+    """compare caches each ride run's Welch PSDs: a second call must give the same cells exactly
+    (speed is measured in benchmarks/bench_workbench.py, not here)."""
     m = VehicleModel("trailer")
     ms = _self_set(m)
-    t0 = time.perf_counter()
-    for _ in range(3):
-        compare(ms, m)
-    assert (time.perf_counter() - t0) / 3 < 2.0
+    a, b = compare(ms, m), compare(ms, m)
+    assert [c["error_db"] for c in a.cells] == [c["error_db"] for c in b.cells]
+    assert a.overall == b.overall
 
 
 def test_error_map_keeps_each_rms_condition():

@@ -1,7 +1,6 @@
 """linveh.models: parameters, structures, named state-space models, modes, conformance."""
 
 import json
-import time
 
 import numpy as np
 import pytest
@@ -13,14 +12,14 @@ from linveh.params import ParameterSet
 VEH = lm.VEHICLES
 
 
-def test_import_is_fast_and_sympy_free():
+def test_import_is_sympy_free():
+    """linveh.models imports neither sympy nor control (import time: benchmarks/bench_workbench.py)."""
     import subprocess
     import sys
-    code = ("import time, sys; t = time.perf_counter(); import linveh.models; "
-            "print(time.perf_counter() - t, 'sympy' in sys.modules)")
+    code = "import sys; import linveh.models; print('sympy' in sys.modules, 'control' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
-    assert out[1] == "False", "linveh.models must not import sympy"
-    assert float(out[0]) < 2.0
+    assert out[0] == "False", "linveh.models must not import sympy"
+    assert out[1] == "False", "linveh.models must not import control"
 
 
 def test_default_params_are_table_values_with_sources():
@@ -215,8 +214,9 @@ def test_velocity_input_model_lyapunov_equals_parseval(vehicle):
     np.testing.assert_allclose(fr.complex[body], He / (2j * np.pi * f2), rtol=1e-8)
 
 
-def test_model_builds_fast():
-    t = time.perf_counter()
-    for _ in range(20):
-        lm.model("truck")
-    assert (time.perf_counter() - t) / 20 < 0.05
+def test_model_builds_are_independent():
+    """Each call builds a fresh StateSpace with the same matrices (build time: benchmarks/bench_workbench.py)."""
+    a, b = lm.model("truck"), lm.model("truck")
+    assert a is not b
+    np.testing.assert_array_equal(a.A, b.A)
+    np.testing.assert_array_equal(a.B, b.B)
