@@ -41,6 +41,7 @@ import math
 
 import numpy as np
 
+from ._validate import finite_1d
 from .units import G_IN_S2
 
 __all__ = ["WEIGHTINGS", "weighting", "weighted_rms", "comfort_reaction", "G_M_S2"]
@@ -117,13 +118,13 @@ def weighted_rms(f_hz, psd_g2_hz, name="Wk", band_hz=None):
     float
         a_w (m/s²) = sqrt(∫ |W(f)|² PSD(f) df) × 9.80665.
     """
-    f = np.asarray(f_hz, dtype=float).ravel()
-    p = np.asarray(psd_g2_hz, dtype=float).ravel()
-    if f.size < 2 or f.shape != p.shape:
+    f = finite_1d(f_hz, "f_hz", what="frequencies in Hz")
+    p = finite_1d(psd_g2_hz, "psd_g2_hz", what="PSD values in g²/Hz")
+    if f.shape != p.shape:
         raise ValueError(f"psd_g2_hz: expected one value per frequency (got {p.size} for {f.size})")
-    if not np.all(np.isfinite(f)) or np.any(f <= 0) or np.any(np.diff(f) <= 0):
+    if np.any(f <= 0) or np.any(np.diff(f) <= 0):
         raise ValueError("f_hz: expected strictly increasing frequencies > 0 Hz")
-    if not np.all(np.isfinite(p)) or np.any(p < 0):
+    if np.any(p < 0):
         raise ValueError("psd_g2_hz: expected finite values >= 0 (g²/Hz)")
     m = np.ones(f.size, bool)
     if band_hz is not None:

@@ -378,11 +378,12 @@ def _spectral_cells(run, f, meas, pred, bands, band_hz, cells, chans_out, skippe
     fmin, fmax = f[0], f[-1]
     floors = {}
     if noise_floor:
+        pred = dict(pred)                      # the caller's arrays stay as predicted
         for ch in meas:
             fl = noise_floor_psd(f, meas[ch], pred[ch], bands[-1, 2])
             if fl is not None:
                 floors[ch] = fl
-                pred = dict(pred, **{ch: pred[ch] + fl})
+                pred[ch] = pred[ch] + fl
     ok = (bands[:, 0] >= fmin - 1e-12) & (bands[:, 2] <= fmax + 1e-12)
     for b in bands[~ok]:
         skipped.append(f"run {run.id}: band {b[0]:.3g}–{b[2]:.3g} Hz outside the data grid "

@@ -15,7 +15,7 @@ class _Ctx:
 @pytest.mark.slow
 def test_spacing_table_ratios_and_short_wave_content():
     from linveh.report.timedomain import _spacing_table, _spacing_sentence
-    t, out = _spacing_table(_Ctx(), quick=True)
+    t, out = _spacing_table(_Ctx())
     col = {c: i for i, c in enumerate(t.columns)}
     assert len(t.rows) == 6 * 2 * 3                       # 6 traces, with/without soil, 3 channels
     for r in t.rows:

@@ -410,7 +410,7 @@ def _surface_C(surface):
     if prof is None:
         raise ValueError(f"surface {_attr(surface, 'name', '?')!r}: needs roughness_C_ft or a profile")
     from linveh.terrain.input_spectrum import cached_profile_spectrum
-    return cached_profile_spectrum(tuple(prof) if isinstance(prof, list) else prof).C_ft
+    return cached_profile_spectrum(prof).C_ft
 
 
 def _surface_spectrum(surface):
@@ -427,7 +427,7 @@ def _surface_spectrum(surface):
     if prof is None:
         return None, None
     from linveh.terrain.input_spectrum import cached_profile_spectrum
-    sp = cached_profile_spectrum(tuple(prof) if isinstance(prof, list) else prof)
+    sp = cached_profile_spectrum(prof)
     return sp.input_filter(), (1.0 if sp.n_tracks == 1 else sp.coherency)
 
 

@@ -123,7 +123,7 @@ def vehicle_nlsys(struct, soil=None, speed_mph=None, lift_off=True, eps_in=EPS_I
             f = f + kb * (np.maximum(d - gap, 0.0) + np.minimum(d + gap, 0.0))
         return f
 
-    def qdd_of(x, u, f):
+    def qdd_of(x, f):
         q, qd = x[:n], x[n:2 * n]
         return Minv @ (-Ks @ q - Cs @ qd - S.T @ susp_force(x, q) + T.T @ f - gvec)
 
@@ -145,7 +145,7 @@ def vehicle_nlsys(struct, soil=None, speed_mph=None, lift_off=True, eps_in=EPS_I
     def updfcn(t, x, u, params=None):
         qd = x[n:2 * n]
         f = tire_force(x, u)
-        qdd = qdd_of(x, u, f)
+        qdd = qdd_of(x, f)
         tail = [fric_rate(x)] if has_fric else []
         if not has_soil:
             return np.concatenate([qd, qdd] + tail)
@@ -165,7 +165,7 @@ def vehicle_nlsys(struct, soil=None, speed_mph=None, lift_off=True, eps_in=EPS_I
 
     def outfcn(t, x, u, params=None):
         f = tire_force(x, u)
-        return np.concatenate([rows @ qdd_of(x, u, f), f])
+        return np.concatenate([rows @ qdd_of(x, f), f])
 
     return control.nlsys(updfcn, outfcn, states=states, inputs=inputs, outputs=outputs,
                          name=f"{struct.vehicle}_nl")

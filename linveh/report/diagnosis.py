@@ -198,7 +198,8 @@ def _traces_table(ctx, sec):
     """Table C-1 against the linear baseline on C·Ω⁻² and on the surveyed traces' own spectra."""
     from linveh.comparison import compare
     from linveh.effects import VehicleModel
-    from linveh.io import seed_measurements, SEED_TRACE_LANES
+    from linveh.io import seed_measurements
+    from linveh.terrain import seed_profile
     from linveh.units import mph_to_ft_s
     ctx.progress("diagnosis: Table C-1 on the surveyed traces")
     t = Table("table_C1_on_traces", "Table C-1 against linveh's linear model driven by C·Ω⁻² and by the surveyed "
@@ -215,18 +216,19 @@ def _traces_table(ctx, sec):
                     "than C·Ω⁻², not how much (a real tire's envelopment acts the same way).")
     D = {}
     for veh in ("trailer", "truck"):
-        cC = compare(seed_measurements(veh), VehicleModel(veh))
-        cT = compare(seed_measurements(veh, road="traces"), VehicleModel(veh))
-        tr = {(c["surface"], c["speed_mph"], c["channel"]): c for c in cT.cells}
-        for c in cC.cells:
+        comps = {"C": compare(seed_measurements(veh), VehicleModel(veh)),
+                 "traces": compare(seed_measurements(veh, road="traces"), VehicleModel(veh))}
+        tr = {(c["surface"], c["speed_mph"], c["channel"]): c for c in comps["traces"].cells}
+        for c in comps["C"].cells:
             k = (c["surface"], c["speed_mph"], c["channel"])
             t.add(veh, *k, c["measured"], c["predicted"], c["error_db"], tr[k]["predicted"], tr[k]["error_db"])
-        for surf in ("hard", "soft"):
-            D[(veh, surf, "C")] = float(np.sqrt(np.mean([c["error_db"] ** 2 for c in cC.cells if c["surface"] == surf])))
-            D[(veh, surf, "traces")] = float(np.sqrt(np.mean([c["error_db"] ** 2 for c in cT.cells
+        for road, comp in comps.items():
+            for surf in ("hard", "soft"):
+                D[(veh, surf, road)] = float(np.sqrt(np.mean([c["error_db"] ** 2 for c in comp.cells
                                                               if c["surface"] == surf])))
     sec.table(t)
-    nyq = mph_to_ft_s(3.0) / (2 * 1.25)
+    # the trailer's hard-course trace, a 15 in lane: its Nyquist wavenumber at 3 mph
+    nyq = mph_to_ft_s(3.0) / (2 * seed_profile("hard", "trailer").spacing_ft)
 
     def verdict(veh, surf):
         a, b = D[(veh, surf, "traces")], D[(veh, surf, "C")]

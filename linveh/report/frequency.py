@@ -333,7 +333,7 @@ def _findings(sec, sv, t5, got, lanes):
 def _comfort_table(sec, sv):
     """ISO 2631-1 Wk-weighted body acceleration at the seed's Table D-5 conditions (beyond the seed)."""
     from linveh.comfort import comfort_reaction
-    from linveh.frequency import predict_psd
+    from linveh.frequency import predict_psd, predict_rms
     f = np.geomspace(0.5, 80.0, 4000)
     t = Table("iso2631_comfort", "ISO 2631-1 frequency-weighted vertical body acceleration (Wk) at the seed's "
               "Table D-5 conditions (linear model, uncorrelated tracks)",
@@ -349,7 +349,7 @@ def _comfort_table(sec, sv):
         for (surface, speed) in sv.TABLE_D5[veh]:
             r = predict_psd(sv.C_LINEAR[surface], speed, vehicle=veh, f_hz=f)
             aw = r.weighted_rms("bounce", "Wk")
-            rms_seed_band = predict_psd(sv.C_LINEAR[surface], speed, vehicle=veh).rms()["bounce"]
+            rms_seed_band = predict_rms(sv.C_LINEAR[surface], speed, vehicle=veh)["bounce"]
             t.add(veh, surface, speed, rms_seed_band, aw, comfort_reaction(aw))
             rows.append((veh, surface, speed, aw))
     sec.table(t)

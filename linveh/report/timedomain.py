@@ -252,7 +252,7 @@ def _fd_actual_table(act):
     return t, out
 
 
-def _spacing_table(ctx, quick):
+def _spacing_table(ctx):
     """Trailer on the soft course, actual profile: the 5 in centre trace beside 15 in versions of it.
 
     Returns the Table and {trace label: max ratio to the seed over the channels, with soil}.
@@ -397,7 +397,7 @@ def build(ctx) -> Section:
         "towards its end, Appendix B).")
     t6.notes += (f" With soil every linveh RMS is {'lower' if soil_dir else 'NOT always lower'} than "
                  "without (the seed's direction: the soil isolates).")
-    tsp, spacing = _spacing_table(ctx, ctx.quick)
+    tsp, spacing = _spacing_table(ctx)
     sec.table(tsp)
     tfd, fd_ratios = _fd_actual_table(act)
     sec.table(tfd)

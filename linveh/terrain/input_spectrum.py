@@ -34,10 +34,9 @@ on both tracks (γ = 1), as in :func:`linveh.simulate`.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from .._validate import positive
 from .profile import Profile
 
 __all__ = ["ProfileSpectrum", "profile_spectrum", "cached_profile_spectrum", "is_profile_input",
@@ -95,12 +94,7 @@ class ProfileSpectrum:
         from .roughness import roughness
 
         pr = _as_pair(profiles)
-        try:
-            seg = float(segment_ft)
-        except (TypeError, ValueError):
-            seg = float("nan")
-        if not (math.isfinite(seg) and seg > 0):
-            raise ValueError(f"segment_ft: expected a length > 0 ft, got {segment_ft!r}")
+        seg = positive(segment_ft, "segment_ft", "ft")
         d = pr[0].spacing_ft
         if len(pr) == 2:
             a, b = pr
@@ -190,21 +184,19 @@ class ProfileSpectrum:
         callable
             Ω (cycles/ft) -> real gain (dimensionless).
         """
+        # lag corner as a wavenumber (cycles/ft): 1/(1 + (2πΩV/ω_c)²) = 1/(1 + (Ω/Ω_c)²)
+        omega_c = None
         if lag_rad_s is not None:
             from ..units import mph_to_ft_s
-            if speed_mph is None or not float(speed_mph) > 0:
-                raise ValueError("speed_mph: expected a speed > 0 mph with lag_rad_s")
-            if not float(lag_rad_s) > 0:
-                raise ValueError(f"lag_rad_s: expected a corner > 0 rad/s, got {lag_rad_s!r}")
-            v = mph_to_ft_s(float(speed_mph))
-            wc = float(lag_rad_s)
+            v = mph_to_ft_s(positive(speed_mph, "speed_mph", "mph"))
+            omega_c = positive(lag_rad_s, "lag_rad_s", "rad/s") / (2 * np.pi * v)
         C = self.C_ft
 
-        def F(omega, _v=v if lag_rad_s is not None else None):
+        def F(omega):
             w = np.asarray(omega, dtype=float)
             g2 = self.psd(w) * w ** 2 / C
-            if _v is not None:
-                g2 = g2 / (1.0 + (2 * np.pi * w * _v / wc) ** 2)
+            if omega_c is not None:
+                g2 = g2 / (1.0 + (w / omega_c) ** 2)
             return np.sqrt(g2)
 
         F.__name__ = f"profile_spectrum({'+'.join(self.names)})"
