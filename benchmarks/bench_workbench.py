@@ -21,10 +21,10 @@ def main():
     imp = [float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                                 check=True).stdout) for _ in range(3)]
     import linveh
-    from linveh.comparison import compare
-    from linveh.diagnosis import diagnose
-    from linveh.effects import VehicleModel
-    from linveh.synthetic import make_set
+    from linveh.workbench.comparison import compare
+    from linveh.workbench.diagnosis import diagnose
+    from linveh.workbench import VehicleModel
+    from linveh.workbench.synthetic import make_set
 
     linveh.model("truck")
     t0 = time.perf_counter()

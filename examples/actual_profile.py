@@ -14,7 +14,7 @@ import time
 
 import linveh
 from linveh import terrain
-from linveh.synthetic import make_set
+from linveh.workbench.synthetic import make_set
 from linveh.units import mph_to_ft_s
 
 

@@ -1,16 +1,16 @@
 """Write your own effect in one file: a seat/cab mount that stiffens the truck's suspension.
 
-Subclass :class:`linveh.effects.Effect`, give it a ``name``, the kinds of data
+Subclass :class:`linveh.workbench.Effect`, give it a ``name``, the kinds of data
 that can reveal it, the vehicles it applies to and bounded parameters, override
 the hooks its physics needs, and register it. It then composes with the
-catalog's effects and takes part in :func:`linveh.diagnosis.diagnose`.
+catalog's effects and takes part in :func:`linveh.workbench.diagnosis.diagnose`.
 
 Run: ``python examples/custom_effect.py``
 """
 
 import numpy as np
 
-from linveh.effects import Effect, VehicleModel, register
+from linveh.workbench import Effect, VehicleModel, register
 from linveh.params import Parameter, ParameterSet
 
 

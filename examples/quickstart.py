@@ -4,7 +4,7 @@ Run: ``python examples/quickstart.py``
 """
 import linveh
 from linveh import terrain
-from linveh.effects import VehicleModel
+from linveh.workbench import VehicleModel
 from linveh.io import seed_measurements
 
 

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from linveh.comparison import band_powers, compare, ride_segment_length
-from linveh.effects import VehicleModel
+from linveh.workbench.comparison import band_powers, compare, ride_segment_length
+from linveh.workbench import VehicleModel
 from linveh.io import MeasurementSet, PsdData, RideData, RmsData, Run, Surface
 from linveh.shake.result import ShakeResult
 
@@ -172,9 +172,9 @@ def test_repeated_compare_is_identical():
 def test_error_map_keeps_each_rms_condition():
     """Each (surface, speed) row of an rms run gets its own map column: none is overwritten."""
     import numpy as np
-    from linveh.effects import VehicleModel
+    from linveh.workbench import VehicleModel
     from linveh.io import seed_measurements
-    from linveh.comparison import compare
+    from linveh.workbench.comparison import compare
     c = compare(seed_measurements("trailer"), VehicleModel("trailer"))
     fig = c.plot_map()
     ax = fig.axes[0]

@@ -1,4 +1,4 @@
-"""Tests of linveh.diagnosis: JSON fields, ranking and selection, identifiability, held-out schemes, overwrite refusal."""
+"""Tests of linveh.workbench.diagnosis: JSON fields, ranking and selection, identifiability, held-out schemes, overwrite refusal."""
 
 import json
 import time
@@ -6,7 +6,7 @@ import time
 import numpy as np
 import pytest
 
-from linveh.effects import VehicleModel
+from linveh.workbench import VehicleModel
 
 JSON_FIELDS = {"vehicle", "metric", "baseline_error", "ranking", "selected", "final_error"}
 RANK_FIELDS = {"effect", "params", "error", "heldout_error", "improvement", "identifiable"}
@@ -28,7 +28,7 @@ def _psd_set(model, speeds=(3.0, 6.0), scatter_db=0.3, seed=0):
 
 @pytest.fixture(scope="module")
 def env_diag():
-    from linveh.diagnosis import diagnose
+    from linveh.workbench.diagnosis import diagnose
     truth = VehicleModel("trailer").with_effect("tire_envelopment", length_in=8.0)
     ms = _psd_set(truth)
     return diagnose(ms, candidates=["tire_envelopment", "hitch_coupling", "input_scale"], progress=False), ms
@@ -63,7 +63,7 @@ def test_identifiability_flags(env_diag):
 
 
 def test_null_set_selects_nothing():
-    from linveh.diagnosis import diagnose
+    from linveh.workbench.diagnosis import diagnose
     ms = _psd_set(VehicleModel("trailer"), scatter_db=0.5, seed=3)
     d = diagnose(ms, candidates=["tire_envelopment", "suspension_friction"], progress=False)
     assert d.selected == []
@@ -72,7 +72,7 @@ def test_null_set_selects_nothing():
 
 
 def test_single_run_is_in_sample_and_rms_conditions_fold():
-    from linveh.diagnosis import diagnose
+    from linveh.workbench.diagnosis import diagnose
     from linveh.io import seed_measurements
     ms = _psd_set(VehicleModel("trailer"), speeds=(3.0,))
     d = diagnose(ms, candidates=["input_scale"], progress=False)
@@ -84,7 +84,7 @@ def test_single_run_is_in_sample_and_rms_conditions_fold():
 
 
 def test_unknown_candidate_rejected():
-    from linveh.diagnosis import diagnose
+    from linveh.workbench.diagnosis import diagnose
     ms = _psd_set(VehicleModel("trailer"), speeds=(3.0,))
     with pytest.raises(ValueError, match="unknown effect"):
         diagnose(ms, candidates=["warp_drive"], progress=False)
@@ -93,7 +93,7 @@ def test_unknown_candidate_rejected():
 
 
 def test_run_cli_refuses_overwrite_and_writes_report(tmp_path, env_diag):
-    from linveh.diagnosis import run_cli
+    from linveh.workbench.diagnosis_files import run_cli
     _, ms = env_diag
     folder = ms.save(tmp_path / "set")
     out = tmp_path / "d.json"
@@ -115,8 +115,8 @@ def test_run_cli_refuses_overwrite_and_writes_report(tmp_path, env_diag):
 @pytest.mark.slow
 def test_speed_of_a_four_run_set(tmp_path):
     """Issue item 8: a 4-run set (ride, psd, rms, shake) diagnoses in under 60 s; measured and printed."""
-    from linveh.diagnosis import diagnose
-    from linveh.synthetic import make_set
+    from linveh.workbench.diagnosis import diagnose
+    from linveh.workbench.synthetic import make_set
     ms = make_set("trailer", "tire_envelopment", params={"length_in": 7.0}, seed=5)
     assert len(ms.runs) == 4
     t0 = time.perf_counter()
@@ -129,14 +129,14 @@ def test_speed_of_a_four_run_set(tmp_path):
 
 def test_top_level_names_stay_functions_after_submodule_imports():
     """linveh.diagnose / linveh.compare are the functions even when their modules were imported first
-    (the modules are named for what they own, linveh.diagnosis and linveh.comparison, so the import
+    (the modules are named for what they own, linveh.workbench.diagnosis and linveh.workbench.comparison, so the import
     system never binds a module over the function)."""
     import importlib
     import linveh
-    importlib.import_module("linveh.diagnosis")
-    importlib.import_module("linveh.comparison")
+    importlib.import_module("linveh.workbench.diagnosis")
+    importlib.import_module("linveh.workbench.comparison")
     importlib.import_module("linveh.report.diagnosis")
     assert callable(linveh.diagnose) and callable(linveh.compare)
-    from linveh.diagnosis import diagnose
-    from linveh.comparison import compare
+    from linveh.workbench.diagnosis import diagnose
+    from linveh.workbench.comparison import compare
     assert linveh.diagnose is diagnose and linveh.compare is compare

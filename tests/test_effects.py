@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from linveh.effects import VehicleModel, catalog, get
-from linveh.effects import base as effects_base
+from linveh.workbench import VehicleModel, catalog, get
+from linveh.workbench import hypothesis, model as effects_base
 
 HARD = {"name": "hard", "C_ft": 1.4e-5, "soil": None}
 SOFT = {"name": "soft", "C_ft": 2.32e-4, "soil": "seed"}
@@ -144,7 +144,7 @@ def test_friction_equivalent_damping_fixed_point():
 
 def test_friction_sine_describing_function_is_the_first_harmonic_of_the_hysteresis_loop():
     """k_eq, c_eq against a direct Fourier analysis of the elasto-plastic force under x = X sin(ωt)."""
-    from linveh.effects.suspension_friction import sine_describing_function
+    from linveh.workbench.effects.suspension_friction import sine_describing_function
     F_lb, k, w = 30.0, 5000.0, 2 * np.pi * 2.0
     xy = F_lb / k
     n = 20000
@@ -181,7 +181,7 @@ def test_bump_stop_equivalent_stiffness():
 
 
 def test_soil_compliance():
-    from linveh.effects.base import seed_soil
+    from linveh.workbench.model import seed_soil
     s = seed_soil("trailer")
     base = VehicleModel("trailer")
     # on the seed's soft surface the effect with the seed's P and C_s is the base model exactly
@@ -242,7 +242,7 @@ def test_custom_effect_example():
         assert _rel(base.with_effect("stiff_suspension", factor=1.0).predict_psd(HARD, 3.0, F),
                     base.predict_psd(HARD, 3.0, F)) < 1e-12
     finally:
-        effects_base._REGISTRY.pop("stiff_suspension", None)     # keep the catalog of other tests clean
+        hypothesis._REGISTRY.pop("stiff_suspension", None)     # keep the catalog of other tests clean
 
 
 def test_bad_inputs():

@@ -1,6 +1,6 @@
 """Hidden-effect tests (workbench issue, item 6).
 
-Measurement sets come from :func:`linveh.synthetic.make_set` (H7's truth generator:
+Measurement sets come from :func:`linveh.workbench.synthetic.make_set` (H7's truth generator:
 time-domain simulation with ``linveh.nonlinear.core.run`` on random profiles, the
 hidden effect implemented physically and independently of ``linveh.effects``).
 The diagnosis is not told which effect is hidden; it must rank it first and
@@ -11,7 +11,7 @@ session in a temporary folder.
 
 Limits found while building these cases (stated, not hidden): (1) white measurement
 noise dominates the truck's top bands under a 6 in footprint; before the comparison
-estimated each channel's noise floor above the analysis bands (linveh.comparison), 1 %
+estimated each channel's noise floor above the analysis bands (linveh.workbench.comparison), 1 %
 noise let input_scale's exponent win and the case needed 0.2 %; it now runs at 2 %.
 (2) A bump stop hit often on a ride record adds impact harmonics above 15 Hz (+7 dB)
 that no equivalent-linear model gives; the case reveals it with three shake levels.
@@ -46,7 +46,7 @@ CASES = [
                {"kind": "psd", "surface": "hard", "speed_mph": 3.0}], noise=0.02, seed=14),
     # bump stops are revealed by shake levels (describing function; held out level by level);
     # on ride records with frequent stop contact the impacts add high-frequency power that a
-    # Gaussian equivalent linearization cannot give (see linveh/effects/bump_stop.py)
+    # Gaussian equivalent linearization cannot give (see linveh/workbench/effects/bump_stop.py)
     dict(id="bumpstop-trailer", vehicle="trailer", effect="bump_stop", params={"gap_in": 0.15, "k_lb_in": 3000.0},
          runs=[{"kind": "shake", "levels": ["0.1in", "0.3in", "0.5in"]}], noise=0.02, seed=15),
     dict(id="soil-trailer", vehicle="trailer", effect="soil_compliance", params={"k_lb_in": 600.0, "c_lb_s_in": 30.0},
@@ -82,7 +82,7 @@ CASES = [
 def get_set(case, folder):
     """The case's measurement set, generated once and cached in ``folder``."""
     from linveh.io import load_measurements
-    from linveh.synthetic import make_set
+    from linveh.workbench.synthetic import make_set
     path = Path(folder) / case["id"]
     if (path / "manifest.json").exists():
         return load_measurements(path)
@@ -104,7 +104,7 @@ def set_folder(tmp_path_factory):
 @pytest.mark.slow
 @pytest.mark.parametrize("case", CASES, ids=[c["id"] for c in CASES])
 def test_hidden_effect(case, set_folder):
-    from linveh.diagnosis import diagnose
+    from linveh.workbench.diagnosis import diagnose
     ms = get_set(case, set_folder)
     t0 = time.perf_counter()
     d = diagnose(ms, progress=False)

@@ -83,7 +83,7 @@ def test_spectrum_of_a_random_profile_is_C_over_omega_squared_below_nyquist():
 
 
 def test_predict_api_accepts_profiles_and_the_workbench_uses_the_same_path():
-    from linveh.effects import VehicleModel
+    from linveh.workbench import VehicleModel
     pr = seed_profile("hard", "trailer")
     a = linveh.predict_rms(pr, 3.0)
     sp = ProfileSpectrum(pr)

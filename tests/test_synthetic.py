@@ -10,10 +10,10 @@ import time
 import numpy as np
 import pytest
 
-from linveh.comparison import band_powers, compare
-from linveh.effects import VehicleModel
+from linveh.workbench.comparison import band_powers, compare
+from linveh.workbench import VehicleModel
 from linveh.stats import third_octave_bands
-from linveh.synthetic import DEFAULT_PARAMS, EFFECTS, make_set
+from linveh.workbench.synthetic import DEFAULT_PARAMS, EFFECTS, make_set
 
 BANDS = third_octave_bands(0.318, 31.8)
 FC = BANDS[:, 1]

@@ -4,12 +4,12 @@ The seed compared its models with field RMS values (Table C-1, the "Measured"
 rows of Table 4) and named its suspects by hand: suspension friction, the
 point-contact tire (no envelopment), left/right profile correlation, tow-arm
 bending and hitch motion, soil parameters. This section lets
-:func:`linveh.diagnosis.diagnose` rank those suspects on
+:func:`linveh.workbench.diagnosis.diagnose` rank those suspects on
 
 * the seed's Table C-1 for each vehicle (``linveh/data/measurements/seed_trailer``
   and ``seed_truck``): 8 (trailer, hard 6 mph bounce is N/A) and 9 (truck) RMS
   values, held out one (surface, speed) condition at a time;
-* synthetic sets with a known hidden effect (:func:`linveh.synthetic.make_set`:
+* synthetic sets with a known hidden effect (:func:`linveh.workbench.synthetic.make_set`:
   time-domain truth, independent of the effects' code), where the right answer
   is known, and a null set (noise only).
 
@@ -95,7 +95,7 @@ def _figures(ctx, d, stem, what):
 
 
 def build(ctx) -> Section:
-    from linveh.diagnosis import diagnose
+    from linveh.workbench.diagnosis import diagnose
     from linveh.io import seed_measurements
     from linveh.data.seed_values import TABLE_D5
     sec = Section("Diagnosis: which effect is the model missing? (workbench)")
@@ -105,7 +105,7 @@ def build(ctx) -> Section:
         "on held-out data with a parameter penalty (score = D_heldout·√(1+2k/n)), ranks, and adds effects "
         "greedily while the score falls by ≥ 10 % and by more than the data's own scatter. Ride and psd records "
         "carry sensor noise: each channel's white floor, estimated above the analysis bands for every model "
-        "compared, is added to the prediction (linveh.comparison). The seed did this "
+        "compared, is added to the prediction (linveh.workbench.comparison). The seed did this "
         "by hand (Sections 5–6): its suspects were suspension friction, tire envelopment, left/right profile "
         "correlation, hitch and tow-arm motion, and the soil parameters.")
     # --- the seed's Table C-1
@@ -150,9 +150,9 @@ def build(ctx) -> Section:
             sec.figure(f)
     _traces_table(ctx, sec)
     # --- synthetic hidden-effect sets
-    from linveh.synthetic import make_set
+    from linveh.workbench.synthetic import make_set
     cases = SYNTHETIC_CASES[:1] if ctx.quick else SYNTHETIC_CASES
-    hid = Table("diagnosis_hidden", "Synthetic sets with a hidden effect (truth: linveh.synthetic, time domain)",
+    hid = Table("diagnosis_hidden", "Synthetic sets with a hidden effect (truth: linveh.workbench.synthetic, time domain)",
                 ["vehicle", "hidden_effect", "true_params", "runs", "noise", "ranked_first", "fitted_params",
                  "improvement", "selected", "baseline_dB", "final_dB", "time_s"],
                 notes=("improvement = 1 − score/D (held-out, with the parameter penalty). The truth generator "
@@ -196,8 +196,8 @@ def build(ctx) -> Section:
 
 def _traces_table(ctx, sec):
     """Table C-1 against the linear baseline on C·Ω⁻² and on the surveyed traces' own spectra."""
-    from linveh.comparison import compare
-    from linveh.effects import VehicleModel
+    from linveh.workbench.comparison import compare
+    from linveh.workbench import VehicleModel
     from linveh.io import seed_measurements
     from linveh.terrain import seed_profile
     from linveh.units import mph_to_ft_s

@@ -185,13 +185,13 @@ def build(ctx) -> Section:
                    notes="`linveh.effects` VehicleModel with the same suspension_friction force, "
                          "`shake_gains` (describing-function linearization of the elasto-plastic element: stick "
                          "spring in series with the slider, the element the sine simulation runs; see "
-                         "linveh/effects/suspension_friction.py) against the friction simulation of this section. "
+                         "linveh/workbench/effects/suspension_friction.py) against the friction simulation of this section. "
                          "The describing function keeps only the fundamental: the largest gaps sit on the sharp, "
                          "lightly damped resonance of the suspension-locked vehicle (truck near 3 Hz), where the "
                          "gain is most sensitive to how much of each cycle the suspension slips; elsewhere the "
                          "two agree within about 1 %.")
     try:
-        from linveh.effects.base import VehicleModel
+        from linveh.workbench.model import VehicleModel
     except ImportError:  # pragma: no cover - the workbench is optional here
         VehicleModel = None
     if VehicleModel is not None:

@@ -1,24 +1,4 @@
-"""Effects and the composed vehicle model of the workbench (issue 7).
-
-An :class:`Effect` is one named physical augmentation of the seed's linear model
-(suspension friction, tire envelopment, ...), with bounded named parameters, a
-docstring giving its physics and source, and the kinds of data that can reveal
-it (``reveals``: ``"psd"``, ``"ride"``, ``"rms"``, ``"shake"``). It acts through
-*hooks*, each an identity by default, so that a subclass overrides only what its
-physics touches:
-
-===========================  ===================================================
-hook                         meaning
-===========================  ===================================================
-``modify_structure``         a linear change of the :class:`~linveh.models.VehicleStructure`
-``input_gain``               gain F(Ω) on every tire's elevation (Ω in cycles/ft)
-``coherence``                left/right coherency γ (truck); ``None`` = no opinion
-``soil``                     the linearized soil under the tires of a surface
-``equivalent_linear``        amplitude-dependent suspension stiffness/damping increments
-``extra_psd``                an additional input path added to the output PSDs
-``process_psd``              the measurement chain's processing of a PSD
-``nonlinear_options``        keyword arguments for ``linveh.nonlinear.core.run`` / shake simulation
-===========================  ===================================================
+"""The composed vehicle model of the workbench: the seed's model plus effects, and its prediction engine.
 
 :class:`VehicleModel` composes a seed vehicle with effects::
 
@@ -60,198 +40,28 @@ from dataclasses import replace as _dc_replace
 
 import numpy as np
 
+from linveh import models
 from linveh._validate import positive
+from linveh.frequency import predict_psd, predict_rms
 from linveh.params import ParameterSet
+from linveh.data.seed_values import TABLE_2
+from linveh.nonlinear.soil import SoilParams
+from linveh.shake.sequence import tire_name
+from linveh.terrain.input_spectrum import cached_profile_spectrum
 from linveh.units import G_IN_S2
+from linveh.workbench.effects.constant_q_processing import constant_q_smooth
+from linveh.workbench.hypothesis import (CHANNELS, INTERNAL_PREFIX, SEED_BAND_HZ, Effect, catalog, get,
+                                         register)
 
-__all__ = ["Effect", "VehicleModel", "catalog", "get", "register", "SEED_BAND_HZ",
-           "with_series_soil", "seed_soil", "INTERNAL_PREFIX"]
+__all__ = ["VehicleModel", "SEED_BAND_HZ", "with_series_soil", "seed_soil", "INTERNAL_PREFIX",
+           "Effect", "catalog", "get", "register"]
 
-#: The seed's analysis band, 2 to 200 rad/s (Appendix C), Hz.
-SEED_BAND_HZ = (0.318, 31.8)
-#: Prefix of internal (non-suspension) elements added to ``susp`` by the soil linearization.
-INTERNAL_PREFIX = "tire_"
-#: Seed output channels per vehicle.
-CHANNELS = {"trailer": ("bounce", "pitch", "wheel"), "truck": ("bounce", "pitch", "roll")}
 #: Frequency grid of the response-level (RMS) integrals of the equivalent linearization, Hz.
 _LEVEL_GRID_HZ = np.geomspace(0.05, 80.0, 200)
 _SUSP_OUT = "_susp_acc_"
-
-_REGISTRY: dict = {}
 #: Warm starts of the equivalent-linear fixed points (the last solution per case); results do not
 #: depend on it beyond the fixed point's tolerance.
 _WARM: dict = {}
-
-
-# ----------------------------------------------------------------------------- registry
-def register(cls):
-    """Class decorator: add an :class:`Effect` subclass to the catalog under ``cls.name``."""
-    if not (isinstance(cls, type) and issubclass(cls, Effect)):
-        raise ValueError(f"register: expected an Effect subclass, got {cls!r}")
-    if not cls.name or not isinstance(cls.name, str):
-        raise ValueError(f"register: {cls.__name__} needs a non-empty string class attribute 'name'")
-    _REGISTRY[cls.name] = cls
-    return cls
-
-
-def _load_catalog():
-    import importlib
-    for mod in ("suspension_friction", "tire_envelopment", "lane_coherence", "input_scale",
-                "bump_stop", "soil_compliance", "hitch_coupling", "constant_q_processing"):
-        importlib.import_module(f"linveh.effects.{mod}")
-
-
-def catalog() -> dict:
-    """All known effects: ``name -> Effect subclass`` (the built-in catalog plus registered user effects)."""
-    _load_catalog()
-    return dict(_REGISTRY)
-
-
-def get(name):
-    """The effect class called ``name`` (``ValueError`` naming the known ones otherwise)."""
-    cat = catalog()
-    if name not in cat:
-        raise ValueError(f"effect: unknown effect {name!r}; known: {', '.join(sorted(cat))}")
-    return cat[name]
-
-
-# ----------------------------------------------------------------------------- Effect
-class Effect:
-    """Base class of a physical effect (see the module docstring for the hooks).
-
-    Subclass attributes
-    -------------------
-    name : str
-        Registry name, e.g. ``"suspension_friction"``.
-    reveals : tuple of str
-        Data kinds that can reveal the effect: ``"psd"``, ``"ride"``, ``"rms"``, ``"shake"``.
-    vehicles : tuple of str
-        Vehicles the effect applies to.
-    log_params : tuple of str
-        Parameters fitted on a logarithmic scale (positive, wide ranges).
-
-    A subclass defines :meth:`params` (its bounded parameters; their default
-    values are the fit's starting point) and :meth:`neutral` (values at which the
-    effect changes nothing, or ``None`` where that is only a limit), and overrides
-    the hooks its physics needs. Hooks receive ``p``, a plain ``{name: value}``
-    dict of the effect's parameter values.
-    """
-
-    name: str = ""
-    reveals: tuple = ()
-    vehicles: tuple = ("trailer", "truck")
-    log_params: tuple = ()
-    #: One line on what the effect is, for tables.
-    summary: str = ""
-
-    # parameters ---------------------------------------------------------------
-    def params(self) -> ParameterSet:
-        """Bounded parameters (``vary=True``); their values are the default starting point."""
-        raise NotImplementedError(f"{type(self).__name__}.params() is not defined")
-
-    def neutral(self):
-        """Parameter values at which the effect is the identity (dict), or ``None`` if only a limit."""
-        return None
-
-    def check_values(self, values) -> dict:
-        """Validate ``values`` against :meth:`params` and fill defaults.
-
-        Parameters
-        ----------
-        values : dict
-            ``{param name: value}`` in the parameters' units; missing names take
-            their default values.
-
-        Returns
-        -------
-        dict
-            Complete ``{name: float}``.
-        """
-        ps = self.params()
-        out = ps.values()
-        for k, v in dict(values or {}).items():
-            if k not in ps:
-                raise ValueError(f"{self.name}: unknown parameter {k!r}; known: {', '.join(ps)}")
-            try:
-                x = float(v)
-            except (TypeError, ValueError):
-                raise ValueError(f"{self.name}.{k}: expected a number, got {v!r}") from None
-            p = ps[k]
-            if not math.isfinite(x) or not (p.min <= x <= p.max):
-                raise ValueError(f"{self.name}.{k}: value {v!r} outside its bounds [{p.min}, {p.max}] {p.unit}")
-            out[k] = x
-        return out
-
-    def applies(self, vehicle, kinds=None) -> bool:
-        """Whether the effect can act on ``vehicle`` and be seen in data of ``kinds`` (iterable)."""
-        if vehicle not in self.vehicles:
-            return False
-        return kinds is None or bool(set(kinds) & set(self.reveals))
-
-    # hooks (identity defaults) ------------------------------------------------
-    def modify_structure(self, struct, p):
-        """Linear change of the structure (default: unchanged). Returns a VehicleStructure."""
-        return struct
-
-    def input_gain(self, struct, p, omega_cyc_ft):
-        """Gain multiplying each tire's elevation input at wavenumbers Ω (cycles/ft); default ``None`` (= 1)."""
-        return None
-
-    def coherence(self, struct, p):
-        """Left/right coherency γ (number or callable of Ω, cycles/ft), or ``None`` (no opinion)."""
-        return None
-
-    def soil(self, soil, p, vehicle):
-        """Linearized soil under the tires (dict ``k_lb_in``, ``c_lb_s_in``, ``m_e_lb_s2_in``) or ``None`` (rigid).
-
-        ``soil`` is the surface's own soil (same form) or ``None``; default: unchanged.
-        """
-        return soil
-
-    def equivalent_linear(self, struct, p, response_level):
-        """Equivalent linear increments of the suspension elements at a response level.
-
-        Parameters
-        ----------
-        struct : VehicleStructure
-            Current linear structure (suspension elements named ``struct.susp``;
-            names starting with ``INTERNAL_PREFIX`` are not suspension elements).
-        p : dict
-            Effect parameter values.
-        response_level : dict
-            ``"kind"``: ``"random"`` or ``"sine"``; ``"susp_rms_in"`` and
-            ``"susp_rate_rms_in_s"`` (random, shape (..., ns)) or ``"susp_amp_in"``,
-            ``"susp_rate_amp_in_s"`` and ``"omega_rad_s"`` (sine, shape (..., ns)).
-
-        Returns
-        -------
-        None or (dk, dc)
-            Stiffness (lb/in) and damping (lb·s/in) increments, arrays broadcastable
-            to the level arrays; ``None`` = no amplitude-dependent element.
-        """
-        return None
-
-    def extra_psd(self, model, p, surface, speed_mph, f_hz, psd):
-        """Add PSDs of further input paths to ``psd`` (dict channel -> array); default unchanged."""
-        return psd
-
-    def process_psd(self, f_hz, psd, p, f_out=None):
-        """Measurement-chain processing of one PSD array (f in Hz); default unchanged.
-
-        ``VehicleModel`` passes the PSD on a fine log grid ``f_hz`` reaching beyond the
-        requested frequencies and asks for the result at ``f_out`` (Hz; ``None`` = on
-        ``f_hz``). A user's hook with only ``(f_hz, psd, p)`` is interpolated.
-        """
-        if f_out is None:
-            return psd
-        return np.exp(np.interp(np.log(f_out), np.log(f_hz), np.log(np.maximum(psd, 1e-300))))
-
-    def nonlinear_options(self, struct, p) -> dict:
-        """Keyword arguments for ``linveh.nonlinear.core.run`` / ``linveh.shake.shake_test``."""
-        return {}
-
-    def __repr__(self):
-        return f"<effect {self.name}>"
 
 
 # ----------------------------------------------------------------------------- soil
@@ -268,14 +78,9 @@ def seed_soil(vehicle) -> dict:
         ``k_lb_in`` = consolidation rate P (lb/in), ``c_lb_s_in`` = radiation damping
         C_s (lb·s/in), ``m_e_lb_s2_in`` = effective soil mass (lb·s²/in).
     """
-    try:
-        from linveh.nonlinear.soil import SoilParams
-    except ImportError:
-        SoilParams = None
-    if SoilParams is not None and vehicle in ("trailer", "truck"):
+    if vehicle in ("trailer", "truck"):
         sp = SoilParams.from_seed(vehicle)
         return {"k_lb_in": float(sp.P), "c_lb_s_in": float(sp.c_s), "m_e_lb_s2_in": float(sp.m_e)}
-    from linveh.data.seed_values import TABLE_2
     if vehicle not in TABLE_2:
         raise ValueError(f"soil 'seed': no seed soil values for vehicle {vehicle!r} (known: {sorted(TABLE_2)})")
     t = TABLE_2[vehicle]
@@ -409,7 +214,6 @@ def _surface_C(surface):
     prof = _attr(surface, "profile")
     if prof is None:
         raise ValueError(f"surface {_attr(surface, 'name', '?')!r}: needs roughness_C_ft or a profile")
-    from linveh.terrain.input_spectrum import cached_profile_spectrum
     return cached_profile_spectrum(prof).C_ft
 
 
@@ -426,7 +230,6 @@ def _surface_spectrum(surface):
     prof = _attr(surface, "profile")
     if prof is None:
         return None, None
-    from linveh.terrain.input_spectrum import cached_profile_spectrum
     sp = cached_profile_spectrum(prof)
     return sp.input_filter(), (1.0 if sp.n_tracks == 1 else sp.coherency)
 
@@ -494,7 +297,6 @@ class VehicleModel:
             raise ValueError(f"vehicle: expected 'trailer' or 'truck', got {vehicle!r}")
         self.vehicle = vehicle
         if isinstance(params, dict):
-            from linveh import models
             params = models.default_params(vehicle).replace(**params)
         self.vehicle_params = params
         effs = []
@@ -573,7 +375,6 @@ class VehicleModel:
     # structure ------------------------------------------------------------------
     def base_structure(self):
         """The seed vehicle's structure (:func:`linveh.models.structure`), no effects."""
-        from linveh import models
         return models.structure(self.vehicle, self.vehicle_params)
 
     def structure(self):
@@ -636,7 +437,6 @@ class VehicleModel:
         nl = self._nonlinear_effects()
         if not nl:
             return s, {}
-        from linveh.frequency import predict_psd
         f = _LEVEL_GRID_HZ
         w2 = (2 * np.pi * f) ** 2
         base = _dc_replace(_with_susp_outputs(s), outputs={k: v for k, v in _with_susp_outputs(s).outputs.items()
@@ -728,7 +528,6 @@ class VehicleModel:
             Channel (bounce, pitch, wheel | bounce, pitch, roll) -> one-sided PSD
             (g²/Hz, (rad/s²)²/Hz) on ``f_hz``.
         """
-        from linveh.frequency import predict_psd
         speed = positive(speed_mph, "speed_mph", "mph")
         f = np.asarray(f_hz, dtype=float).ravel()
         C = _surface_C(surface)
@@ -801,7 +600,6 @@ class VehicleModel:
         """
         if not self._rms_fast_path_ok():
             return self._predict_rms_psd_path(surface, speed_mph, band_hz)
-        from linveh.frequency import predict_rms
         speed = positive(speed_mph, "speed_mph", "mph")
         _band_grid(band_hz)                                   # validate, naming the argument
         C = _surface_C(surface)
@@ -840,7 +638,6 @@ class VehicleModel:
             acceleration amplitude (g). Amplitude-dependent effects use their
             describing-function linearization at each row's amplitude (fixed point).
         """
-        from linveh.shake.sequence import tire_name
         d = _rows_table(rows)
         s = self.structure()
         chans = [str(c) for c in d["channel"]]
@@ -936,7 +733,6 @@ def _call_process(e, fg, p, v, f_out):
 
 def _processing_step(fg, p, processing, f_out):
     if isinstance(processing, dict) and processing.get("constant_q", processing.get("q")) is not None:
-        from linveh.effects.constant_q_processing import constant_q_smooth
         q = float(processing.get("constant_q", processing.get("q")))
         return constant_q_smooth(fg, p, q, f_centers=f_out)
     out = _apply_processing(fg, {"x": p}, processing)["x"]
@@ -955,7 +751,6 @@ def _apply_processing(f, psd, processing):
         q = processing.get("constant_q", processing.get("q"))
         if q is None:
             return psd
-        from linveh.effects.constant_q_processing import constant_q_smooth
         return {ch: constant_q_smooth(f, p, float(q)) for ch, p in psd.items()}
     raise ValueError(f"processing: expected None, a callable (f_hz, psd) -> psd or {{'constant_q': Q}}, "
                      f"got {processing!r}")

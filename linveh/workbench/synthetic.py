@@ -67,7 +67,7 @@ Runs (``runs`` argument; ids default to ``<surface>-<speed>`` etc.):
 
 * ``{"kind": "ride", "surface": "hard", "speed_mph": 3.0}`` -- a time series;
 * ``{"kind": "psd", ...}`` -- the Welch PSD (Hamming, the segment rule of
-  :func:`linveh.comparison.ride_segment_length`) of such a series, or the constant-Q
+  :func:`linveh.workbench.comparison.ride_segment_length`) of such a series, or the constant-Q
   scan when that effect is hidden;
 * ``{"kind": "rms", "conditions": [["hard", 3.0], ["hard", 6.0]]}`` -- RMS over
   0.318–31.8 Hz (√∫ Welch PSD) of one record per condition and channel;
@@ -473,7 +473,7 @@ def _shake(vehicle, struct, spec, rng, effect, p, noise, lift_off):
     return ShakeResult(np.array(cols["level"], object), np.array(cols["input"], object),
                        np.array(cols["freq_hz"]), np.array(cols["input_disp_pp_in"]),
                        np.array(cols["channel"], object), np.array(cols["gain"]), np.array(cols["phase_deg"]),
-                       level_order=tuple(lv.label for lv in levels), meta={"source": "linveh.synthetic"})
+                       level_order=tuple(lv.label for lv in levels), meta={"source": "linveh.workbench.synthetic"})
 
 
 # ----------------------------------------------------------------------------- make_set
@@ -543,7 +543,7 @@ def make_set(vehicle, effect=None, params=None, runs=None, noise=0.005, seed=0, 
     """
     from linveh import models
     from linveh.io import MeasurementSet, PsdData, RideData, RmsData, Run, Surface
-    from linveh.comparison import ride_segment_length
+    from linveh.workbench.comparison import ride_segment_length
     from linveh.stats import welch_psd, band_rms
     t_start = time.perf_counter()
     if vehicle not in ("trailer", "truck"):
@@ -637,7 +637,7 @@ def make_set(vehicle, effect=None, params=None, runs=None, noise=0.005, seed=0, 
     sset = {n: (Surface(n, C_ft=float(s["roughness_C_ft"]), soil=s.get("soil")) if "roughness_C_ft" in s else
                 Surface(n, profile=s["profile"], soil=s.get("soil"))) for n, s in surfs.items()}
     mset = MeasurementSet(vehicle, None, sset, out_runs,
-                          notes="synthetic set from linveh.synthetic (time-domain truth; hidden effect not recorded)")
+                          notes="synthetic set from linveh.workbench.synthetic (time-domain truth; hidden effect not recorded)")
     if path is not None:
         mset.save(path, overwrite=overwrite)
         mset.path = Path(path)

@@ -37,7 +37,7 @@ import math
 import numpy as np
 
 from linveh.params import Parameter, ParameterSet
-from linveh.effects.base import Effect, register, INTERNAL_PREFIX
+from linveh.workbench.hypothesis import INTERNAL_PREFIX, Effect, register
 
 
 def _mask(struct):

@@ -9,7 +9,7 @@ unloading, radiation damping C_s = (A/π)·b₀·√(Eρ/(2(1+ν))) (Eq. B-3) an
 effective soil mass m_e = c₁ρ(A/π)^{3/2}. For random input about a loaded
 state linveh linearizes it as the spring k = P in series with the tire, the
 damper c = C_s across it, and the mass m_e at the contact point
-(:func:`linveh.effects.base.with_series_soil`). The series compliance lowers the
+(:func:`linveh.workbench.model.with_series_soil`). The series compliance lowers the
 wheel-hop frequency and adds damping, which lowers wheel and body accelerations
 (the seed's Table E-3: soil lowers the trailer's soft-course bounce from .435 to
 .342 g).
@@ -27,7 +27,8 @@ cannot reveal it).
 """
 
 from linveh.params import Parameter, ParameterSet
-from linveh.effects.base import Effect, register, seed_soil
+from linveh.workbench.hypothesis import Effect, register
+from linveh.workbench.model import seed_soil
 
 
 @register

@@ -1,7 +1,7 @@
 """Diagnosis: which physical effect is the model missing? (workbench issue, item 4)
 
 :func:`diagnose` compares a measurement set with the seed's model
-(:func:`linveh.comparison.compare`, overall discrepancy D in dB), then, for every
+(:func:`linveh.workbench.comparison.compare`, overall discrepancy D in dB), then, for every
 candidate effect of :mod:`linveh.effects` that applies to the vehicle and can be
 seen in the set's kinds of data:
 
@@ -56,7 +56,7 @@ seen in the set's kinds of data:
    flagged ``identifiable: false``.
 
 Speed: the measured band powers are computed by ``compare`` on each call; the
-model side is the frequency-domain path of :class:`linveh.effects.VehicleModel`
+model side is the frequency-domain path of :class:`linveh.workbench.VehicleModel`
 (modal decomposition cached per structure by :mod:`linveh.frequency`,
 equivalent-linear fixed points warm-started).
 """
@@ -72,12 +72,12 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["diagnose", "Diagnosis", "run_cli", "METRIC", "MARGIN"]
+__all__ = ["diagnose", "Diagnosis", "METRIC", "MARGIN"]
 
 #: Relative fall of the held-out score required to add an effect.
 MARGIN = 0.10
 #: Description of the metric, as in the JSON.
-METRIC = ("overall discrepancy D (dB) of linveh.comparison: root of the mean over runs of each run's mean-square "
+METRIC = ("overall discrepancy D (dB) of linveh.workbench.comparison: root of the mean over runs of each run's mean-square "
           "1/3-octave band / shake-band / RMS error in dB; ranking score = held-out D x sqrt(1 + 2k/n)")
 _BAD_RESIDUAL_DB = 60.0
 
@@ -156,7 +156,7 @@ def noise_floor(comparison):
 
     Parameters
     ----------
-    comparison : linveh.comparison.Comparison
+    comparison : linveh.workbench.comparison.Comparison
 
     Returns
     -------
@@ -231,7 +231,7 @@ def _round(x, nd=6):
 # ----------------------------------------------------------------------------- the fitter
 class _Fitter:
     def __init__(self, mset, processing, n_cells):
-        from linveh.comparison import compare
+        from linveh.workbench.comparison import compare
         self._compare = compare
         self.mset = mset
         self.processing = processing
@@ -436,7 +436,7 @@ def diagnosis_figures(d: Diagnosis, max_runs=4) -> dict:
     * ``rms``: measured, baseline and final RMS values of rms runs.
     """
     from matplotlib.figure import Figure
-    from linveh.comparison import measured_ride_psd
+    from linveh.workbench.comparison import measured_ride_psd
     figs = {}
     vmax = None
     if d.step_comparisons:
@@ -538,7 +538,7 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
     base_model : VehicleModel, optional
         The model to diagnose (default: the seed's vehicle, no effects).
     processing : None or dict or callable
-        Passed to :func:`linveh.comparison.compare`.
+        Passed to :func:`linveh.workbench.comparison.compare`.
     max_selected : int
         At most this many effects are selected.
     margin : float
@@ -548,8 +548,8 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
     -------
     Diagnosis
     """
-    from linveh.comparison import compare
-    from linveh.effects import VehicleModel, catalog
+    from linveh.workbench.comparison import compare
+    from linveh.workbench import VehicleModel, catalog
     t0 = time.perf_counter()
     say = _Progress(progress)
     if isinstance(mset_or_path, (str, Path)):
@@ -738,59 +738,3 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
                      candidates_skipped=skipped, notes=notes, baseline_comparison=comp0,
                      final_comparison=final_comp, comparisons=comps, final_model=cur_model,
                      base_model=base, mset=mset, step_comparisons=step_comps, processing=processing)
-
-
-def run_cli(path, json_out=None, report_out=None, force=False, progress=True, candidates=None, echo=True):
-    """``linveh diagnose DIR [--json OUT] [--report OUTDIR]``.
-
-    Parameters
-    ----------
-    path : path
-        Measurement-set folder.
-    json_out : path, optional
-        Write the JSON here (refuses to overwrite an existing file unless ``force``).
-    report_out : path, optional
-        Folder for ``diagnosis.md`` and its PNG figures (refuses a non-empty folder unless ``force``).
-    force : bool
-        Allow overwriting.
-    progress : bool
-        Progress on stderr.
-    candidates : iterable of str, optional
-        Effect names to try (default all applicable).
-    echo : bool
-        Print the text report on stdout.
-
-    Returns
-    -------
-    Diagnosis
-    """
-    if json_out is not None and Path(json_out).exists() and not force:
-        raise FileExistsError(f"{json_out} exists; pass force=True (--force) to overwrite it")
-    if report_out is not None:
-        ro = Path(report_out)
-        if ro.exists() and any(ro.iterdir()) and not force:
-            raise FileExistsError(f"{ro} exists and is not empty; pass force=True (--force) to overwrite it")
-    d = diagnose(path, candidates=candidates, progress=progress)
-    if json_out is not None:
-        d.to_json(json_out, force=force)
-    if report_out is not None:
-        write_markdown(d, report_out)
-    if echo:
-        print(d.report())
-    return d
-
-
-def write_markdown(d: Diagnosis, outdir) -> Path:
-    """A small Markdown report with PNG figures in ``outdir``; returns the Markdown path."""
-    outdir = Path(outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
-    figs = d.plots(outdir)
-    lines = [f"# Diagnosis: {d.set_path or d.vehicle}", "", "```", d.report(), "```", ""]
-    for name in figs:
-        lines += [f"![{name}]({name}.png)", ""]
-    p = outdir / "diagnosis.md"
-    p.write_text("\n".join(lines))
-    import matplotlib.pyplot as plt
-    for f in figs.values():
-        plt.close(f)
-    return p

@@ -34,7 +34,7 @@ import numpy as np
 from scipy.special import erfc
 
 from linveh.params import Parameter, ParameterSet
-from linveh.effects.base import Effect, register, INTERNAL_PREFIX
+from linveh.workbench.hypothesis import INTERNAL_PREFIX, Effect, register
 
 
 @register

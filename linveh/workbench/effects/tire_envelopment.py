@@ -26,7 +26,7 @@ low speed (short wavelengths carry the high frequencies).
 import numpy as np
 
 from linveh.params import Parameter, ParameterSet
-from linveh.effects.base import Effect, register
+from linveh.workbench.hypothesis import Effect, register
 
 
 @register

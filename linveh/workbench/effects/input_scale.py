@@ -22,7 +22,7 @@ not by shake tests.
 import numpy as np
 
 from linveh.params import Parameter, ParameterSet
-from linveh.effects.base import Effect, register
+from linveh.workbench.hypothesis import Effect, register
 
 #: Reference wavenumber of the exponent change, cycles/ft.
 OMEGA0_CYC_FT = 0.2

@@ -12,7 +12,7 @@ a band-pass filter of bandwidth ∝ f_c, divided by its noise bandwidth,
 (the second-order resonant band-pass; noise bandwidth π·f_c/(2Q) over all f).
 It smooths sharp peaks (a lightly damped wheel hop) and leaks power into
 neighbouring frequencies. The kernel is :func:`linveh.stats.constant_q_smooth`
-(the statistics path shared with measurements); :class:`~linveh.effects.VehicleModel`
+(the statistics path shared with measurements); :class:`~linveh.workbench.VehicleModel`
 evaluates the model PSD on a fine log grid (300 points per decade) reaching a
 factor 4 beyond the requested one (the filter skirts see power outside it;
 |H|² is below 1.8 % there for Q ≥ 2) and samples the smoothed PSD at
@@ -35,7 +35,7 @@ conserves power to first order) or shake gains.
 import numpy as np
 
 from linveh.params import Parameter, ParameterSet
-from linveh.effects.base import Effect, register
+from linveh.workbench.hypothesis import Effect, register
 
 
 _KERNELS: dict = {}

@@ -16,7 +16,7 @@ Revealed by: truck ride/psd/rms data with both roll and bounce/pitch channels
 """
 
 from linveh.params import Parameter, ParameterSet
-from linveh.effects.base import Effect, register
+from linveh.workbench.hypothesis import Effect, register
 
 
 @register

@@ -3,7 +3,7 @@
 :func:`compare` evaluates a model (any object with the three methods of the
 workbench contract: ``predict_psd(surface, speed_mph, f_hz, processing=None)``,
 ``predict_rms(surface, speed_mph, band_hz=...)`` and ``shake_gains(rows)``,
-e.g. :class:`linveh.effects.VehicleModel`) on every run of a
+e.g. :class:`linveh.workbench.VehicleModel`) on every run of a
 :class:`linveh.io.MeasurementSet` and returns a :class:`Comparison`.
 
 Cells (the unit of error)
@@ -144,7 +144,7 @@ def _apply_processing(f, psd, processing):
         q = processing.get("constant_q", processing.get("q"))
         if q is None:
             return psd
-        from linveh.effects.constant_q_processing import constant_q_smooth
+        from linveh.workbench.effects.constant_q_processing import constant_q_smooth
         return constant_q_smooth(f, psd, float(q))
     raise ValueError(f"processing: expected None, a callable (f_hz, psd) -> psd or {{'constant_q': Q}}, "
                      f"got {processing!r}")
@@ -448,7 +448,7 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None, n
     model : object
         Implements ``predict_psd(surface, speed_mph, f_hz, processing=None) -> dict``,
         ``predict_rms(surface, speed_mph, band_hz=...) -> dict`` and
-        ``shake_gains(rows) -> array`` (e.g. :class:`linveh.effects.VehicleModel`).
+        ``shake_gains(rows) -> array`` (e.g. :class:`linveh.workbench.VehicleModel`).
     processing : None, callable or dict
         Passed to ``model.predict_psd``; for ride runs also applied to the measured
         Welch PSD (like with like), e.g. ``{"constant_q": 10}`` for the seed's
