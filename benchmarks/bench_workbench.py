@@ -5,9 +5,14 @@ In one run, on this machine:
 2. ``linveh.model("truck")`` (a named control.StateSpace), mean of 20 builds;
 3. ``compare`` of a 4-run synthetic trailer set (ride, psd, rms, shake) with the seed model,
    first call and cached calls;
-4. ``diagnose`` of that set (issue target: under 60 s).
+4. ``diagnose`` of that set (issue target: under 60 s);
+5. issue 10: ``diagnose`` of a 6-run ride set (trailer, hard road, 2-8 mph, hidden tire envelopment) with
+   every hypothesis (effects and parameter hypotheses; target <= 30 s on this 2-core machine), with its
+   number of model evaluations and the time of one ``compare`` / one fitter evaluation measured in the
+   same run (so the ratio diagnosis / evaluation holds on a loaded machine too);
+6. the cost of the time-domain check: one linearization gap (two 35 s simulations) of a bump-stop model.
 
-Run: ``python benchmarks/bench_workbench.py`` (about 30 s).
+Run: ``python benchmarks/bench_workbench.py`` (about 2 min on an idle machine).
 """
 
 import statistics
@@ -56,6 +61,49 @@ def main():
           f"{statistics.median(ts):.3f} s")
     print(f"  diagnose, 4-run set                              {t_diag:7.2f} s (target < 60 s); "
           f"ranked first {d.ranking[0].effect}, selected {d.selected}")
+    bench_six_run_ride_set()
+
+
+def _timed(fn, *args, **kw):
+    """``(fn(*args, **kw), seconds)``."""
+    t0 = time.perf_counter()
+    out = fn(*args, **kw)
+    return out, time.perf_counter() - t0
+
+
+def bench_six_run_ride_set():
+    """Issue 10: all hypotheses on a 6-run ride set; evaluations, time, and the time-domain check's cost."""
+    import numpy as np
+    from linveh.stats import third_octave_bands
+    from linveh.workbench import VehicleModel
+    from linveh.workbench.comparison import SEED_BAND_HZ, compare, residual_vector
+    from linveh.workbench.diagnosis import diagnose
+    from linveh.workbench.synthetic import make_set
+    from linveh.workbench.timecheck import SIM_S, linearization_gap
+
+    runs = [{"kind": "ride", "surface": "hard", "speed_mph": v} for v in (2.0, 3.0, 4.0, 5.0, 6.0, 8.0)]
+    ms, t_gen = _timed(make_set, "trailer", "tire_envelopment", params={"length_in": 7.0}, runs=runs, seed=5)
+    m = VehicleModel("trailer").with_effect("tire_envelopment", length_in=6.0)
+    compare(ms, m)
+    models = [m.with_values({"tire_envelopment.length_in": 6.0 + 0.1 * i}) for i in range(5)]
+    ts_c = [_timed(compare, ms, mi)[1] for mi in models]
+    ts_r = [_timed(residual_vector, ms, mi)[1] for mi in models]
+    d, t_diag = _timed(diagnose, ms, progress=False)
+    nfev = d.n_evaluations
+    n_hyp = len(d.ranking)
+    bands = third_octave_bands(*SEED_BAND_HZ)
+    bm = VehicleModel("trailer").with_effect("bump_stop", gap_in=0.4, k_lb_in=2000.0)
+    _, t_gap = _timed(linearization_gap, bm, ms.surfaces["hard"], 6.0, bands[:, [0, 2]])
+    e_r = statistics.median(ts_r)
+    print("## Issue 10: 6-run ride set, every hypothesis")
+    print(f"  make_set 6 ride runs (truth)                     {t_gen:7.2f} s")
+    print(f"  compare, 6-run set                        median {statistics.median(ts_c):7.3f} s; fitter evaluation "
+          f"(residual_vector) {e_r:.3f} s")
+    print(f"  diagnose, {n_hyp} hypotheses                       {t_diag:7.2f} s (target <= 30 s) = "
+          f"{t_diag / e_r:.0f} fitter evaluations' time; {nfev} model evaluations; "
+          f"selected {d.selected}, verdict {d.verdict!r}")
+    print(f"  time-domain check, one condition (2 x {SIM_S + 5:g} s simulated)  {t_gap:7.2f} s; "
+          f"a check of {len(ms.runs)} conditions simulates at most 3 of them: about {3 * t_gap:.0f} s per model")
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ _LAZY = {
     "default_params": ("linveh.models", "default_params"),
     "modal_table": ("linveh.models", "modal_table"),
     "check_model": ("linveh.models", "check_model"),
+    "ArgumentError": ("linveh._validate", "ArgumentError"),
     "road_tf": ("linveh.transfer", "road_tf"),
     "elevation_response": ("linveh.transfer", "elevation_response"),
     "predict_psd": ("linveh.frequency", "predict_psd"),
@@ -26,13 +27,19 @@ _LAZY = {
     "shake_test": ("linveh.shake", "shake_test"),
     "plot_shake": ("linveh.shake", "plot_shake"),
     "load_measurements": ("linveh.io", "load_measurements"),
-    "compare": ("linveh.comparison", "compare"),
-    "diagnose": ("linveh.diagnosis", "diagnose"),
+    "compare": ("linveh.workbench.comparison", "compare"),
+    "diagnose": ("linveh.workbench.diagnosis", "diagnose"),
     "write_report": ("linveh.report", "write_report"),
-    "terrain": ("linveh.terrain", None),
+    "run_study": ("linveh.study", "run_study"),
+    "diagnose_many": ("linveh.study", "diagnose_many"),
 }
 
+#: Submodules reachable as ``linveh.<name>`` after a plain ``import linveh`` (imported on first use).
+_SUBMODULES = ("terrain", "comfort", "io", "effects", "shake", "nonlinear", "stats", "report", "workbench",
+               "study", "models", "frequency", "transfer", "units", "params", "outputs")
+
 __all__ = sorted(_LAZY) + ["__version__"]
+_LAZY.update({name: (f"linveh.{name}", None) for name in _SUBMODULES})
 
 
 def __getattr__(name):
@@ -41,11 +48,17 @@ def __getattr__(name):
     except KeyError:
         raise AttributeError(f"module 'linveh' has no attribute {name!r}") from None
     import importlib
-    m = importlib.import_module(mod)
+    try:
+        m = importlib.import_module(mod)
+    except ModuleNotFoundError as e:
+        if e.name != mod:
+            raise
+        raise AttributeError(f"module 'linveh' has no attribute {name!r} (no module {mod} in this "
+                             f"version)") from None
     value = m if attr is None else getattr(m, attr)
     globals()[name] = value
     return value
 
 
 def __dir__():
-    return __all__
+    return sorted(set(__all__) | set(_SUBMODULES))

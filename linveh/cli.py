@@ -7,34 +7,133 @@ predict   linear random-response RMS (Appendix D) for a roughness C and a speed
 modes     modal table of a vehicle model beside the seed's Tables D-2 / D-4
 simulate  nonlinear time-domain run (Appendix E) on a random or surveyed profile
 diagnose  compare a measurement set with the model and rank the missing physical effects
+study     run a study (parameter sweep, Monte Carlo) from a JSON spec, locally or on Dask
+campaign  diagnose many measurement sets and summarize the campaign
+
+Conventions (every command)
+---------------------------
+* One default vehicle, :data:`DEFAULT_VEHICLE`; every ``--help`` shows the defaults.
+* A usage or input problem prints one line on stderr naming what is wrong and exits 2;
+  a failure while running prints one line and exits 1; ``linveh --debug ...`` shows the
+  traceback. Output paths are checked before any long work.
+* Numbers print as plain decimals, rounded to the data's precision (4 significant digits).
+
+Adding a command: one ``_cmd_<name>(args) -> int`` and one block in :func:`build_parser`
+made with ``_command(sub, "<name>", help=...)``; raise :class:`UsageError` for bad
+combinations of arguments, and let linveh's ``ValueError`` / ``OSError`` reach :func:`main`.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
+import traceback
+from decimal import Decimal
 
 from linveh import __version__
 
 _VEHICLES = ("trailer", "truck")
+#: The default ``--vehicle`` of every command: the trailer, as in the Python API
+#: (``linveh.predict_rms(C, speed)`` predicts for the trailer), so that a command line and
+#: the call it stands for give the same answer.
+DEFAULT_VEHICLE = "trailer"
+_UNITS = {"bounce": "g", "wheel": "g", "pitch": "rad/s^2", "roll": "rad/s^2"}
+_SOILS = {"rigid": None, "seed": "seed"}
+_SIG = 4   # significant digits of printed results
 
 
-def _positive(name):
+class UsageError(ValueError):
+    """A bad combination of command-line arguments (exit code 2)."""
+
+
+# ----------------------------------------------------------------------------- formatting
+def plain(x, sig=_SIG) -> str:
+    """``x`` rounded to ``sig`` significant digits as a plain decimal (``0.000014``, ``28.22``, never ``1.4e-05``)."""
+    x = float(x)
+    if x != x or x in (float("inf"), float("-inf")):
+        return str(x)
+    if x == 0:
+        return "0"
+    return format(Decimal(f"{x:.{sig}g}"), "f")
+
+
+def _round(x, sig=_SIG) -> float:
+    """``x`` rounded to ``sig`` significant digits (float, for JSON)."""
+    return float(f"{float(x):.{sig}g}")
+
+
+_NP_SCALAR = re.compile(r"np\.(?:float|int|uint|complex|bool_?|str_)\w*\(([^()]*)\)")
+
+
+def _one_line(err: BaseException) -> str:
+    """The message of ``err`` on one line, numpy scalars' reprs as plain numbers."""
+    msg = str(err) or type(err).__name__
+    if isinstance(err, KeyError) and err.args:
+        msg = str(err.args[0])
+    msg = _NP_SCALAR.sub(r"\1", msg)
+    return " ".join(msg.split())
+
+
+class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Shows ``(default: X)`` for every option with a real default (not None, False or a flag)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "%(default)" in text or action.default in (None, False, argparse.SUPPRESS) \
+                or isinstance(action, (argparse._StoreTrueAction, argparse._VersionAction)):
+            return text
+        return text + " (default: %(default)s)"
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr (exit 2)."""
+
+    def error(self, message):
+        message = _NP_SCALAR.sub(r"\1", message)
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def _number(name, positive=False, lo=None, hi=None, unit=""):
+    """argparse type: a finite float (``positive``: > 0; ``lo``/``hi``: inclusive bounds)."""
+    u = f" {unit}" if unit else ""
+
     def conv(text):
         try:
             v = float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not v > 0:
-            raise argparse.ArgumentTypeError(f"{name} must be > 0, got {text!r}")
+        if v != v or v in (float("inf"), float("-inf")):
+            raise argparse.ArgumentTypeError(f"{name} must be a finite number, got {text!r}")
+        if positive and not v > 0:
+            raise argparse.ArgumentTypeError(f"{name} must be > 0{u}, got {text!r}")
+        if (lo is not None and v < lo) or (hi is not None and v > hi):
+            raise argparse.ArgumentTypeError(f"{name} must be in [{plain(lo)}, {plain(hi)}]{u}, got {text!r}")
         return v
     return conv
 
 
+def _positive(name, unit=""):
+    return _number(name, positive=True, unit=unit)
+
+
+def _whole(name, lo=None):
+    def conv(text):
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a whole number, got {text!r}") from None
+        if lo is not None and v < lo:
+            raise argparse.ArgumentTypeError(f"{name} must be >= {lo}, got {text!r}")
+        return v
+    return conv
+
+
+# ----------------------------------------------------------------------------- commands
 def _cmd_report(args):
     from linveh.report import write_report
-    write_report(args.out, force=args.force, sections=args.sections, quick=args.quick)
+    write_report(args.out, force=args.force, sections=args.sections, quick=args.quick, jobs=args.jobs)
     return 0
 
 
@@ -46,35 +145,44 @@ def _seed_profiles(arg, option="--profile"):
         try:
             surf, lane = item.split(":")
         except ValueError:
-            raise SystemExit(f"{option}: expected SURFACE:LANE such as soft:center (or two, comma-separated, "
-                             f"left then right), got {arg!r}")
+            raise UsageError(f"{option}: expected SURFACE:LANE such as soft:center (or two, comma-separated, "
+                             f"left then right), got {arg!r}") from None
         try:
             out.append(seed_profile(surf, lane))
         except ValueError as err:
-            raise SystemExit(f"{option}: {err}")
+            raise UsageError(f"{option}: {_one_line(err)}") from None
     if len(out) > 2:
-        raise SystemExit(f"{option}: expected one SURFACE:LANE or a left,right pair, got {len(out)}")
+        raise UsageError(f"{option}: expected one SURFACE:LANE or a left,right pair, got {len(out)}")
     return out[0] if len(out) == 1 else tuple(out)
+
+
+def _print_rms(rms, indent="  "):
+    for k, v in rms.items():
+        print(f"{indent}{k:<7} {plain(v)} {_UNITS.get(k, '')} RMS")
 
 
 def _cmd_predict(args):
     from linveh.frequency import predict_rms
     if (args.C is None) == (args.profile is None):
-        raise SystemExit("linveh predict: give exactly one of --C (roughness, ft) or --profile SURFACE:LANE")
-    road = args.C if args.C is not None else _seed_profiles(args.profile)
+        raise UsageError("give exactly one of --C (roughness, ft) or --profile SURFACE:LANE")
+    if args.coherence != 0.0 and args.vehicle == "trailer":
+        raise UsageError("--coherence: the trailer runs on one track; left/right coherence applies to the truck "
+                         "(--vehicle truck)")
     if args.profile is not None and args.coherence != 0.0:
-        raise SystemExit("linveh predict: --coherence does not apply to --profile (a pair carries its own)")
+        raise UsageError("--coherence does not apply to --profile (a left,right pair carries its own)")
+    road = args.C if args.C is not None else _seed_profiles(args.profile)
+    if args.vehicle == "trailer" and isinstance(road, tuple):
+        raise UsageError("--profile: the trailer runs on one track; give one SURFACE:LANE")
     rms = predict_rms(road, args.speed, vehicle=args.vehicle, coherence=args.coherence)
-    units = {"bounce": "g", "wheel": "g", "pitch": "rad/s^2", "roll": "rad/s^2"}
     if args.json:
-        print(json.dumps({k: float(v) for k, v in rms.items()}))
+        print(json.dumps({k: _round(v) for k, v in rms.items()}))
+        return 0
+    if args.profile is not None:
+        print(f"{args.vehicle}, measured profile {args.profile} (its own spectrum), {plain(args.speed)} mph")
     else:
-        if args.profile is not None:
-            print(f"{args.vehicle}, measured profile {args.profile} (its own spectrum), {args.speed:g} mph")
-        else:
-            print(f"{args.vehicle}, C = {args.C:g} ft, {args.speed:g} mph, coherence {args.coherence:g}")
-        for k, v in rms.items():
-            print(f"  {k:<7} {float(v):.4f} {units.get(k, '')} RMS")
+        coh = f", coherence {plain(args.coherence)}" if args.vehicle == "truck" else ""
+        print(f"{args.vehicle}, C = {plain(args.C)} ft, {plain(args.speed)} mph{coh}")
+    _print_rms(rms)
     return 0
 
 
@@ -84,94 +192,308 @@ def _cmd_modes(args):
     return 0
 
 
+def _check_simulate_outputs(args):
+    """Output paths of ``simulate`` (``--out``, ``--into``), checked before the simulation runs."""
+    from linveh.outputs import check_dir, check_file
+    if args.out is not None:
+        check_file(args.out, "--out", force=args.force)
+    if args.into is not None:
+        check_dir(args.into, "--into")
+        if args.surface is None:
+            raise UsageError("--into: name the run's surface with --surface NAME (e.g. --surface soft)")
+    elif args.surface is not None:
+        raise UsageError("--surface names the surface of a run written with --into SET_DIR; give --into too")
+
+
 def _cmd_simulate(args):
-    from linveh.nonlinear import simulate
     if (args.C is None) == (args.profile is None):
-        raise SystemExit("linveh simulate: give exactly one of --C (random profile) or --profile SURFACE:LANE")
+        raise UsageError("give exactly one of --C (random profile) or --profile SURFACE:LANE")
+    note = None
     if args.C is not None:
-        surface = args.C
+        if args.same_trace_both_tracks:
+            raise UsageError("--same-trace-both-tracks applies to --profile (a random road has two tracks)")
+        surface, road = args.C, f"random road C = {plain(args.C)} ft ({args.generator}, seed {args.seed})"
     else:
         surface = _seed_profiles(args.profile)
+        road = f"measured profile {args.profile}"
         if isinstance(surface, tuple):
+            if args.vehicle == "trailer":
+                raise UsageError("--profile: the trailer runs on one track; give one SURFACE:LANE")
             surface = {"left": surface[0], "right": surface[1]}
-    resp = simulate(args.vehicle, args.speed, surface, soil=args.soil, duration_s=args.duration,
-                    discard_s=args.discard, seed=args.seed)
-    out = {"rms": {k: float(v) for k, v in resp.rms().items()},
-           "units": {"bounce": "g", "wheel": "g", "pitch": "rad/s^2", "roll": "rad/s^2"},
-           "separation_fraction": {k: float(v) for k, v in resp.separation_fraction.items()}}
-    print(json.dumps(out, indent=2))
+        elif args.vehicle == "truck":
+            if not args.same_trace_both_tracks:
+                raise UsageError(f"--profile {args.profile}: the truck has two tracks; give a left,right pair "
+                                 "(e.g. soft:left,soft:right) or pass --same-trace-both-tracks to run this one "
+                                 "trace under both (no roll input)")
+            note = "the same trace under both tracks: no roll input from the road"
+        elif args.same_trace_both_tracks:
+            raise UsageError("--same-trace-both-tracks applies to the truck (the trailer has one track)")
+    _check_simulate_outputs(args)
+    from linveh.nonlinear import simulate
+    resp = simulate(args.vehicle, args.speed, surface, soil=_SOILS[args.soil], duration_s=args.duration,
+                    discard_s=args.discard, seed=args.seed, generator=args.generator)
+    rms = resp.rms()
+    sep = {k: float(v) for k, v in resp.separation_fraction.items()}
+    written = {}
+    if args.out is not None:
+        from linveh.io.runs import write_time_history
+        written["time_history_csv"] = str(write_time_history(resp, args.out, overwrite=args.force))
+    if args.into is not None:
+        from linveh.io.runs import save_run
+        written["run_id"] = save_run(resp, args.into, surface=args.surface, id=args.run_id)
+        written["set_dir"] = str(args.into)
+    if args.json:
+        out = {"vehicle": args.vehicle, "speed_mph": args.speed, "surface": road, "soil": args.soil,
+               "duration_s": args.duration, "discard_s": args.discard,
+               "rms": {k: _round(v) for k, v in rms.items()}, "units": {k: _UNITS[k] for k in rms},
+               "separation_fraction": {k: _round(v) for k, v in sep.items()}}
+        if note:
+            out["note"] = note
+        out.update(written)
+        print(json.dumps(out, indent=2))
+        return 0
+    print(f"{args.vehicle}, {road}, {plain(args.speed)} mph, {args.soil} ground, "
+          f"{plain(args.duration - args.discard)} s analysed")
+    if note:
+        print(f"  note: {note}")
+    _print_rms(rms)
+    for k, v in sep.items():
+        print(f"  {'tire' if k == 'tire' else 'tire ' + k} off the ground {plain(100 * v, 3)} % of the time")
+    if "time_history_csv" in written:
+        print(f"time history written: {written['time_history_csv']}")
+    if "run_id" in written:
+        print(f"run {written['run_id']} added to the measurement set {written['set_dir']}")
     return 0
 
 
 def _cmd_diagnose(args):
-    from linveh.diagnosis import run_cli
+    from linveh.workbench.diagnosis_files import run_cli
     run_cli(args.dir, json_out=args.json, report_out=args.report, force=args.force)
     return 0
 
 
+def _where(args):
+    """``--serial`` / ``--scheduler ADDR`` / default local worker processes -> a ``client`` of linveh.study."""
+    if args.serial and args.scheduler:
+        raise UsageError("give at most one of --serial and --scheduler ADDR")
+    return "serial" if args.serial else args.scheduler
+
+
+def _cmd_study(args):
+    from pathlib import Path
+    from linveh.study import TextProgress, run_study
+    out = args.out or f"{Path(args.spec).stem}.results.csv"
+    res = run_study(args.spec, client=_where(args), out=out, resume=not args.restart,
+                    progress=TextProgress(), n_workers=args.workers)
+    print(res.summary())
+    for r in res.errors()[:5]:
+        print(f"  case {r['case']} {r['output']}: {r['error']}")
+    return 0
+
+
+def _cmd_campaign(args):
+    from pathlib import Path
+    from linveh.study import TextProgress, diagnose_many
+    if args.json and Path(args.json).exists() and not args.force:
+        raise UsageError(f"--json: {args.json} exists; pass --force to overwrite it")
+    camp = diagnose_many(args.dirs, client=_where(args), progress=TextProgress(unit="sets"),
+                         n_workers=args.workers)
+    print(camp.report())
+    if args.json:
+        Path(args.json).write_text(json.dumps(camp.to_dict(), indent=2, default=str) + "\n")
+    return 0
+
+
+def _cmd_iri(args):
+    from linveh.terrain import iri
+    pr = _seed_profiles(args.profile, option="PROFILE")
+    if isinstance(pr, tuple):
+        raise UsageError(f"PROFILE: expected one SURFACE:LANE, got a pair {args.profile!r}")
+    r = iri(pr, segment_ft=args.segment)
+    if args.json:
+        print(json.dumps(dict(profile=args.profile, iri_m_km=float(plain(r.m_km)), iri_in_mi=float(plain(r.in_mi)),
+                              interval_mm=round(r.dx_m * 1000, 1), moving_average_mm=round(r.k * r.dx_m * 1000, 1),
+                              interval_ok=r.interval_ok, notes=r.notes,
+                              segments=[{k: float(plain(v)) for k, v in sg.items()} for sg in r.segments]),
+                         indent=2))
+        return 0
+    print(f"IRI of {args.profile} (ASTM E1926, quarter car at 80 km/h): {plain(r.m_km)} m/km = "
+          f"{plain(r.in_mi)} in/mi")
+    for sg in r.segments:
+        print(f"  {plain(sg['start_ft'])}-{plain(sg['end_ft'])} ft: {plain(sg['m_km'])} m/km "
+              f"({plain(sg['in_mi'])} in/mi)")
+    for n in r.notes:
+        print(f"  note: {n}")
+    return 0
+
+
+# ----------------------------------------------------------------------------- parser
+def _command(sub, name, help, description=None):
+    """One sub-command parser with the shared formatter and the ``--debug`` flag."""
+    c = sub.add_parser(name, help=help, description=description or help, formatter_class=_HelpFormatter)
+    c.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                   help="show the full traceback of an error")
+    return c
+
+
+def _vehicle(c):
+    c.add_argument("--vehicle", choices=_VEHICLES, default=DEFAULT_VEHICLE, help="vehicle model")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="linveh",
+    from linveh.report import SECTIONS
+    p = _Parser(
+        prog="linveh", formatter_class=_HelpFormatter,
         description="Ride dynamics of vehicles on rough and yielding ground (NASA CR-1399 in Python).")
     p.add_argument("--version", action="version", version=f"linveh {__version__}")
+    p.add_argument("--debug", action="store_true", help="show the full traceback of an error")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
 
-    r = sub.add_parser("report", help="write the reproduction of the seed into a folder")
-    r.add_argument("--out", default="reports", help="output folder (default: ./reports)")
+    r = _command(sub, "report", help="write the reproduction of the seed into a folder")
+    r.add_argument("--out", default="reports", help="output folder (its parent must exist)")
     r.add_argument("--force", action="store_true",
-                   help="write into a non-empty folder that linveh report did not write")
-    r.add_argument("--sections", nargs="+", default=None,
-                   help="only these sections (terrain models frequency timedomain shake diagnosis)")
+                   help="write into a non-empty folder that linveh report did not write, and overwrite files "
+                        "of the same name it did not write; other files are always left alone")
+    r.add_argument("--sections", nargs="+", choices=SECTIONS, default=None, metavar="SECTION",
+                   help=f"only these sections, from: {' '.join(SECTIONS)} (default: all)")
     r.add_argument("--quick", action="store_true", help="shorter simulations (noisier numbers)")
+    r.add_argument("--jobs", type=_whole("--jobs", lo=1), default=None,
+                   help="worker processes building sections in parallel (default: the CPU count)")
     r.set_defaults(func=_cmd_report)
 
-    q = sub.add_parser("predict", help="linear random-response RMS for roughness C and speed")
-    q.add_argument("--vehicle", choices=_VEHICLES, default="trailer")
-    q.add_argument("--C", type=_positive("--C"), default=None, help="roughness coefficient C, ft")
+    q = _command(sub, "predict", help="linear random-response RMS for roughness C and speed")
+    _vehicle(q)
+    q.add_argument("--C", type=_positive("--C", "ft"), default=None, help="roughness coefficient C, ft")
     q.add_argument("--profile", default=None,
                    help="surveyed seed profile SURFACE:LANE (its own spectrum), or LEFT,RIGHT for the truck, "
                         "e.g. soft:left,soft:right")
-    q.add_argument("--speed", type=_positive("--speed"), required=True, help="speed, mph")
-    q.add_argument("--coherence", type=float, default=0.0, help="left/right coherence in [-1, 1] (truck)")
+    q.add_argument("--speed", type=_positive("--speed", "mph"), required=True, help="speed, mph")
+    q.add_argument("--coherence", type=_number("--coherence", lo=-1.0, hi=1.0), default=0.0,
+                   help="left/right coherence of a random road, in [-1, 1] (truck only)")
     q.add_argument("--json", action="store_true", help="print JSON")
     q.set_defaults(func=_cmd_predict)
 
-    m = sub.add_parser("modes", help="modal table beside the seed's Tables D-2 / D-4")
-    m.add_argument("--vehicle", choices=_VEHICLES, default="truck")
+    m = _command(sub, "modes", help="modal table beside the seed's Tables D-2 / D-4")
+    _vehicle(m)
     m.set_defaults(func=_cmd_modes)
 
-    s = sub.add_parser("simulate", help="nonlinear time-domain run (tire lift-off, soil)")
-    s.add_argument("--vehicle", choices=_VEHICLES, default="trailer")
-    s.add_argument("--speed", type=_positive("--speed"), required=True, help="speed, mph")
-    s.add_argument("--C", type=_positive("--C"), default=None, help="random profile of roughness C, ft")
+    s = _command(sub, "simulate", help="nonlinear time-domain run (tire lift-off, soil)")
+    _vehicle(s)
+    s.add_argument("--speed", type=_positive("--speed", "mph"), required=True, help="speed, mph")
+    s.add_argument("--C", type=_positive("--C", "ft"), default=None, help="random profile of roughness C, ft")
     s.add_argument("--profile", default=None,
                    help="surveyed seed profile SURFACE:LANE, e.g. soft:center, or LEFT,RIGHT for the truck's tracks")
-    s.add_argument("--soil", default=None, help="'seed' for the seed's soft-course soil (default rigid)")
-    s.add_argument("--duration", type=_positive("--duration"), default=25.0, help="simulated time, s")
-    s.add_argument("--discard", type=float, default=5.0, help="start-up time dropped, s (default 5)")
-    s.add_argument("--seed", type=int, default=None, help="random seed")
+    s.add_argument("--same-trace-both-tracks", action="store_true",
+                   help="truck with one SURFACE:LANE: run that trace under both tracks (no roll input)")
+    s.add_argument("--soil", choices=tuple(_SOILS), default="rigid",
+                   help="ground: rigid, or the seed's soft-course soil")
+    s.add_argument("--generator", choices=("mimic", "spectral", "random_profile"), default="mimic",
+                   help="random-road generator (--C): the seed's MIMIC one, or C·Ω⁻² through the band")
+    s.add_argument("--duration", type=_positive("--duration", "s"), default=25.0, help="simulated time, s")
+    s.add_argument("--discard", type=_number("--discard", lo=0.0), default=5.0, help="start-up time dropped, s")
+    s.add_argument("--seed", type=_whole("--seed", lo=0), default=None, help="random seed of the random road")
+    s.add_argument("--json", action="store_true", help="print JSON")
+    s.add_argument("--out", default=None, metavar="CSV", help="write the time history (t_s + channels) to this CSV")
+    s.add_argument("--into", default=None, metavar="SET_DIR",
+                   help="add the run to this measurement set (created with its manifest.json if absent)")
+    s.add_argument("--surface", default=None, help="surface name of the run in the set (with --into)")
+    s.add_argument("--run-id", default=None, help="run id in the set (with --into; default SURFACE-SPEEDmph)")
+    s.add_argument("--force", action="store_true", help="overwrite an existing --out file")
     s.set_defaults(func=_cmd_simulate)
 
-    d = sub.add_parser("diagnose", help="rank the physical effects a model is missing for a measurement set")
+    d = _command(sub, "diagnose", help="rank the physical effects a model is missing for a measurement set")
     d.add_argument("dir", help="measurement-set folder (with manifest.json)")
-    d.add_argument("--json", default=None, help="write the diagnosis JSON to this file")
-    d.add_argument("--report", default=None, help="write a diagnosis report into this folder")
-    d.add_argument("--force", action="store_true", help="overwrite existing output files")
+    d.add_argument("--json", default=None, metavar="FILE", help="write the diagnosis JSON to this file")
+    d.add_argument("--report", default=None, metavar="DIR", help="write a diagnosis report into this folder")
+    d.add_argument("--force", action="store_true",
+                   help="overwrite an existing --json file; write --report into a folder linveh did not write")
     d.set_defaults(func=_cmd_diagnose)
+
+    st = _command(sub, "study", help="run a study (sweep, Monte Carlo) described in a JSON file",
+                  description="Run every case of a study spec (linveh.study.spec) serially, on local worker "
+                              "processes (default) or on a Dask cluster; results stream to a CSV and an "
+                              "interrupted study resumes from it.")
+    st.add_argument("spec", help="study spec, JSON")
+    st.add_argument("--out", default=None, metavar="FILE",
+                    help="results file, .csv or .parquet (default: SPEC-NAME.results.csv here)")
+    st.add_argument("--scheduler", default=None, metavar="ADDR", help="Dask scheduler address, e.g. tcp://host:8786")
+    st.add_argument("--serial", action="store_true", help="run in this process")
+    st.add_argument("--workers", type=_whole("--workers", lo=1), default=None,
+                    help="local worker processes (default: the CPU count)")
+    st.add_argument("--restart", action="store_true", help="start the results file afresh instead of resuming it")
+    st.set_defaults(func=_cmd_study)
+
+    ca = _command(sub, "campaign", help="diagnose many measurement sets and summarize the campaign")
+    ca.add_argument("dirs", nargs="+", metavar="DIR", help="measurement-set folders (with manifest.json)")
+    ca.add_argument("--scheduler", default=None, metavar="ADDR", help="Dask scheduler address, e.g. tcp://host:8786")
+    ca.add_argument("--serial", action="store_true", help="run in this process")
+    ca.add_argument("--workers", type=_whole("--workers", lo=1), default=None,
+                    help="local worker processes (default: the CPU count)")
+    ca.add_argument("--json", default=None, metavar="FILE", help="write the campaign (summary and diagnoses) as JSON")
+    ca.add_argument("--force", action="store_true", help="overwrite an existing --json file")
+    ca.set_defaults(func=_cmd_campaign)
+
+    ir = _command(sub, "iri", help="International Roughness Index (ASTM E1926) of a profile, m/km and in/mi")
+    ir.add_argument("profile", metavar="PROFILE", help="surveyed seed profile SURFACE:LANE, e.g. soft:center")
+    ir.add_argument("--segment", type=_positive("--segment", "ft"), default=None, metavar="FT",
+                    help="also report consecutive segments of this length, ft (default: whole profile only)")
+    ir.add_argument("--json", action="store_true", help="print JSON")
+    ir.set_defaults(func=_cmd_iri)
     return p
 
 
+# ----------------------------------------------------------------------------- main
+#: API argument names -> the command-line options that set them (messages name the option).
+_OPTION_OF = {"speed": "--speed", "C": "--C", "duration_s": "--duration", "discard_s": "--discard",
+              "coherence": "--coherence", "seed": "--seed", "soil": "--soil", "generator": "--generator",
+              "vehicle": "--vehicle"}
+
+
+def _cli_words(msg: str, args) -> str:
+    """``"speed: expected ..."`` -> ``"--speed: expected ..."`` (a random road's ``surface`` is ``--C``)."""
+    head, sep, rest = msg.partition(":")
+    names = dict(_OPTION_OF, surface="--C") if getattr(args, "C", None) is not None else _OPTION_OF
+    if sep and head in names:
+        return f"{names[head]}: {rest.lstrip()}"
+    return msg
+
+
+def _exit_code(err: BaseException) -> int:
+    """2 for a usage or input problem, 1 for a failure while running."""
+    from linveh.outputs import OutputPathError, OwnershipError
+    if isinstance(err, (UsageError, OutputPathError, OwnershipError, FileNotFoundError, NotADirectoryError,
+                        IsADirectoryError)):
+        return 2
+    if isinstance(err, (ValueError, TypeError, KeyError)) and not isinstance(err, UnicodeError):
+        return 2
+    return 1
+
+
 def main(argv=None) -> int:
+    """Run the command line; returns the exit code (0 ok, 1 failure while running, 2 usage or input)."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:          # --help, --version (0) or a usage error already printed (2)
+        return e.code if isinstance(e.code, int) else 2
     if not getattr(args, "func", None):
         parser.print_help()
         return 0
+    debug = bool(getattr(args, "debug", False))
     try:
         return args.func(args)
-    except (ValueError, FileExistsError, FileNotFoundError) as e:
-        print(f"linveh {args.command}: error: {e}", file=sys.stderr)
-        return 2
+    except KeyboardInterrupt:
+        print(f"linveh {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as err:    # every failure: one line (the traceback with --debug)
+        if debug:
+            traceback.print_exc()
+        code = _exit_code(err)
+        kind = "" if code == 2 or isinstance(err, OSError) else f"{type(err).__name__}: "
+        hint = "" if debug else " (run 'linveh --debug ...' for the traceback)" if code == 1 else ""
+        msg = _one_line(err) if code == 1 else _cli_words(_one_line(err), args)
+        print(f"linveh {args.command}: error: {kind}{msg}{hint}", file=sys.stderr)
+        return code
 
 
 if __name__ == "__main__":  # pragma: no cover

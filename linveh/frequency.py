@@ -62,7 +62,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from linveh._validate import positive
+from linveh._validate import (ArgumentError, ArgumentTypeError, FREQ_HZ_LIMITS, MAX_SAMPLES,
+                              C_FT_LIMITS, SPEED_MPH_LIMITS, fmt, positive_array, roughness_C, speed_mph as
+                              _check_speed)
 
 from .spectral_inputs import coherence_function, tire_tracks
 
@@ -134,7 +136,12 @@ class FrequencyModel:
             S.T @ (ks[:, None] * S) + T.T @ (kt[:, None] * T)
         Cd = np.asarray(structure.C, float) if hasattr(structure, "C") else \
             S.T @ (cs[:, None] * S) + T.T @ (ct[:, None] * T)
-        Minv = np.linalg.inv(M)
+        if not (np.all(np.isfinite(M)) and np.all(np.isfinite(K)) and np.all(np.isfinite(Cd))):
+            raise ArgumentError("structure: the mass, stiffness or damping matrix is not finite")
+        try:
+            Minv = np.linalg.inv(M)
+        except np.linalg.LinAlgError:
+            raise ArgumentError("structure: the mass matrix is singular (a dof without mass)") from None
         self.M, self.K, self.C, self.T = M, K, Cd, T
         self.k_tire, self.c_tire = kt, ct
         self.tires = tuple(structure.tires)
@@ -150,11 +157,17 @@ class FrequencyModel:
         self.units = units
         O = np.vstack(rows)                                       # (nout, n), per in/s² of q̈
         self._O = O
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ Cd]])
+        with np.errstate(over="ignore", invalid="ignore"):
+            A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ Cd]])
+        if not np.all(np.isfinite(A)):
+            raise ArgumentError("structure: the state matrix is not finite (masses too small or stiffnesses "
+                                "too large for float64)")
         lam, V = np.linalg.eig(A)
         if np.any(lam.real >= 0):
-            raise ValueError("structure: the linear model is not asymptotically stable "
-                             f"(poles {lam[lam.real >= 0]}); no stationary random response exists")
+            bad = ", ".join(f"{complex(p):.4g}" for p in lam[lam.real >= 0][:4])
+            raise ArgumentError("structure: the linear model is not asymptotically stable "
+                                f"(poles {bad}; check the dampings of params); no stationary random "
+                                "response exists")
         self.poles = lam
         # tires grouped by longitudinal position p (lag) and track t (lateral position)
         xs, p_idx = np.unique(np.round(self.tire_x_in, 9), return_inverse=True)
@@ -197,7 +210,7 @@ class FrequencyModel:
         method = method or ("modal" if self._modal else "direct")
         if method == "modal":
             if not self._modal:
-                raise ValueError("method: 'modal' unavailable, eigenvectors are ill-conditioned")
+                raise ArgumentError("method: 'modal' unavailable, eigenvectors are ill-conditioned")
             P = 1.0 / (1j * w[:, None] - self.poles[None, :])                    # (nf, 2n)
             H = _matmul(P, self._R2k).reshape((f.size,) + self._D0.shape) + self._D0[None]
         elif method == "direct":
@@ -207,7 +220,7 @@ class FrequencyModel:
             H = -(w ** 2)[:, None, None] * np.einsum("on,fni->foi", self._O, q)
             return H * tire[:, None, :]
         else:
-            raise ValueError(f"method: expected 'modal' or 'direct', got {method!r}")
+            raise ArgumentError(f"method: expected 'modal' or 'direct', got {method!r}")
         return H * tire[:, None, :]
 
     def feedthrough(self):
@@ -285,8 +298,8 @@ class FrequencyModel:
         G = (IN_PER_FT ** 2) * v / f[None, :] ** 2                         # in²/Hz for C = 1 ft
         if input_filter is not None:
             if not callable(input_filter):
-                raise ValueError("input_filter: expected a callable of wavenumber (cycles/ft), "
-                                 f"got {input_filter!r}")
+                raise ArgumentError("input_filter: expected a callable of wavenumber (cycles/ft), "
+                                    f"got {input_filter!r}")
             G = G * _filter_gain2(input_filter, omega)
         # S_u is positive semidefinite (|γ| ≤ 1 is checked): negative values are round-off.
         return np.maximum(P, 0.0) * G[:, :, None]
@@ -394,7 +407,7 @@ class FrequencyModel:
         f = np.asarray(f_hz, dtype=float).ravel()
         sp = np.atleast_1d(np.asarray(speeds_mph, dtype=float)).ravel()
         if sp.size == 0 or not np.all(np.isfinite(sp)) or np.any(sp <= 0):
-            raise ValueError(f"speeds_mph: expected speeds > 0 mph, got {speeds_mph!r}")
+            raise ArgumentError(f"speeds_mph: expected speeds > 0 mph, got {fmt(speeds_mph)}")
         v = mph_to_ft_s(sp)                                                # ft/s, (ns,)
         gfun = coherence_function(coherence) if self._n_tracks > 1 else None
         if gfun is None:
@@ -404,8 +417,8 @@ class FrequencyModel:
         else:
             gamma = "callable"
         if input_filter is not None and not callable(input_filter):
-            raise ValueError("input_filter: expected a callable of wavenumber (cycles/ft), "
-                             f"got {input_filter!r}")
+            raise ArgumentError("input_filter: expected a callable of wavenumber (cycles/ft), "
+                                f"got {input_filter!r}")
         static, cross = self._lag_kernels(self.track_response(f), gamma)
         q = np.zeros(f.size)                                               # trapezoid weights
         q[1:] += 0.5 * np.diff(f)
@@ -479,9 +492,9 @@ class FrequencyModel:
         lo_hi = _check_band(band_hz)
         sp = np.atleast_1d(np.asarray(speeds_mph, dtype=float)).ravel()
         if sp.size == 0 or not np.all(np.isfinite(sp)) or np.any(sp <= 0):
-            raise ValueError(f"speeds_mph: expected speeds > 0 mph, got {speeds_mph!r}")
+            raise ArgumentError(f"speeds_mph: expected speeds > 0 mph, got {fmt(speeds_mph)}")
         if not (np.isfinite(band_ratio) and band_ratio > 1):
-            raise ValueError(f"band_ratio: expected a number > 1, got {band_ratio!r}")
+            raise ArgumentError(f"band_ratio: expected a number > 1, got {fmt(band_ratio)}")
         uniq, inv = np.unique(sp, return_inverse=True)
         wb = float(np.ptp(self.tire_x_in))
         out = np.empty((uniq.size, len(self.outputs)))
@@ -499,7 +512,7 @@ def _filter_gain2(input_filter, omega):
     """|F(Ω)|² of an input filter on an array of wavenumbers (cycles/ft), validated."""
     F = np.broadcast_to(np.asarray(input_filter(omega)), np.shape(omega))
     if not np.all(np.isfinite(F)):
-        raise ValueError("input_filter: returned non-finite gains")
+        raise ArgumentError("input_filter: returned non-finite gains")
     return np.abs(F) ** 2
 
 
@@ -533,8 +546,8 @@ def _structure_key(st):
 
 def _check_vehicle(vehicle):
     if not isinstance(vehicle, str) or vehicle not in VEHICLES:
-        raise ValueError(f"vehicle: expected one of {VEHICLES}, got {vehicle!r} "
-                         "(pass structure= for another vehicle)")
+        raise ArgumentError(f"vehicle: expected one of {', '.join(VEHICLES)}, got {fmt(vehicle)} "
+                            "(pass structure= for another vehicle)")
 
 
 def frequency_model(vehicle="trailer", params=None, structure=None) -> FrequencyModel:
@@ -557,28 +570,35 @@ def frequency_model(vehicle="trailer", params=None, structure=None) -> Frequency
         Built once per distinct parameter values (cache of 64 entries).
     """
     if structure is not None:
+        if not all(hasattr(structure, a) for a in ("M", "S", "T", "k_susp", "c_susp", "k_tire", "c_tire",
+                                                   "tire_x_in", "tire_y_in", "outputs", "tires")):
+            raise ArgumentTypeError(f"structure: expected a VehicleStructure (linveh.models.structure), "
+                                    f"got {fmt(structure)}")
         return _cache_get(_structure_key(structure), lambda: FrequencyModel(structure))
     _check_vehicle(vehicle)
     from . import models
     if params is None:
         return _cache_get((vehicle, None), lambda: FrequencyModel(models.structure(vehicle)))
-    if isinstance(params, dict):
-        params = models.default_params(vehicle).replace(**params)
-    if not hasattr(params, "values"):
-        raise ValueError(f"params: expected a ParameterSet or a dict of changes, got {type(params).__name__}")
+    if not isinstance(params, (dict, models.ParameterSet)):
+        raise ArgumentTypeError(f"params: expected a ParameterSet or a dict of changes, got {fmt(params)}")
+    params = models.resolve_params(vehicle, params)
     key = (vehicle, tuple(params.values().items()))
     return _cache_get(key, lambda: FrequencyModel(models.structure(vehicle, params)))
 
 
 # ----------------------------------------------------------------------------- grid
 def _check_band(band_hz, name="band_hz"):
-    try:
-        lo, hi = (float(b) for b in band_hz)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected (low_hz, high_hz), got {band_hz!r}") from None
-    if not (np.isfinite(lo) and np.isfinite(hi)) or lo <= 0 or hi <= lo:
-        raise ValueError(f"{name}: expected 0 < low_hz < high_hz (an empty band is not allowed), "
-                         f"got {band_hz!r}")
+    """(low_hz, high_hz) with FREQ_HZ_LIMITS[0] <= low < high <= FREQ_HZ_LIMITS[1]."""
+    if type(band_hz) is tuple and len(band_hz) == 2 and all(type(b) is float for b in band_hz) \
+            and FREQ_HZ_LIMITS[0] <= band_hz[0] < band_hz[1] <= FREQ_HZ_LIMITS[1]:
+        return band_hz                                                    # fast path (the default band)
+    b = positive_array(band_hz, name, "Hz", FREQ_HZ_LIMITS, what="band edges")
+    if b.shape != (2,):
+        raise ArgumentError(f"{name}: expected (low_hz, high_hz), got {fmt(band_hz)}")
+    lo, hi = float(b[0]), float(b[1])
+    if hi <= lo:
+        raise ArgumentError(f"{name}: expected low_hz < high_hz (an empty band is not allowed), "
+                            f"got {fmt(band_hz)}")
     return lo, hi
 
 
@@ -619,6 +639,11 @@ def default_grid(speed_mph, band_hz=SEED_BAND_HZ, wheelbase_in=0.0,
     f = np.geomspace(lo, hi, n_log)
     if wheelbase_in > 0:
         df = v_in_s / wheelbase_in / points_per_lag_period
+        n_need = (hi - lo) / df + 1 if df > 0 else np.inf
+        if not n_need <= MAX_SAMPLES:
+            raise ArgumentError(f"speed, band_hz: the grid at {fmt(float(np.asarray(speed_mph)))} mph over "
+                                f"{fmt(lo)}-{fmt(hi)} Hz would need {n_need:.3g} points, more than "
+                                f"{MAX_SAMPLES:,}; raise the speed or narrow the band")
         n_lin = int(np.ceil((hi - lo) / df)) + 1
         f = np.union1d(f, np.linspace(lo, hi, n_lin))
     return f
@@ -679,8 +704,8 @@ class PredictedPSD:
         lo, hi = _check_band(band_hz)
         f = self.f_hz
         if lo < f[0] * (1 - 1e-9) or hi > f[-1] * (1 + 1e-9):
-            raise ValueError(f"band_hz: {band_hz!r} extends outside the computed grid "
-                             f"[{f[0]:.4g}, {f[-1]:.4g}] Hz; pass f_hz covering it")
+            raise ArgumentError(f"band_hz: {fmt(band_hz)} extends outside the computed grid "
+                                f"[{f[0]:.4g}, {f[-1]:.4g}] Hz; pass f_hz covering it")
         inner = (f > lo) & (f < hi)
         fb = np.concatenate([[lo], f[inner], [hi]])
         out = {}
@@ -688,6 +713,18 @@ class PredictedPSD:
             pb = np.concatenate([[np.interp(lo, f, p)], p[inner], [np.interp(hi, f, p)]])
             out[ch] = float(np.sqrt(np.trapezoid(pb, fb)))
         return out
+
+    def to_frame(self):
+        """The PSDs as a table: ``f_hz`` then ``<channel>_<unit>`` (e.g. ``bounce_g2_hz``).
+
+        Returns a pandas DataFrame when pandas is installed, else a numpy structured
+        array (:func:`linveh._frame.to_frame`).
+        """
+        from ._frame import to_frame
+        cols = {"f_hz": self.f_hz}
+        for ch, p in self.psd.items():
+            cols[f"{ch}_{_unit_suffix(self.units[ch])}"] = p
+        return to_frame(cols)
 
     def weighted_rms(self, channel="bounce", weighting="Wk", band_hz=None):
         """ISO 2631-1 frequency-weighted RMS of an acceleration channel in g (m/s²).
@@ -708,10 +745,10 @@ class PredictedPSD:
         """
         from .comfort import weighted_rms
         if channel not in self.psd:
-            raise ValueError(f"channel: expected one of {sorted(self.psd)}, got {channel!r}")
+            raise ArgumentError(f"channel: expected one of {sorted(self.psd)}, got {channel!r}")
         if self.rms_units.get(channel) != "g":
-            raise ValueError(f"channel: {channel!r} is in {self.rms_units.get(channel)}, not a linear "
-                             "acceleration in g")
+            raise ArgumentError(f"channel: {channel!r} is in {self.rms_units.get(channel)}, not a linear "
+                                "acceleration in g")
         return weighted_rms(self.f_hz, self.psd[channel], weighting, band_hz)
 
     def plot(self, channels=None, ax=None, label=None, **kw):
@@ -725,7 +762,7 @@ class PredictedPSD:
         chans = list(channels or self.channels)
         if ax is not None:
             if len(chans) != 1:
-                raise ValueError("channels: give exactly one channel when ax is passed")
+                raise ArgumentError("channels: give exactly one channel when ax is passed")
             axes, fig = [ax], ax.figure
         else:
             fig = Figure(figsize=(6.0, 2.4 * len(chans)))
@@ -743,6 +780,13 @@ class PredictedPSD:
 
 
 # ----------------------------------------------------------------------------- API
+def _check_finite(values, names):
+    """No silent NaN: a prediction that is not finite is refused, naming the arguments behind it."""
+    if not np.all(np.isfinite(values)):
+        raise ArgumentError(f"{names}: the prediction is not finite (overflow or NaN; parameter values "
+                            "or input filter gains out of range)")
+
+
 def _coherence_label(coherence):
     if isinstance(coherence, numbers.Number) and not isinstance(coherence, bool):
         return f"{coherence:g}"
@@ -766,15 +810,15 @@ def _road_input(C, coherence, input_filter):
     """
     from .terrain.input_spectrum import cached_profile_spectrum, is_profile_input
     if not is_profile_input(C):
-        return positive(C, "C", "ft"), coherence, input_filter
+        return roughness_C(C, "C"), coherence, input_filter
     if not (isinstance(coherence, numbers.Number) and coherence == 0.0):
-        raise ValueError("coherence: measured profiles carry their own left/right coherency; leave "
-                         f"coherence at its default with a profile input, got {coherence!r}")
+        raise ArgumentError("coherence: measured profiles carry their own left/right coherency; leave "
+                            f"coherence at its default with a profile input, got {coherence!r}")
     sp = cached_profile_spectrum(C)
     F = sp.input_filter()
     if input_filter is not None:
         if not callable(input_filter):
-            raise ValueError(f"input_filter: expected a callable of wavenumber (cycles/ft), got {input_filter!r}")
+            raise ArgumentError(f"input_filter: expected a callable of wavenumber (cycles/ft), got {input_filter!r}")
         user = input_filter
 
         def F(omega, _a=F, _b=user):
@@ -790,18 +834,19 @@ def predict_psd(C, speed, vehicle="trailer", f_hz=None, coherence=0.0, params=No
     Parameters
     ----------
     C : float, Profile or (Profile, Profile)
-        Roughness coefficient (ft) of P(Ω) = C·Ω⁻², > 0 (seed: .000232 soft, .000014 hard);
+        Roughness coefficient (ft) of P(Ω) = C·Ω⁻², 1e-9 to 1 ft (seed: .000232 soft, .000014 hard);
         or a measured trace (every track) or a (left, right) pair / ``{"left", "right"}``
         dict of traces: their measured spectrum as linearly interpolated between the
         samples, and for a pair their coherency
         (:class:`linveh.terrain.input_spectrum.ProfileSpectrum`; ``coherence`` stays at
         its default then).
     speed : float
-        Speed (mph), > 0.
+        Speed (mph), 0.1 to 200 mph (``linveh._validate.SPEED_MPH_LIMITS``; not a bool).
     vehicle : {"trailer", "truck"}
         Seed vehicle (ignored when ``structure`` is given).
     f_hz : array_like, optional
-        Frequencies (Hz, > 0). Default :func:`default_grid` over ``band_hz``.
+        Frequencies (Hz), strictly increasing, 1e-3 to 1e4 Hz, at most 2,000,000 of them.
+        Default :func:`default_grid` over ``band_hz``.
     coherence : float, callable or cross-spectrum result
         Left/right track coherency γ: 0 (the seed's assumption), a constant in
         [−1, 1], a callable of wavenumber Ω (cycles/ft), or a result of
@@ -814,7 +859,7 @@ def predict_psd(C, speed, vehicle="trailer", f_hz=None, coherence=0.0, params=No
         Gain F(Ω) (Ω in cycles/ft) applied to every tire's elevation (e.g. tire
         envelopment); the PSDs scale by |F|².
     band_hz : (float, float)
-        Band of the default grid (Hz).
+        Band of the default grid (Hz), within 1e-3 to 1e4 Hz.
 
     Returns
     -------
@@ -822,18 +867,18 @@ def predict_psd(C, speed, vehicle="trailer", f_hz=None, coherence=0.0, params=No
         PSDs in g²/Hz and (rad/s²)²/Hz; ``.rms(band_hz)``, ``.plot()``.
     """
     C_ft, coherence, input_filter = _road_input(C, coherence, input_filter)
-    speed_mph = positive(speed, "speed", "mph")
+    speed_mph = _check_speed(speed, "speed")
     coherence_function(coherence)                  # validate early, naming the argument
     fm = frequency_model(vehicle, params, structure)
     if f_hz is None:
         f = default_grid(speed_mph, band_hz, float(np.ptp(fm.tire_x_in)))
     else:
-        f = np.asarray(f_hz, dtype=float).ravel()
-        if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
-            raise ValueError("f_hz: expected a non-empty array of frequencies > 0 Hz")
+        f = positive_array(f_hz, "f_hz", "Hz", FREQ_HZ_LIMITS, what="frequencies").ravel()
         if np.any(np.diff(f) <= 0):
-            raise ValueError("f_hz: expected strictly increasing frequencies")
-    P = C_ft * _psd_unit_C(fm, speed_mph, f, coherence, input_filter)
+            raise ArgumentError("f_hz: expected strictly increasing frequencies")
+    with np.errstate(over="ignore", invalid="ignore"):
+        P = C_ft * _psd_unit_C(fm, speed_mph, f, coherence, input_filter)
+    _check_finite(P, "params, structure or input_filter")
     psd = {ch: P[:, i] for i, ch in enumerate(fm.outputs)}
     units = {ch: _PSD_UNIT.get(u, f"({u})^2/Hz") for ch, u in fm.units.items()}
     name = getattr(structure, "vehicle", "custom") if structure is not None else vehicle
@@ -848,14 +893,14 @@ def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ
     Parameters
     ----------
     C : float, array_like, Profile or (Profile, Profile)
-        Roughness coefficient (ft), > 0; or measured trace(s) (see :func:`predict_psd`).
+        Roughness coefficient (ft), 1e-9 to 1 ft; or measured trace(s) (see :func:`predict_psd`).
     speed : float or array_like
-        Speed (mph), > 0; broadcast against ``C``.
+        Speed (mph), 0.1 to 200 mph; broadcast against ``C`` (at most 2,000,000 values).
     vehicle : {"trailer", "truck"}
     coherence : float, callable or cross-spectrum result
         Left/right coherency (see :func:`predict_psd`).
     band_hz : (float, float)
-        Integration band (Hz), default the seed's 0.318–31.8 Hz (2–200 rad/s).
+        Integration band (Hz), default the seed's 0.318–31.8 Hz (2–200 rad/s); within 1e-3 to 1e4 Hz.
     params : ParameterSet or dict, optional
     structure : VehicleStructure, optional
     input_filter : callable, optional
@@ -866,6 +911,14 @@ def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ
     dict
         Channel (bounce, pitch, wheel | bounce, pitch, roll) -> RMS in g or rad/s²;
         floats for scalar inputs, arrays of the broadcast shape otherwise.
+
+    Raises
+    ------
+    linveh._validate.ArgumentError
+        (a ValueError; ``ArgumentTypeError`` is also a TypeError) naming the argument:
+        C, speed or band_hz outside its limits, non-finite, a bool or a string; bad
+        params (unknown names, masses/stiffnesses not > 0, see
+        :func:`linveh.models.check_params`); a prediction that would not be finite.
 
     Notes
     -----
@@ -881,26 +934,56 @@ def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ
     from .terrain.input_spectrum import is_profile_input
     if is_profile_input(C):
         C, coherence, input_filter = _road_input(C, coherence, input_filter)
-    arrays = {}
-    for name, raw in (("C", C), ("speed", speed)):
-        try:
-            a = None if isinstance(raw, bool) else np.asarray(raw, dtype=float)
-        except (TypeError, ValueError):
-            a = None
-        if a is None or a.size == 0 or not np.all(np.isfinite(a)) or np.any(a <= 0):
-            raise ValueError(f"{name}: expected a number or array of numbers > 0, got {raw!r}")
-        arrays[name] = a
+    arrays = {"C": positive_array(C, "C", "ft", C_FT_LIMITS, what="roughness coefficients"),
+              "speed": positive_array(speed, "speed", "mph", SPEED_MPH_LIMITS, what="speeds")}
     coherence_function(coherence)
     try:
         Cb, Vb = np.broadcast_arrays(arrays["C"], arrays["speed"])
     except ValueError:
-        raise ValueError(f"C and speed: shapes {arrays['C'].shape} and {arrays['speed'].shape} "
-                         "do not broadcast together") from None
+        raise ArgumentError(f"C and speed: shapes {arrays['C'].shape} and {arrays['speed'].shape} "
+                            "do not broadcast together") from None
+    if Cb.size > MAX_SAMPLES:
+        raise ArgumentError(f"C and speed: {Cb.size} broadcast values, more than {MAX_SAMPLES:,}")
     fm = frequency_model(vehicle, params, structure)
     # Speed bands sharing a grid and one evaluation of H (a single speed gets its own
     # default grid, identical to predict_psd's); C only scales.
-    ms = fm.sweep_mean_square_unit_C(Vb.ravel(), lo_hi, coherence, input_filter)
-    rms = np.sqrt(ms * Cb.ravel()[:, None])                      # (N, nout)
+    with np.errstate(over="ignore", invalid="ignore"):
+        ms = fm.sweep_mean_square_unit_C(Vb.ravel(), lo_hi, coherence, input_filter)
+        rms = np.sqrt(ms * Cb.ravel()[:, None])                  # (N, nout)
+    _check_finite(rms, "params, structure or input_filter")
     scalar = Cb.ndim == 0
-    return {ch: (float(rms[0, i]) if scalar else rms[:, i].reshape(Cb.shape))
-            for i, ch in enumerate(fm.outputs)}
+    return RmsPrediction({ch: (float(rms[0, i]) if scalar else rms[:, i].reshape(Cb.shape))
+                          for i, ch in enumerate(fm.outputs)}, C_ft=Cb, speed_mph=Vb, units=dict(fm.units))
+
+
+def _unit_suffix(unit):
+    """'g' -> 'g', 'rad/s^2' -> 'rad_s2', 'g^2/Hz' -> 'g2_hz', '(rad/s^2)^2/Hz' -> 'rad2_s4_hz'."""
+    return {"g": "g", "rad/s^2": "rad_s2", "rad/s²": "rad_s2", "g^2/Hz": "g2_hz",
+            "(rad/s^2)^2/Hz": "rad2_s4_hz"}.get(unit, "".join(c if c.isalnum() else "_" for c in unit))
+
+
+class RmsPrediction(dict):
+    """:func:`predict_rms`'s result: a dict channel -> RMS (g, rad/s²) that also tabulates itself.
+
+    Attributes
+    ----------
+    C_ft, speed_mph : ndarray
+        The broadcast inputs (ft, mph).
+    units : dict
+        Channel -> RMS unit.
+    """
+
+    def __init__(self, values, C_ft, speed_mph, units):
+        super().__init__(values)
+        self.C_ft, self.speed_mph, self.units = np.asarray(C_ft), np.asarray(speed_mph), units
+
+    def to_frame(self):
+        """One row per (C, speed): ``C_ft, speed_mph, <channel>_<unit>`` (e.g. ``bounce_g``).
+
+        A pandas DataFrame when pandas is installed, else a numpy structured array.
+        """
+        from ._frame import to_frame
+        cols = {"C_ft": self.C_ft.ravel(), "speed_mph": self.speed_mph.ravel()}
+        for ch, v in self.items():
+            cols[f"{ch}_rms_{_unit_suffix(self.units[ch])}"] = np.ravel(v)
+        return to_frame(cols)

@@ -65,10 +65,12 @@ from pathlib import Path
 import numpy as np
 
 from . import _generated
+from ._validate import ArgumentError, ArgumentTypeError, fmt
 from .params import Parameter, ParameterSet
 from .units import G_IN_S2
 
-__all__ = ["VehicleStructure", "VEHICLES", "default_params", "structure", "structure_from_matrices",
+__all__ = ["VehicleStructure", "VEHICLES", "default_params", "check_params", "resolve_params", "structure",
+           "structure_from_matrices",
            "state_space", "model", "velocity_input_model", "modal_table", "ModalTable", "ModalRow",
            "check_model", "output_units", "acceleration_outputs"]
 
@@ -155,7 +157,7 @@ def default_params(vehicle) -> ParameterSet:
                "choice: not in the seed; M37 pintle near the rear bumper", "rear axle to pintle hitch")
         ] + [_g_param()]
     else:
-        raise ValueError(f"vehicle must be one of {VEHICLES}, got {vehicle!r}")
+        raise ArgumentError(f"vehicle: expected one of {', '.join(VEHICLES)}, got {fmt(vehicle)}")
     return ParameterSet(ps, name=vehicle)
 
 
@@ -251,17 +253,77 @@ def _ro(a):
     return a
 
 
-def _resolve_params(vehicle, params) -> ParameterSet:
+#: Lengths (and g) that must be > 0; with the masses, inertias and spring rates (``m_*``, ``I_*``,
+#: ``k_*``) they make M and K positive definite. Dampings (``c_*``) and the trailer's ``I_body``
+#: (Table D-3 gives none) may be 0; nothing may be negative.
+_POSITIVE_LENGTHS = frozenset({"s_front", "s_rear", "a", "b", "tire_half_track", "hitch_arm", "g"})
+
+
+def _must_be_positive(name):
+    base = name[len("trailer_"):] if name.startswith("trailer_") else name
+    return base != "I_body" and (base.startswith(("m_", "I_", "k_")) or base in _POSITIVE_LENGTHS)
+
+
+def check_params(vehicle, ps) -> ParameterSet:
+    """Check a seed vehicle's parameter set before any matrix is built.
+
+    Masses, inertias, spring rates, the geometry lengths and g must be > 0 (zero makes
+    the mass or stiffness matrix singular); every other parameter (dampings, the
+    trailer's ``I_body``, ``hitch_behind_rear_axle``) must be >= 0. Each value must also
+    lie within its own bounds (checked when the :class:`~linveh.params.Parameter` is made).
+
+    Raises
+    ------
+    ArgumentError
+        Naming ``params``, the parameter, its unit and what was expected.
+    """
+    for name, p in ps.items():
+        if _must_be_positive(name) and not p.value > 0:
+            raise ArgumentError(f"params: {name} must be > 0 {p.unit} (a mass, inertia, spring rate or "
+                                f"length; 0 makes the model singular), got {fmt(p.value)}")
+        if p.value < 0:
+            raise ArgumentError(f"params: {name} must be >= 0 {p.unit}, got {fmt(p.value)}")
+    return ps
+
+
+def resolve_params(vehicle, params) -> ParameterSet:
+    """The checked :class:`ParameterSet` of a seed vehicle from a ``params`` argument.
+
+    Parameters
+    ----------
+    vehicle : {"truck", "trailer", "truck_trailer"}
+    params : None, ParameterSet, dict of overrides or JSON path
+        As in :func:`structure`.
+
+    Raises
+    ------
+    ArgumentError
+        Unknown parameter names (the known ones listed), non-finite, bool or string
+        values, values outside their bounds or not positive (:func:`check_params`).
+    """
     if params is None:
         return default_params(vehicle)
     if isinstance(params, ParameterSet):
-        return params
-    if isinstance(params, dict):
-        return default_params(vehicle).replace(**params)
-    if isinstance(params, (str, Path)):
-        return ParameterSet.from_json(params)
-    raise ValueError(f"params must be None, a ParameterSet, a dict of overrides or a JSON path; "
-                     f"got {type(params).__name__}")
+        ps = params
+    elif isinstance(params, dict):
+        bad = [k for k in params if not isinstance(k, str)]
+        if bad:
+            raise ArgumentTypeError(f"params: parameter names must be strings, got {fmt(bad)}")
+        ps = default_params(vehicle)
+        unknown = [k for k in params if k not in ps]
+        if unknown:
+            raise ArgumentError(f"params: unknown parameter(s) {', '.join(map(repr, unknown))} for {vehicle!r}; "
+                                f"known: {', '.join(ps)}")
+        try:
+            ps = ps.replace(**params)
+        except ArgumentError as e:
+            raise type(e)(f"params: {e}") from None
+    elif isinstance(params, (str, Path)):
+        ps = ParameterSet.from_json(params)
+    else:
+        raise ArgumentTypeError(f"params: expected None, a ParameterSet, a dict of overrides or a JSON path; "
+                                f"got {fmt(params)}")
+    return check_params(vehicle, ps)
 
 
 def structure_from_matrices(vehicle, mats, params) -> VehicleStructure:
@@ -285,12 +347,18 @@ def structure_from_matrices(vehicle, mats, params) -> VehicleStructure:
     K = S.T @ (k_s[:, None] * S) + T.T @ (k_t[:, None] * T)
     for key, ref in (("K", K), ("C", S.T @ (c_s[:, None] * S) + T.T @ (c_t[:, None] * T))):
         if key in mats and not np.allclose(mats[key], ref, rtol=1e-12, atol=1e-9 * np.abs(ref).max()):
-            raise ValueError(f"structure_from_matrices(): derived {key} differs from its element assembly")
+            raise ArgumentError(f"structure_from_matrices(): derived {key} differs from its element assembly")
     Fg = np.asarray(mats["Fg"], float)
-    try:
-        q_st = np.linalg.solve(K, Fg)
-    except np.linalg.LinAlgError:
-        raise ValueError(f"vehicle {vehicle!r}: stiffness matrix is singular (a dof has no spring)") from None
+    for key, X in (("mass", M), ("stiffness", K)):
+        if not np.all(np.isfinite(X)) or not np.all(np.isfinite(Fg)):
+            raise ArgumentError(f"params: the {key} matrix of {vehicle!r} is not finite (parameter values "
+                                f"too large?)")
+        ev = np.linalg.eigvalsh(X)                  # M and K are symmetric: positive definite and conditioned
+        if not ev[0] > 1e-14 * ev[-1]:
+            raise ArgumentError(f"params: the {key} matrix of {vehicle!r} is singular or ill-conditioned "
+                                f"(eigenvalues {ev[0]:.3g} to {ev[-1]:.3g}; a dof without mass or spring, or "
+                                f"parameter values many orders of magnitude apart)")
+    q_st = np.linalg.solve(K, Fg)
     outputs = {name: (_ro(row), unit, float(scale)) for name, (row, unit, scale) in mats["outputs"].items()}
     return VehicleStructure(
         vehicle=vehicle, dofs=tuple(mats["dofs"]), dof_units=tuple(mats["dof_units"]), M=_ro(M),
@@ -319,16 +387,18 @@ def structure(vehicle, params=None) -> VehicleStructure:
     """
     if isinstance(vehicle, VehicleStructure):
         if params is not None:
-            raise ValueError("structure(): params must be None when vehicle is a VehicleStructure")
+            raise ArgumentError("params: must be None when vehicle is a VehicleStructure (structure())")
         return vehicle
-    if vehicle not in VEHICLES:
-        raise ValueError(f"vehicle must be one of {VEHICLES} or a VehicleStructure, got {vehicle!r}")
-    ps = _resolve_params(vehicle, params)
+    if not isinstance(vehicle, str) or vehicle not in VEHICLES:
+        raise ArgumentError(f"vehicle: expected one of {', '.join(VEHICLES)} or a VehicleStructure, "
+                            f"got {fmt(vehicle)}")
+    ps = resolve_params(vehicle, params)
     fn = _generated.VEHICLES[vehicle]
     try:
-        mats = fn(ps.values())
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            mats = fn(ps.values())
     except KeyError as e:
-        raise ValueError(f"params for {vehicle!r}: missing parameter {e.args[0]!r}") from None
+        raise ArgumentError(f"params: missing parameter {e.args[0]!r} for {vehicle!r}") from None
     return structure_from_matrices(vehicle, mats, ps)
 
 
@@ -510,6 +580,15 @@ class ModalTable:
                 return r
         raise KeyError(f"no mode {mode!r}; modes: {[r.mode for r in self.rows]}")
 
+    def to_frame(self):
+        """One row per mode (frequencies in Hz; no shapes): a pandas DataFrame when pandas is
+        installed, else a numpy structured array (:func:`linveh._frame.to_frame`)."""
+        from ._frame import to_frame
+        return to_frame([dict(mode=r.mode, dof=r.dof, undamped_hz=r.undamped_hz, damped_hz=r.damped_hz,
+                              damping_ratio=r.damping_ratio, uncoupled_hz=r.uncoupled_hz,
+                              uncoupled_clamped_hz=r.uncoupled_clamped_hz, seed_hz=r.seed_hz)
+                         for r in self.rows])
+
     def table(self) -> str:
         """Plain-text table."""
         head = (f"{'mode':<20} {'undamped_Hz':>11} {'damped_Hz':>9} {'zeta':>6} {'uncoupled_Hz':>12} "
@@ -675,8 +754,8 @@ def check_model(sys_or_struct, struct=None):
         return check_model(state_space(s), struct=s)
     sys = sys_or_struct
     if not isinstance(sys, control.StateSpace):
-        raise ValueError(f"check_model(): expected a control.StateSpace, VehicleStructure or vehicle name, "
-                         f"got {type(sys).__name__}")
+        raise ArgumentError(f"check_model(): expected a control.StateSpace, VehicleStructure or vehicle name, "
+                            f"got {type(sys).__name__}")
     A, B, C, D = (np.asarray(x) for x in (sys.A, sys.B, sys.C, sys.D))
     nx, nu, ny = A.shape[0], B.shape[1], C.shape[0]
     if A.shape != (nx, nx) or B.shape[0] != nx or C.shape[1] != nx or D.shape != (ny, nu):

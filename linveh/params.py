@@ -18,8 +18,13 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 from dataclasses import dataclass, asdict, replace as _dc_replace
 from pathlib import Path
+
+import numpy as np
+
+from ._validate import ArgumentError, ArgumentTypeError, fmt
 
 __all__ = ["Parameter", "ParameterSet"]
 
@@ -57,19 +62,35 @@ class Parameter:
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
-            raise ValueError(f"Parameter name must be a non-empty string, got {self.name!r}")
+            raise ArgumentTypeError(f"Parameter name must be a non-empty string, got {fmt(self.name)}")
+        v = self.value
+        if type(v) is float or type(v) is int:       # the common case, checked cheaply
+            pass
+        elif isinstance(v, (bool, np.bool_, str, bytes)) or v is None or np.ndim(v) != 0 \
+                or isinstance(v, (complex, np.complexfloating)):
+            raise ArgumentTypeError(f"parameter {self.name!r}: value must be a real number "
+                                    f"(in {self.unit or 'its unit'}), got {fmt(v)}")
         try:
-            v = float(self.value)
-        except (TypeError, ValueError):
-            raise ValueError(f"parameter {self.name!r}: value must be a number, got {self.value!r}") from None
+            v = float(v)
+        except (TypeError, ValueError, OverflowError):
+            raise ArgumentTypeError(f"parameter {self.name!r}: value must be a number, got {fmt(self.value)}") \
+                from None
         if not math.isfinite(v):
-            raise ValueError(f"parameter {self.name!r}: value must be finite, got {self.value!r}")
+            raise ArgumentError(f"parameter {self.name!r}: value must be finite, got {fmt(v)}")
         object.__setattr__(self, "value", v)
+        for b in ("min", "max"):
+            bv = getattr(self, b)
+            if type(bv) is float and bv == bv:
+                continue
+            if isinstance(bv, (bool, np.bool_)) or not isinstance(bv, (numbers.Real, np.floating, np.integer)) \
+                    or math.isnan(bv):
+                raise ArgumentTypeError(f"parameter {self.name!r}: {b} must be a number (or +-inf), got {fmt(bv)}")
+            object.__setattr__(self, b, float(bv))
         if self.min > self.max:
-            raise ValueError(f"parameter {self.name!r}: min {self.min} > max {self.max}")
+            raise ArgumentError(f"parameter {self.name!r}: min {fmt(self.min)} > max {fmt(self.max)}")
         if not (self.min <= v <= self.max):
-            raise ValueError(
-                f"parameter {self.name!r}: value {v} outside its bounds [{self.min}, {self.max}]")
+            raise ArgumentError(f"parameter {self.name!r}: value {fmt(v)} outside its bounds "
+                                f"[{fmt(self.min)}, {fmt(self.max)}] {self.unit}".rstrip())
 
 
 class ParameterSet:
@@ -83,6 +104,8 @@ class ParameterSet:
         self.name = name
         self._p: dict[str, Parameter] = {}
         for p in params:
+            if not isinstance(p, Parameter):
+                raise ArgumentTypeError(f"ParameterSet: expected Parameter items, got {fmt(p)}")
             if p.name in self._p:
                 raise ValueError(f"duplicate parameter name {p.name!r}")
             self._p[p.name] = p
@@ -133,10 +156,15 @@ class ParameterSet:
         new = dict(self._p)
         for k, ch in changes.items():
             if k not in new:
-                raise ValueError(f"replace(): unknown parameter {k!r}; known: {', '.join(new)}")
+                raise ArgumentError(f"replace(): unknown parameter {k!r}; known: {', '.join(new)}")
             if isinstance(ch, Parameter):
                 new[k] = ch
             elif isinstance(ch, dict):
+                fields = [f for f in asdict(new[k]) if f != "name"]
+                bad = [str(f) for f in ch if f not in fields]
+                if bad:
+                    raise ArgumentError(f"replace(): parameter {k!r}: unknown field(s) {', '.join(bad)}; "
+                                        f"known: {', '.join(fields)}")
                 new[k] = _dc_replace(new[k], **ch)
             else:
                 new[k] = _dc_replace(new[k], value=ch, source="user")
@@ -155,7 +183,7 @@ class ParameterSet:
 
     @classmethod
     def from_dict(cls, d, origin="<dict>") -> "ParameterSet":
-        if not isinstance(d, dict) or "parameters" not in d:
+        if not isinstance(d, dict) or not isinstance(d.get("parameters"), list):
             raise ValueError(f"{origin}: expected an object with a 'parameters' list")
         ps = []
         for i, item in enumerate(d["parameters"]):

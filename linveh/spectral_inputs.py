@@ -37,18 +37,11 @@ import numbers
 
 import numpy as np
 
+from ._validate import (ArgumentError, ArgumentTypeError, C_FT_LIMITS, FREQ_HZ_LIMITS, SPEED_MPH_LIMITS, fmt,
+                        positive_array)
 from .units import IN_PER_FT, mph_to_ft_s
 
 __all__ = ["elevation_psd_in2", "tire_tracks", "coherence_function", "input_csd"]
-
-
-def _positive(name, x):
-    a = np.asarray(x, dtype=float)
-    if a.size == 0:
-        raise ValueError(f"{name}: expected a positive number or array, got an empty array")
-    if not np.all(np.isfinite(a)) or np.any(a <= 0):
-        raise ValueError(f"{name}: expected values > 0 (finite), got {x!r}")
-    return a
 
 
 def elevation_psd_in2(C_ft, speed_mph, f_hz):
@@ -57,20 +50,20 @@ def elevation_psd_in2(C_ft, speed_mph, f_hz):
     Parameters
     ----------
     C_ft : float
-        Roughness coefficient C of P(Ω) = C·Ω⁻² (ft; the seed's unit). Must be > 0.
+        Roughness coefficient C of P(Ω) = C·Ω⁻² (ft; the seed's unit), 1e-9 to 1 ft.
     speed_mph : float
-        Vehicle speed (mph). Must be > 0.
+        Vehicle speed (mph), 0.1 to 200 mph.
     f_hz : array_like
-        Temporal frequencies (Hz), > 0.
+        Temporal frequencies (Hz), 1e-3 to 1e4 Hz.
 
     Returns
     -------
     ndarray
         G(f) in in²/Hz, same shape as ``f_hz``.
     """
-    C = _positive("C_ft", C_ft)
-    v = mph_to_ft_s(_positive("speed_mph", speed_mph))
-    f = _positive("f_hz", f_hz)
+    C = positive_array(C_ft, "C_ft", "ft", C_FT_LIMITS)
+    v = mph_to_ft_s(positive_array(speed_mph, "speed_mph", "mph", SPEED_MPH_LIMITS))
+    f = positive_array(f_hz, "f_hz", "Hz", FREQ_HZ_LIMITS)
     return C * v / f ** 2 * IN_PER_FT ** 2
 
 
@@ -93,9 +86,14 @@ def tire_tracks(tire_y_in):
 
 
 def _check_gamma(g, what):
-    g = np.asarray(g)
+    try:
+        g = np.asarray(g)
+        if g.dtype.kind not in "iufc":
+            raise TypeError
+    except (TypeError, ValueError):
+        raise ArgumentTypeError(f"coherence: {what} must be numbers in [-1, 1], got {fmt(g)}") from None
     if not np.all(np.isfinite(g)):
-        raise ValueError(f"coherence: {what} must be finite")
+        raise ArgumentError(f"coherence: {what} must be finite")
     if np.iscomplexobj(g):
         bad = np.abs(g) > 1.0 + 1e-9
         expect = "|coherence| <= 1"
@@ -103,7 +101,7 @@ def _check_gamma(g, what):
         bad = (g < -1.0 - 1e-12) | (g > 1.0 + 1e-12)
         expect = "a value in [-1, 1]"
     if np.any(bad):
-        raise ValueError(f"coherence: {what} must be {expect}; got {g[bad].ravel()[:3]}")
+        raise ArgumentError(f"coherence: {what} must be {expect}; got {fmt(g[bad].ravel()[:3])}")
     return g
 
 
@@ -130,9 +128,9 @@ def coherence_function(coherence):
         γ(Ω) (dimensionless), or ``None`` for a coherence of exactly 0 (the seed's
         assumption; lets the caller skip cross terms).
     """
-    if isinstance(coherence, bool):
-        raise ValueError("coherence: expected a number in [-1, 1], a callable of wavenumber "
-                         f"(cycles/ft) or a cross-spectrum result, got {coherence!r}")
+    if isinstance(coherence, (bool, np.bool_)):
+        raise ArgumentTypeError("coherence: expected a number in [-1, 1], a callable of wavenumber "
+                                f"(cycles/ft) or a cross-spectrum result, got {fmt(coherence)}")
     if isinstance(coherence, numbers.Number):
         g = _check_gamma(complex(coherence) if isinstance(coherence, complex) else float(coherence),
                          "the constant")
@@ -147,9 +145,9 @@ def coherence_function(coherence):
             return _check_gamma(g, "the callable's value")
         return fn
     if not all(hasattr(coherence, a) for a in ("f", "co", "quad")):
-        raise ValueError("coherence: expected a number in [-1, 1], a callable of wavenumber "
-                         "(cycles/ft) or a linveh.terrain.CrossSpectrum (attributes f, co, quad); "
-                         f"got {type(coherence).__name__}")
+        raise ArgumentTypeError("coherence: expected a number in [-1, 1], a callable of wavenumber "
+                                "(cycles/ft) or a linveh.terrain.CrossSpectrum (attributes f, co, quad); "
+                                f"got {fmt(coherence)}")
     om = np.asarray(coherence.f, dtype=float)
     # CrossSpectrum(a, b) uses G_ab = conj(A)·B; with a = left and b = right lane,
     # E[L·R*] = conj(G_ab), hence γ = co − j·quad.
@@ -160,7 +158,7 @@ def coherence_function(coherence):
     order = np.argsort(om)
     om, gam = om[order], gam[order]
     if om.size < 2:
-        raise ValueError("coherence: the cross spectrum needs at least two wavenumbers > 0")
+        raise ArgumentError("coherence: the cross spectrum needs at least two wavenumbers > 0")
 
     def measured(omega, _om=om, _g=gam):
         w = np.asarray(omega, dtype=float)
@@ -194,12 +192,12 @@ def input_csd(f_hz, speed_mph, tire_x_in, tire_y_in, coherence=0.0, input_filter
     ndarray, complex, shape (nf, nt, nt)
         Hermitian at every frequency (dimensionless; multiply by G(f), in²/Hz).
     """
-    f = _positive("f_hz", f_hz).ravel()
-    v_ft_s = float(mph_to_ft_s(_positive("speed_mph", speed_mph)))
+    f = positive_array(f_hz, "f_hz", "Hz", FREQ_HZ_LIMITS).ravel()
+    v_ft_s = float(mph_to_ft_s(positive_array(speed_mph, "speed_mph", "mph", SPEED_MPH_LIMITS)))
     x = np.asarray(tire_x_in, dtype=float).ravel()
     y = np.asarray(tire_y_in, dtype=float).ravel()
     if x.shape != y.shape:
-        raise ValueError(f"tire_x_in and tire_y_in: expected equal lengths, got {x.size} and {y.size}")
+        raise ArgumentError(f"tire_x_in and tire_y_in: expected equal lengths, got {x.size} and {y.size}")
     omega = f / v_ft_s                                                     # cycles/ft
     phase = np.exp(-2j * np.pi * omega[:, None] * x[None, :] / IN_PER_FT)  # e^(−j2πf·x_i/V), (nf, nt)
     tr = tire_tracks(y)
@@ -213,9 +211,10 @@ def input_csd(f_hz, speed_mph, tire_x_in, tire_y_in, coherence=0.0, input_filter
     S = gam * phase[:, :, None] * np.conj(phase)[:, None, :]
     if input_filter is not None:
         if not callable(input_filter):
-            raise ValueError(f"input_filter: expected a callable of wavenumber (cycles/ft), got {input_filter!r}")
+            raise ArgumentTypeError(f"input_filter: expected a callable of wavenumber (cycles/ft), "
+                                    f"got {fmt(input_filter)}")
         F = np.broadcast_to(np.asarray(input_filter(omega)), omega.shape)
         if not np.all(np.isfinite(F)):
-            raise ValueError("input_filter: returned non-finite gains")
+            raise ArgumentError("input_filter: returned non-finite gains")
         S *= (np.abs(F) ** 2)[:, None, None]
     return S

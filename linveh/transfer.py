@@ -30,7 +30,7 @@ import numpy as np
 
 from ._validate import positive
 
-__all__ = ["elevation_response", "road_tf", "road_tfs", "bode", "coupling_check", "CouplingRow", "BodeData", "as_system", "acceleration_output_names"]
+__all__ = ["elevation_response", "road_tf", "road_tfs", "bode", "coupling_check", "CouplingRow", "BodeData", "symmetric_tire_groups", "as_system", "acceleration_output_names"]
 
 _CHUNK = 4096
 
@@ -192,7 +192,9 @@ class BodeData:
     magnitude : ndarray (n_out, n_tire, n_f)
         |H|, output unit per inch of road elevation (``units[i]`` + "/in").
     phase_deg : ndarray (n_out, n_tire, n_f)
-        Unwrapped phase, degrees.
+        Unwrapped phase, degrees, shifted by whole turns so that each curve
+        starts in (-90, 270] (an acceleration per elevation starts near 0 or 180
+        deg: quasi-static, a = -w^2 z).
     outputs, tires, units : list of str
     vehicle : str
     """
@@ -205,22 +207,29 @@ class BodeData:
     units: list
     vehicle: str = ""
 
-    def plot(self, output=None, tire=None, fig=None):
-        """Magnitude (log) and phase panels against frequency (Hz, log).
+    def plot(self, output=None, tire=None, fig=None, labels=None):
+        """Magnitude (log) and phase panels against frequency (Hz, log), one column per output.
 
         Parameters
         ----------
         output : str or list of str, optional
-            Outputs to draw (default all).
+            Outputs to draw (default all), one column each.
         tire : str or list of str, optional
             Tires to draw (default all), one curve each.
         fig : matplotlib.figure.Figure, optional
+        labels : dict, optional
+            Legend label per tire (default ``"tire <name>"``), e.g. to say that a
+            curve stands for two tires equal by symmetry.
 
         Returns
         -------
         matplotlib.figure.Figure
+            Magnitude in output unit per inch of road elevation; phase in degrees
+            with ticks on multiples of 90°. With several tires the legend sits
+            above the panels, off the data.
         """
         from matplotlib.figure import Figure
+        from .plotstyle import decade_labels, phase_axis, unit_label
         outs = self.outputs if output is None else ([output] if isinstance(output, str) else list(output))
         trs = self.tires if tire is None else ([tire] if isinstance(tire, str) else list(tire))
         for o in outs:
@@ -229,27 +238,67 @@ class BodeData:
         for t in trs:
             if t not in self.tires:
                 raise ValueError(f"tire: unknown {t!r}; known: {self.tires}")
-        fig = fig or Figure(figsize=(4.2 * len(outs), 5.0))
+        labels = labels or {}
+        fig = fig or Figure(figsize=(3.6 * len(outs), 5.0))
         axes = fig.subplots(2, len(outs), squeeze=False, sharex=True)
         for j, o in enumerate(outs):
             io = self.outputs.index(o)
-            unit = self.units[io]
+            unit = unit_label(self.units[io])
             for t in trs:
                 it = self.tires.index(t)
-                axes[0, j].loglog(self.f_hz, self.magnitude[io, it], label=f"tire {t}")
-                axes[1, j].semilogx(self.f_hz, self.phase_deg[io, it], label=f"tire {t}")
+                lab = labels.get(t, f"tire {t}")
+                axes[0, j].loglog(self.f_hz, self.magnitude[io, it], lw=1.0, label=lab)
+                axes[1, j].semilogx(self.f_hz, self.phase_deg[io, it], lw=1.0, label=lab)
             title = f"{self.vehicle} {o}".strip() + (
                 (", tire input" if trs[0] == "tire" else f", tire {trs[0]}") if len(trs) == 1 else "")
-            axes[0, j].set_title(title)
-            axes[0, j].set_ylabel(f"|{o}| / road elevation ({unit}/in)")
-            axes[1, j].set_ylabel("phase (deg)")
+            axes[0, j].set_title(title, fontsize=9)
+            axes[0, j].set_ylabel(f"|{o}| / road elevation ({unit}/in)", fontsize=8)
+            phase_axis(axes[1, j], fontsize=8)
             axes[1, j].set_xlabel("frequency (Hz)")
             for ax in axes[:, j]:
-                ax.grid(True, which="both", alpha=0.3)
-            if len(trs) > 1:
-                axes[0, j].legend(fontsize=7)
-        fig.tight_layout()
+                ax.grid(True, which="major", alpha=0.3)
+                ax.tick_params(labelsize=7)
+                decade_labels(ax)
+        fig.subplots_adjust(left=0.09, right=0.98, bottom=0.1, top=0.86 if len(trs) > 1 else 0.93,
+                            wspace=0.38, hspace=0.08)
+        if len(trs) > 1:
+            h, lab = axes[0, 0].get_legend_handles_labels()
+            fig.legend(h, lab, loc="upper center", ncol=len(trs), fontsize=8, frameon=False)
         return fig
+
+
+def symmetric_tire_groups(bd, rtol=1e-9):
+    """Tires whose road-elevation responses are equal up to sign, grouped (list of tuples, tire order).
+
+    Two tires fall in one group when, for every output of ``bd``, their
+    magnitudes agree within ``rtol`` (relative) and their phases differ by a
+    multiple of 180° (within 1e-6 deg): e.g. the symmetric truck's fl and fr
+    (bounce and pitch equal, roll opposite). Used to draw each distinct input once.
+
+    Parameters
+    ----------
+    bd : BodeData
+    rtol : float
+        Relative tolerance on the magnitudes.
+
+    Returns
+    -------
+    list of tuple of str
+    """
+    groups = []
+    for it, t in enumerate(bd.tires):
+        for g in groups:
+            i0 = bd.tires.index(g[0])
+            m0, m1 = bd.magnitude[:, i0], bd.magnitude[:, it]
+            dph = (bd.phase_deg[:, it] - bd.phase_deg[:, i0]) % 180.0
+            same_mag = all(np.allclose(m1[o], m0[o], rtol=rtol, atol=rtol * float(np.max(m0[o], initial=0.0)))
+                           for o in range(m0.shape[0]))
+            if same_mag and np.all(np.minimum(dph, 180.0 - dph) < 1e-6):
+                g.append(t)
+                break
+        else:
+            groups.append([t])
+    return [tuple(g) for g in groups]
 
 
 def bode(vehicle_or_struct, f_hz=None, outputs=None, tires=None):
@@ -272,7 +321,10 @@ def bode(vehicle_or_struct, f_hz=None, outputs=None, tires=None):
     outputs, tires, _, _, _ = _select(sys, outputs, tires)
     H = elevation_response(sys, f, outputs, tires)
     units = _units(vehicle_or_struct, sys, outputs)
-    return BodeData(f_hz=f, magnitude=np.abs(H), phase_deg=np.degrees(np.unwrap(np.angle(H), axis=-1)),
+    ph = np.degrees(np.unwrap(np.angle(H), axis=-1))
+    if ph.shape[-1]:       # whole turns so that each curve starts in (-90, 270] deg
+        ph = ph - 360.0 * np.ceil((ph[..., :1] - 270.0) / 360.0)
+    return BodeData(f_hz=f, magnitude=np.abs(H), phase_deg=ph,
                     outputs=outputs, tires=tires, units=units, vehicle=str(sys.name or ""))
 
 

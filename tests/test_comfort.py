@@ -65,3 +65,63 @@ def test_predicted_psd_weighted_rms():
     assert r.weighted_rms("bounce") == pytest.approx(weighted_rms(f, r.psd["bounce"], "Wk"))
     with pytest.raises(ValueError, match="not a linear"):
         r.weighted_rms("pitch")
+
+
+# ----------------------------------------------------------------------------- beyond the c.g.
+def test_point_psd_hand_checks():
+    from linveh.comfort import point_psd
+    from linveh.units import G_IN_S2
+    C, V = 1.4e-5, 10.0
+    at = {xy: point_psd(C, V, "truck", *xy) for xy in [(0, 0), (60, 0), (-60, 0), (0, 30), (0, -30)]}
+    base = at[(0, 0)].psd
+    np.testing.assert_allclose(base["point"], base["bounce"], rtol=1e-12)
+    # S(x) = S_b + 2x·Re S_bp/g + x²·S_p/g²: the even part isolates the pitch (roll) PSD
+    for (x, y), ch in (((60, 0), "pitch"), ((0, 30), "roll")):
+        d = x + y
+        even = (at[(x, y)].psd["point"] + at[(-x, -y)].psd["point"]) / 2 - base["bounce"]
+        np.testing.assert_allclose(even, (d / G_IN_S2) ** 2 * base[ch], rtol=1e-8, atol=1e-14)
+    # trailer: rotation about the hitch 180 in ahead: zero there, (1 - x/180)² × bounce elsewhere
+    tr = point_psd(C, V, "trailer", 180.0)
+    assert np.max(tr.psd["point"]) < 1e-20 * np.max(tr.psd["bounce"]) + 1e-30
+    tr = point_psd(C, V, "trailer", -90.0)
+    np.testing.assert_allclose(tr.psd["point"], 1.5 ** 2 * tr.psd["bounce"], rtol=1e-10)
+    assert tr.weighted_rms("point") == pytest.approx(1.5 * tr.weighted_rms("bounce"), rel=1e-9)
+    with pytest.raises(ValueError, match="y_in: the trailer model has no roll"):
+        point_psd(C, V, "trailer", 0.0, 10.0)
+
+
+def test_point_acceleration_time_domain_matches_rows():
+    from linveh.comfort import point_acceleration
+    from linveh.nonlinear.simulate import simulate
+    from linveh.units import G_IN_S2
+    out = simulate("truck", 10.0, 1.4e-5, seed=2, duration_s=3.0, discard_s=1.0)
+    b, p, r = (out.outputs[out.output_labels.index(k)] for k in ("bounce", "pitch", "roll"))
+    np.testing.assert_allclose(point_acceleration(out, 40.0, -25.0), b + (40.0 * p - 25.0 * r) / G_IN_S2)
+    tr = simulate("trailer", 10.0, 1.4e-5, seed=2, duration_s=3.0, discard_s=1.0)
+    np.testing.assert_allclose(point_acceleration(tr, 180.0), 0.0, atol=1e-12)
+    from linveh.comfort import evaluate, evaluate_point
+    e1 = evaluate_point(out, 40.0, -25.0)
+    e2 = evaluate(b + (40.0 * p - 25.0 * r) / G_IN_S2, out.time[1] - out.time[0])
+    assert (e1.a_w_m_s2, e1.vdv_m_s175, e1.mtvv_m_s2) == pytest.approx((e2.a_w_m_s2, e2.vdv_m_s175, e2.mtvv_m_s2),
+                                                                       rel=1e-12)
+
+
+def test_evaluate_sine_hand_values_and_crest_guidance():
+    from linveh.comfort import evaluate
+    dt, T, f0, A = 0.005, 60.0, 4.0, 0.1                   # 4 Hz sine of 0.1 g for 60 s
+    t = np.arange(int(T / dt)) * dt
+    ev = evaluate(A * np.sin(2 * np.pi * f0 * t), dt)
+    amp = A * abs(weighting([f0], "Wk"))[0] * G_M_S2        # weighted amplitude, m/s²
+    assert ev.a_w_m_s2 == pytest.approx(amp / math.sqrt(2), rel=1e-9)
+    assert ev.crest_factor == pytest.approx(math.sqrt(2), rel=1e-3)
+    assert ev.vdv_m_s175 == pytest.approx(amp * (3 * T / 8) ** 0.25, rel=1e-9)   # ∫sin⁴ = 3T/8
+    assert ev.mtvv_m_s2 == pytest.approx(amp / math.sqrt(2), rel=1e-3)
+    assert ev.basic_method_sufficient and "sufficient" in ev.guidance
+    # a small sine with two shocks: crest factor > 9 -> the RMS method is not enough
+    x = 0.01 * np.sin(2 * np.pi * f0 * t)
+    x[[4000, 8000]] += 2.0
+    ev2 = evaluate(x, dt)
+    assert ev2.crest_factor > 9 and not ev2.basic_method_sufficient
+    assert "crest factor" in ev2.guidance and "VDV" in ev2.guidance
+    with pytest.raises(ValueError, match="dt_s"):
+        evaluate(x, -1.0)

@@ -183,3 +183,30 @@ def test_error_map_keeps_each_rms_condition():
     Z = ax.images[0].get_array()
     n_cells = sum(1 for cell in c.cells if cell["kind"] == "rms")
     assert int(np.ma.count(Z)) == n_cells == 8   # Table C-1 trailer: 9 values, one N/A
+
+
+def test_residual_vector_equals_comparison_residuals_and_band_matrix():
+    """The fitter's fast path gives compare()'s residuals exactly; band_matrix is band_powers' linear map."""
+    from linveh.io import seed_measurements
+    from linveh.workbench.comparison import band_matrix, band_powers, residual_vector
+    m = VehicleModel("trailer").with_effect("tire_envelopment", length_in=6.0)
+    for ms in (_self_set(VehicleModel("trailer"), psd_scale=2.0), seed_measurements("trailer")):
+        assert np.array_equal(residual_vector(ms, m), compare(ms, m).residuals())
+    f = np.linspace(0.1, 40.0, 500)
+    P = np.random.default_rng(1).random((3, f.size))
+    edges = np.array([[0.355, 0.447], [1.0, 1.26], [28.2, 35.5]])
+    assert np.allclose(P @ band_matrix(f, edges).T, band_powers(f, P, edges), rtol=1e-12)
+
+
+def test_error_map_is_plain_data_and_map_has_caption():
+    """The analysis layer returns an ErrorMap (no report import); the map notes its empty cells."""
+    from linveh.io import seed_measurements
+    from linveh.workbench.comparison import ErrorMap
+    c = compare(seed_measurements("trailer"), VehicleModel("trailer"))
+    t = c.error_map()
+    assert isinstance(t, ErrorMap) and t.column("error_db") == [x["error_db"] for x in c.cells]
+    with pytest.raises(ValueError, match="no column"):
+        t.column("nope")
+    fig = c.plot_map()
+    texts = " ".join(x.get_text() for x in fig.texts)
+    assert "Grey" in texts and "empty cells" in texts and "Hz" in texts

@@ -69,6 +69,8 @@ def test_null_set_selects_nothing():
     assert d.selected == []
     assert d.final_error == d.baseline_error
     assert 0 < d.noise_floor_db < 0.5          # band powers average the 0.5 dB per-point scatter
+    assert d.verdict == "nothing to explain"
+    assert d.report().splitlines()[2].startswith("Verdict — NOTHING TO EXPLAIN")
 
 
 def test_single_run_is_in_sample_and_rms_conditions_fold():
@@ -140,3 +142,127 @@ def test_top_level_names_stay_functions_after_submodule_imports():
     from linveh.workbench.diagnosis import diagnose
     from linveh.workbench.comparison import compare
     assert linveh.diagnose is diagnose and linveh.compare is compare
+
+
+# ----------------------------------------------------------------------------- issue 10
+def test_parameter_hypotheses_names_bounds_words():
+    from linveh.workbench.parameters import parameter_hypothesis, parameter_names
+    assert parameter_names("trailer") == ("m_body", "m_wheel", "k_susp", "c_susp", "k_tire", "c_tire")
+    assert {"k_susp_front", "c_susp_rear", "I_pitch", "a", "tire_half_track"} <= set(parameter_names("truck"))
+    h = parameter_hypothesis("trailer", "parameter:k_tire")
+    p = h.params()["value"]
+    assert (p.min, p.value, p.max, p.unit) == (457.5, 915.0, 1830.0, "lb/in")
+    assert h.describe(1190.0) == "tire stiffness 1,190 lb/in instead of 915 (+30 %)"
+    m = VehicleModel("trailer").with_effect("parameter:k_tire", value=1190.0)
+    assert m.structure().k_tire[0] == 1190.0 and VehicleModel("trailer").structure().k_tire[0] == 915.0
+    # the c.g. position keeps the wheelbase: b follows a
+    t = VehicleModel("truck").with_effect("parameter:a", value=60.0)
+    ps = t.base_params()
+    assert ps["a"].value + ps["b"].value == pytest.approx(63.3 + 48.7)
+    with pytest.raises(ValueError, match="known"):
+        parameter_hypothesis("trailer", "hitch_arm")
+
+
+@pytest.fixture(scope="module")
+def stiff_tire_diag():
+    from linveh.workbench.diagnosis import diagnose
+    truth = VehicleModel("trailer", params={"k_tire": 1190.0})
+    ms = _psd_set(truth, speeds=(3.0, 6.0, 9.0), seed=4)
+    cands = ["parameter:k_tire", "parameter:c_susp", "parameter:m_wheel", "input_scale", "tire_envelopment"]
+    return diagnose(ms, candidates=cands, progress=False)
+
+
+def test_wrong_parameter_is_named_with_value_interval_and_verdict(stiff_tire_diag):
+    d = stiff_tire_diag
+    js = json.loads(d.to_json())
+    assert js["selected"][0] == "parameter:k_tire"
+    assert not any(not s.startswith("parameter:") for s in js["selected"])
+    assert js["final_params"]["parameter:k_tire"] == pytest.approx(1190.0, rel=0.10)
+    lo, hi = js["uncertainty"]["parameter:k_tire"]["ci95"]
+    assert lo < 1190.0 < hi and hi - lo < 100.0
+    assert js["verdict"] == "explained"
+    text = d.report()
+    first = text.split("Ranking of single hypotheses")[0]
+    assert "tire stiffness" in first and "instead of 915" in first
+    assert "Legend: D fit" in text
+    # the step table: every trial of every step, with its score
+    assert js["steps"][0]["accepted"] and len(js["steps"][0]["trials"]) == 5
+    assert all("score" in t for s in js["steps"] for t in s["trials"])
+
+
+def test_linearized_heldout_agrees_with_exact_refit():
+    from linveh.workbench.fitting import Fitter, heldout_exact, heldout_linearized, specs_of
+    truth = VehicleModel("trailer").with_effect("tire_envelopment", length_in=8.0)
+    ms = _psd_set(truth, speeds=(3.0, 6.0, 9.0), seed=2)
+    m = VehicleModel("trailer").with_effect("tire_envelopment")
+    n = compare_cells = len(__import__("linveh").compare(ms, m).cells)
+    fitter = Fitter(ms, None, n)
+    specs = specs_of(m, ["tire_envelopment"])
+    u, _, full, jac = fitter.fit(m, specs)
+    folds = np.array([c for c in ["hard-3", "hard-6", "hard-9"] for _ in range(n // 3)], dtype=object)
+    ho_l, _ = heldout_linearized(u, full, jac, folds, ["hard-3", "hard-6", "hard-9"])
+    ho_e, _ = heldout_exact(fitter, m, specs, u, folds, ["hard-3", "hard-6", "hard-9"])
+    assert compare_cells == n
+    assert abs(np.sqrt(np.mean(ho_l ** 2)) - np.sqrt(np.mean(ho_e ** 2))) < 0.05
+
+
+def test_unexplained_bump_gives_not_explained_and_says_what_remains():
+    """A resonance-like +6 dB bump no hypothesis offered can make: the verdict says so first."""
+    from linveh.workbench.diagnosis import diagnose
+    ms = _psd_set(VehicleModel("trailer"), speeds=(3.0, 6.0), seed=5)
+    for run in ms.runs:
+        f = run.data.f_hz
+        bump = 10 ** (0.6 * np.exp(-0.5 * (np.log(f / 2.5) / 0.15) ** 2))
+        for ch in ("bounce", "pitch"):
+            run.data.channels[ch] = run.data.channels[ch] * bump
+    d = diagnose(ms, candidates=["input_scale", "parameter:c_tire"], progress=False, time_check=False)
+    assert d.verdict in ("not explained", "partly explained")
+    lines = d.report().splitlines()
+    assert lines[2].startswith("Verdict — NOT EXPLAINED") or lines[2].startswith("Verdict — PARTLY")
+    words = "\n".join(lines[:8])
+    assert "What remains" in words and "bounce" in words and "too low" in words
+    js = json.loads(d.to_json())
+    assert any(t["fails"] for t in js["residual_test"]["final"])
+
+
+def test_separating_measurement_between_two_fitted_models():
+    from linveh.workbench.ambiguity import about_as_well, separating_measurement
+    ms = _psd_set(VehicleModel("trailer"), speeds=(3.0,))
+    a = VehicleModel("trailer").with_effect("parameter:k_tire", value=1190.0)
+    b = VehicleModel("trailer").with_effect("input_scale", C_scale=1.3)
+    sep = separating_measurement(a, b, ms)
+    assert sep["ratio"] > 3 and sep["kind"] in ("ride", "rms", "shake")
+    if sep["kind"] == "ride":
+        f = np.geomspace(*sep["band_hz"], 50)
+        surf = ms.surfaces[sep["surface"]]
+        pa = np.trapezoid(a.predict_psd(surf, sep["speed_mph"], f)[sep["channel"]], f)
+        pb = np.trapezoid(b.predict_psd(surf, sep["speed_mph"], f)[sep["channel"]], f)
+        assert 10 * np.log10(pa / pb) == pytest.approx(sep["difference_db"], abs=0.1)
+    assert about_as_well(1.05, 1.0, 0.2, 0.10) and not about_as_well(2.0, 1.0, 0.2, 0.10)
+
+
+def test_report_never_crashes(env_diag):
+    import dataclasses
+    d, _ = env_diag
+    broken = dataclasses.replace(d, sigma=None, baseline_tests=[{"bad": 1}])
+    text = broken.report()
+    assert "could not be written" in text and "Ranking" in text
+
+
+@pytest.mark.slow
+def test_time_domain_gap_zero_for_linear_and_large_for_strong_bump_stops():
+    """The time-domain check's linearization gap: the same road through the equivalent linear structure."""
+    from linveh.stats import third_octave_bands
+    from linveh.workbench.comparison import SEED_BAND_HZ
+    from linveh.workbench.timecheck import is_amplitude_dependent, linearization_gap
+    from linveh.io import Surface
+    edges = third_octave_bands(*SEED_BAND_HZ)[:, [0, 2]]
+    hard = Surface("hard", C_ft=1.4e-5)
+    lin = VehicleModel("trailer").with_effect("tire_envelopment", length_in=8.0)
+    assert not is_amplitude_dependent(lin)
+    g0, _ = linearization_gap(lin, hard, 6.0, edges)
+    assert max(float(np.max(np.abs(g0[ch]))) for ch in ("bounce", "wheel")) < 0.05
+    bump = VehicleModel("trailer").with_effect("bump_stop", gap_in=0.15, k_lb_in=3000.0)
+    assert is_amplitude_dependent(bump)
+    g1, _ = linearization_gap(bump, hard, 6.0, edges)
+    assert max(float(np.max(np.abs(g1[ch]))) for ch in ("bounce", "wheel")) > 0.5

@@ -307,8 +307,8 @@ def test_seed_measurements_on_the_surveyed_traces():
     """road='traces': Table A-1's lanes under the tires, soils kept; the seed's Table 5 observation that the
     actual hard profile brings the trailer's wheel close to the measurement (3 mph) holds for the linear
     model on the trace's spectrum: within 2 dB (measured 1.1 dB; on C·Ω⁻² it is 11.8 dB too high)."""
-    from linveh.comparison import compare
-    from linveh.effects import VehicleModel
+    from linveh.workbench.comparison import compare
+    from linveh.workbench import VehicleModel
     from linveh.io import seed_measurements
     ms = seed_measurements("truck", road="traces")
     assert [p.name for p in ms.surfaces["soft"].profile] == ["soft_left", "soft_right"]

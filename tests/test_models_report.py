@@ -1,4 +1,4 @@
-"""The "models" report section builds its tables and the 15 Bode figures."""
+"""The "models" report section builds its tables and one Bode figure per vehicle."""
 
 import pytest
 
@@ -13,7 +13,11 @@ def test_models_section_builds(tmp_path):
     figs = [f for f in sec.items if hasattr(f, "caption")]
     assert {"table_D1_params", "table_D3_params", "table_D2_modes", "table_D4_modes", "coupling_check",
             "road_transfer_functions", "static_loads", "model_conformance"} <= set(tables)
-    assert len(figs) == 15 and all((tmp_path / f.path).exists() for f in figs)
+    # one Bode figure per vehicle; the truck's mirror tires are drawn once and the caption says so
+    assert [f.path.name for f in figs] == ["bode_truck.png", "bode_trailer.png"]
+    assert all((tmp_path / f.path).exists() for f in figs)
+    assert "fl = fr" in figs[0].caption and "rl = rr" in figs[0].caption and "symmetry" not in figs[1].caption
+    assert "pitch (rad/s²/in)" in figs[0].caption and "^" not in figs[0].caption
     d2 = tables["table_D2_modes"]
     assert len(d2.rows) == 7 and all(r[6] is not None for r in d2.rows)
     assert len(tables["road_transfer_functions"].rows) == 15

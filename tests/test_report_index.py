@@ -1,5 +1,6 @@
-"""The report index: "Key findings" list after the Contents, grouped under linked section titles."""
+"""The report index ("Key findings" after the Contents) and its files: reproducible, parallel, never losing a user's file."""
 
+import json
 import sys
 import types
 
@@ -85,3 +86,121 @@ def test_models_section_findings_in_index(tmp_path):
     assert 2 <= len(items) <= 4
     assert any("Table D-2" in ln for ln in items) and any("Table D-4" in ln for ln in items)
     assert any("Table 3" in ln for ln in items)
+
+
+# ----------------------------------------------------------------------------- files: never lose a user's file
+_FAKE_SECTION = '''
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+from linveh.report.core import Section, Table
+
+def build(ctx):
+    if {fail}:
+        raise RuntimeError("this section fails")
+    ctx.progress("drawing")
+    fig, ax = plt.subplots(figsize=(2, 2))
+    ax.plot([0, 1, 2], [0, {k}, 1])
+    ax.set_xlabel("x, ft")
+    sec = Section("Fake section {k}")
+    sec.figure(ctx.savefig(fig, "fake_{k}", "Figure {k}"))
+    t = sec.table(Table("fake_{k}", "Table {k}", ["x_ft", "y_ft"]))
+    t.add(1.0, {k} / 3)
+    ctx.timing("draw", 0.25)
+    sec.finding("Finding {k}.")
+    return sec
+'''
+
+
+@pytest.fixture
+def fake_sections(tmp_path, monkeypatch):
+    """Importable section modules ``fakesec.a``, ``fakesec.b`` (also in spawned workers) and ``fakesec.bad``."""
+    pkg = tmp_path / "mods" / "fakesec"
+    pkg.mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    for name, k, fail in (("a", 1, False), ("b", 2, False), ("bad", 3, True)):
+        (pkg / f"{name}.py").write_text(_FAKE_SECTION.format(k=k, fail=fail))
+    monkeypatch.syspath_prepend(str(tmp_path / "mods"))
+    monkeypatch.setattr(rep, "SECTIONS", list(rep.SECTIONS) + ["fakesec.a", "fakesec.b", "fakesec.bad"])
+    return ["fakesec.a", "fakesec.b"]
+
+
+def _snapshot(root, skip=(rep.RUN_LOG,)):
+    return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*"))
+            if p.is_file() and p.name not in skip}
+
+
+def test_report_rerun_leaves_the_users_files_byte_identical(tmp_path, fake_sections, capsys):
+    from linveh.cli import main
+    u = tmp_path / "U"
+    (u / "figures").mkdir(parents=True)
+    (u / "tables").mkdir()
+    user = {"figures/mine.png": b"\x89PNG user", "tables/mine.csv": b"a,b\n1,2\n", "notes.txt": b"mine"}
+    for rel, data in user.items():
+        (u / rel).write_bytes(data)
+    args = ["report", "--out", str(u), "--sections", "fakesec.a", "--jobs", "1"]
+    assert main(args) == 2                                 # a folder it did not write
+    assert "--force" in capsys.readouterr().err
+    assert main(args + ["--force"]) == 0
+    assert main(args) == 0                                 # the issue's second, plain run
+    err = capsys.readouterr().err
+    assert "left alone 3 file(s)" in err
+    snap = _snapshot(u)
+    assert {k: snap[k] for k in user} == user
+    assert "figures/fake_1.png" in snap and "tables/fake_1.csv" in snap
+    before = _snapshot(u)
+    assert main(["report", "--out", str(u), "--sections", "nosuch"]) == 2     # bad --sections: nothing touched
+    assert main(["report", "--out", str(u), "--sections", "fakesec.bad", "--jobs", "1"]) == 1  # fails running
+    err = capsys.readouterr().err
+    assert "section fakesec.bad failed: RuntimeError: this section fails" in err
+    assert _snapshot(u) == before
+    assert not [p for p in u.iterdir() if p.name.startswith(".linveh-tmp-")]
+
+
+def test_report_is_reproducible_serial_or_parallel(tmp_path, fake_sections):
+    a, b = tmp_path / "a", tmp_path / "b"
+    rep.write_report(a, sections=fake_sections, jobs=2)             # two spawned worker processes
+    first = _snapshot(a)
+    log = json.loads((a / rep.RUN_LOG).read_text())
+    rep.write_report(a, sections=fake_sections, jobs=1)             # a re-run: byte-identical files
+    assert _snapshot(a) == first
+    rep.write_report(b, sections=fake_sections, jobs=1)
+    assert _snapshot(b) == first
+    md = first["index.md"].decode()
+    assert md.index("## Fake section 1") < md.index("## Fake section 2")       # report order, not finish order
+    png = first["figures/fake_1.png"]
+    assert png.startswith(b"\x89PNG") and b"Software" not in png and b"matplotlib" not in png
+    marker = json.loads(first[rep.MARKER])
+    assert set(marker["files"]) == {"index.md", "figures/fake_1.png", "figures/fake_2.png",
+                                    "tables/fake_1.csv", "tables/fake_2.csv"}
+    assert "seconds" not in first[rep.MARKER].decode()
+    assert set(log["section_seconds"]) == set(fake_sections) and log["jobs"] == 2
+    assert log["timings"]["fakesec.a"] == {"draw": 0.25}
+
+
+@pytest.mark.slow
+def test_a_failing_worker_leaves_the_previous_report_whole(tmp_path, fake_sections):
+    a = tmp_path / "a"
+    rep.write_report(a, sections=fake_sections, jobs=1)
+    first = _snapshot(a)
+    with pytest.raises(rep.SectionError, match="section fakesec.bad failed"):
+        rep.write_report(a, sections=["fakesec.bad", "fakesec.a"], jobs=2)
+    assert _snapshot(a) == first
+    assert not [p for p in a.iterdir() if p.name.startswith(".linveh-tmp-")]
+
+
+def test_write_report_checks_arguments_before_touching_the_disk(tmp_path):
+    out = tmp_path / "never"
+    for kw, msg in ((dict(sections=["nosuch"]), "unknown nosuch"), (dict(sections=["models", "models"]), "twice"),
+                    (dict(jobs=0), "--jobs"), (dict(jobs=1.5), "--jobs")):
+        with pytest.raises(ValueError, match=msg):
+            rep.write_report(out, **kw)
+    assert not out.exists()
+
+
+def test_parallel_schedule_is_longest_first(tmp_path):
+    assert rep._schedule(rep.SECTIONS, tmp_path / "absent")[0] == max(rep._TYPICAL_S, key=rep._TYPICAL_S.get)
+    (tmp_path / rep.RUN_LOG).write_text(json.dumps({"section_seconds": {"terrain": 30.0, "models": 2.0}}))
+    assert rep._schedule(["models", "terrain"], tmp_path) == ["terrain", "models"]
+    (tmp_path / rep.RUN_LOG).write_text("not json")
+    assert sorted(rep._schedule(["models", "terrain"], tmp_path)) == ["models", "terrain"]

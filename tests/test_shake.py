@@ -104,7 +104,7 @@ def test_statespace_model_and_duck_typed_hook():
 
 
 def test_workbench_model_hook_and_simulation():
-    from linveh.effects.base import VehicleModel
+    from linveh.workbench.model import VehicleModel
     f = np.array([1.4, 2.2, 5.0])
     lin = shake_test("trailer", f, ["0.1in"], model=VehicleModel("trailer"))
     assert lin.meta["method"] == "model.shake_gains"

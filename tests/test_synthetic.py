@@ -185,3 +185,209 @@ def test_catalog_effect_at_the_true_values_explains_the_truth(vehicle, effect, p
     d0 = compare(ms, base).overall
     d1 = compare(ms, base.with_effect(effect, **params)).overall
     assert d1 < 0.5 * d0, (d0, d1)
+
+
+# ----------------------------------------------------------------------------- issue 10: more hidden causes
+from scipy import signal as _signal                      # noqa: E402
+
+from linveh import models                                # noqa: E402
+from linveh.workbench.synthetic import OUTSIDE_CATALOG, integrate_trailer   # noqa: E402
+
+
+def _road_input(seed, duration_s=20.0, fs=300.0, C_ft=2.32e-4, speed_mph=6.0):
+    """A random road under the trailer's tire (in, in/s), starting at 0 (default: the soft course's C)."""
+    from linveh.terrain import random_profile
+    v_ft_s = speed_mph * 5280 / 3600
+    pr = random_profile(C_ft, v_ft_s * duration_s + 2.0, v_ft_s / fs, seed=seed)
+    n = int(duration_s * fs)
+    zr = np.asarray(pr.z_ft, float)[:n][None] * 12.0
+    zr -= zr[:, :1]
+    return np.arange(n) / fs, zr, np.gradient(zr, 1 / fs, axis=1)
+
+
+def test_integrator_matches_core_run_on_the_linear_trailer():
+    from linveh.nonlinear.core import run
+    s = models.structure("trailer")
+    t, zr, vr = _road_input(1)
+    k = int(3.0 / t[1])                       # after core.run's start (its equilibrium includes the first rate)
+    for lift_off, tol in ((False, 1e-4), (True, 1e-2)):
+        # the linear trailer: equal to core.run's exact discretization; with lift-off (a few % of the
+        # time on this road) RK4 steps over the contact switches that core.run locates exactly
+        a = integrate_trailer(s, t, zr, vr, lift_off=lift_off)
+        b = run(s, t, zr, vr, dt_int=t[1], lift_off=lift_off)
+        for c in ("bounce", "pitch", "wheel"):
+            err = np.max(np.abs(a.outputs[c][k:] - b.outputs[c][k:])) / np.std(b.outputs[c][k:])
+            assert err < tol, (lift_off, c, err)
+    assert b.separation_fraction[0] > 0.005
+    assert a.separation_fraction[0] == pytest.approx(b.separation_fraction[0], abs=2e-3)
+    # the nonlinear suspension (the hidden-cause sets' values, hard course) is converged in the step:
+    # dividing it by 16 changes < 0.1 %
+    t, zr, vr = _road_input(1, C_ft=1.4e-5, speed_mph=6.0)
+    kw = dict(c_compression_lb_s_in=6.0, c_rebound_lb_s_in=26.0, k3_lb_in3=3000.0)
+    c1 = integrate_trailer(s, t, zr, vr, **kw)
+    c2 = integrate_trailer(s, t, zr, vr, max_step_s=t[1] / 16, **kw)
+    assert np.max(np.abs(c1.outputs["wheel"] - c2.outputs["wheel"])) < 1e-3 * np.std(c2.outputs["wheel"])
+
+
+def test_asymmetric_damper_force_is_asymmetric_and_packs_the_suspension():
+    s = models.structure("trailer")
+    t, zr, vr = _road_input(2)
+    r = integrate_trailer(s, t, zr, vr, c_compression_lb_s_in=6.0, c_rebound_lb_s_in=26.0)
+    xd, fd = r.susp_rate_in_s[0], r.damper_force_lb[0]
+    comp, reb = xd > 0.5, xd < -0.5
+    np.testing.assert_allclose(fd[comp] / xd[comp], 6.0)
+    np.testing.assert_allclose(fd[reb] / xd[reb], 26.0)
+    # mean force balance: the body's mean acceleration is zero, so k·mean(x) = -mean(damper force)
+    # = (c_r - c_c)/2 · mean|ẋ| > 0: stiffer rebound packs the suspension down (compression)
+    k = 320.0
+    x = r.susp_defl_in[0]
+    kk = int(5.0 / t[1])
+    want = (26.0 - 6.0) / 2 * np.mean(np.abs(xd[kk:])) / k
+    assert np.mean(x[kk:]) == pytest.approx(want, rel=0.1)
+    rs = integrate_trailer(s, t, zr, vr, c_compression_lb_s_in=26.0, c_rebound_lb_s_in=6.0)
+    assert np.mean(rs.susp_defl_in[0][kk:]) < -0.5 * want
+
+
+def test_progressive_spring_stiffens_with_amplitude():
+    runs = [{"kind": "shake", "levels": ["0.05in", "0.6in"], "freqs_hz": [1.0, 3.0, 5.0]}]
+    a = make_set("trailer", None, runs=runs, noise=0.0, seed=3)
+    b = make_set("trailer", "progressive_spring", {"k3_lb_in3": 3000.0}, runs=runs, noise=0.0, seed=3)
+    ga, gb = a.runs[0].data.select(channel="bounce"), b.runs[0].data.select(channel="bounce")
+    ratio = {lv: gb.select(level=lv).gain / ga.select(level=lv).gain for lv in ("0.05in", "0.6in")}
+    np.testing.assert_allclose(ratio["0.05in"], 1.0, atol=0.02)        # small strokes: the linear spring
+    # large strokes: stiffer, the body resonance (≈ 1.6 Hz) moves up: much more bounce at 3 Hz
+    assert ratio["0.6in"][1] > 1.5, ratio
+    assert np.all(np.abs(ratio["0.6in"] - 1) >= np.abs(ratio["0.05in"] - 1) - 1e-3), ratio
+
+
+def _welch_bands(ms, ch):
+    d = ms.runs[0].data
+    return d.f_hz, np.asarray(d.channels[ch], float)
+
+
+def test_sensor_lowpass_measured_transfer_matches_the_filter():
+    lp = {"corner_hz": 8.0, "order": 2}
+    a = make_set("trailer", None, runs=PSD_RUN, noise=0.0, seed=5)
+    b = make_set("trailer", "sensor_lowpass", lp, runs=PSD_RUN, noise=0.0, seed=5)
+    f, sa = _welch_bands(a, "bounce")
+    _, sb = _welch_bands(b, "bounce")
+    bb, aa = _signal.butter(2, 2 * math.pi * 8.0, analog=True)
+    _, h = _signal.freqs(bb, aa, worN=2 * math.pi * f)
+    H2 = np.abs(h) ** 2
+    for lo, _, hi in BANDS:
+        m = (f >= lo) & (f < hi)
+        if m.sum() < 3 or hi > 25:
+            continue
+        want = 10 * math.log10(np.sum(H2[m] * sa[m]) / np.sum(sa[m]))
+        got = 10 * math.log10(np.sum(sb[m]) / np.sum(sa[m]))
+        assert got == pytest.approx(want, abs=0.1), (lo, got, want)
+    # shake dwells through the same chain: gain × |H|, phase + arg H
+    runs = [{"kind": "shake", "levels": ["0.2in"], "freqs_hz": [2.0, 6.0, 10.0, 14.0]}]
+    sa_, sb_ = make_set("trailer", None, runs=runs, noise=0.0, seed=5), make_set(
+        "trailer", "sensor_lowpass", lp, runs=runs, noise=0.0, seed=5)
+    ra, rb = sa_.runs[0].data.select(channel="wheel"), sb_.runs[0].data.select(channel="wheel")
+    _, h = _signal.freqs(bb, aa, worN=2 * math.pi * ra.freq_hz)
+    np.testing.assert_allclose(rb.gain / ra.gain, np.abs(h), rtol=5e-3)
+    dph = (rb.phase_deg - ra.phase_deg + 180) % 360 - 180
+    np.testing.assert_allclose(dph, np.degrees(np.angle(h)), atol=1.0)
+
+
+def test_channel_gain_scales_one_channel_only():
+    a = make_set("trailer", None, runs=PSD_RUN, noise=0.0, seed=5)
+    b = make_set("trailer", "channel_gain", {"channel": "pitch", "gain": 1.3}, runs=PSD_RUN, noise=0.0, seed=5)
+    np.testing.assert_allclose(_db(a, b, "pitch"), 20 * math.log10(1.3), atol=1e-9)
+    np.testing.assert_allclose(_db(a, b, "bounce"), 0.0, atol=1e-9)
+    np.testing.assert_allclose(_db(a, b, "wheel"), 0.0, atol=1e-9)
+
+
+def _hand_transfer(m_b, m_w, k, c, k_t, c_t, f_hz):
+    """Body and wheel acceleration per road elevation of the 2-DOF trailer, by Cramer's rule (in/s² per in)."""
+    w = 2 * np.pi * np.asarray(f_hz, float)
+    zs, zt = k + 1j * w * c, k_t + 1j * w * c_t
+    a11, a12, a22 = zs - w ** 2 * m_b, -zs, zs + zt - w ** 2 * m_w
+    det = a11 * a22 - a12 * a12
+    zb, zw = -a12 * zt / det, a11 * zt / det
+    return -w ** 2 * zb, -w ** 2 * zw
+
+
+def _hand_modes_hz(m_b, m_w, k, k_t):
+    """Undamped natural frequencies (Hz) of the 2-DOF trailer: roots of det(K - ω² M) = 0."""
+    a = m_b * m_w
+    b = -(m_b * (k + k_t) + m_w * k)
+    cc = k * k_t
+    r = np.sqrt(b * b - 4 * a * cc)
+    return np.sqrt(np.array([(-b - r) / (2 * a), (-b + r) / (2 * a)])) / (2 * np.pi)
+
+
+@pytest.mark.parametrize("name,factor", [("k_tire", 1.3), ("c_susp", 0.6), ("m_body", 1.25)])
+def test_wrong_parameter_truth_moves_the_response_as_the_hand_formula_says(name, factor):
+    nominal = models.default_params("trailer")
+    nom = {k: nominal[k].value for k in ("m_body", "m_wheel", "k_susp", "c_susp", "k_tire", "c_tire")}
+    true = dict(nom, **{name: factor * nom[name]})
+    a = make_set("trailer", None, runs=PSD_RUN, noise=0.0, seed=5)
+    b = make_set("trailer", true_params={name: true[name]}, runs=PSD_RUN, noise=0.0, seed=5)
+    assert b.truth["true_params"] == {name: pytest.approx(true[name])}
+    assert name not in (getattr(b, "notes", "") or "")
+    f, _ = _welch_bands(a, "wheel")
+    args = lambda p: (p["m_body"], p["m_wheel"], p["k_susp"], p["c_susp"], p["k_tire"], p["c_tire"], f)  # noqa: E731
+    Hn, Ht = _hand_transfer(*args(nom)), _hand_transfer(*args(true))
+    for ch, i in (("bounce", 0), ("wheel", 1)):
+        _, sa = _welch_bands(a, ch)
+        _, sb = _welch_bands(b, ch)
+        with np.errstate(invalid="ignore", divide="ignore"):       # f = 0 (in no band)
+            r2 = np.abs(Ht[i]) ** 2 / np.abs(Hn[i]) ** 2
+        for lo, _, hi in BANDS:
+            m = (f >= lo) & (f < hi)
+            if m.sum() < 3:
+                continue
+            want = 10 * math.log10(np.sum(r2[m] * sa[m]) / np.sum(sa[m]))
+            got = 10 * math.log10(np.sum(sb[m]) / np.sum(sa[m]))
+            # 0.3 dB: the Welch window's leakage (40 s record) smears the sharper body resonance
+            assert got == pytest.approx(want, abs=0.3), (ch, lo, got, want)
+    # and the modes move as the hand formula says (stiffer tire: wheel hop up by the formula's ratio)
+    fn = _hand_modes_hz(nom["m_body"], nom["m_wheel"], nom["k_susp"], nom["k_tire"])
+    ft = _hand_modes_hz(true["m_body"], true["m_wheel"], true["k_susp"], true["k_tire"])
+    if name == "k_tire":
+        assert ft[1] / fn[1] == pytest.approx(math.sqrt((320 + 1.3 * 915) / (320 + 915)), rel=0.03)
+    if name == "m_body":
+        assert ft[0] / fn[0] == pytest.approx(1 / math.sqrt(1.25), rel=0.03)
+
+
+def test_several_hidden_effects_combine_and_the_old_signature_still_works():
+    env = {"length_in": 8.0}
+    one = make_set("trailer", "tire_envelopment", env, runs=PSD_RUN, noise=0.0, seed=5)
+    same = make_set("trailer", effects={"tire_envelopment": env}, runs=PSD_RUN, noise=0.0, seed=5)
+    np.testing.assert_array_equal(one.runs[0].data.channels["wheel"], same.runs[0].data.channels["wheel"])
+    both = make_set("trailer", effects={"tire_envelopment": env, "input_scale": {"C_scale": 2.0}}, runs=PSD_RUN,
+                    noise=0.0, seed=5)
+    np.testing.assert_allclose(_db(one, both, "wheel"), 10 * math.log10(2.0), atol=0.02)
+    assert set(both.truth["effects"]) == {"tire_envelopment", "input_scale"} and both.truth["effect"] is None
+
+
+def test_records_report_bump_stop_contact_and_lift_off():
+    ms = make_set("trailer", "bump_stop", {"gap_in": 0.08, "k_lb_in": 1500.0}, runs=PSD_RUN, noise=0.0, seed=5)
+    assert ms.truth["records"]["hard-3-psd"]["bump_engaged_fraction"] > 0.3
+    soft = [{"kind": "ride", "surface": "soft", "speed_mph": 9.0, "duration_s": 40.0}]
+    ms = make_set("trailer", None, runs=soft, noise=0.0, seed=5)
+    assert ms.truth["records"]["soft-9"]["separation_fraction"] > 0.01
+
+
+def test_cause_validation():
+    with pytest.raises(ValueError, match="not both"):
+        make_set("trailer", "tire_envelopment", effects={"input_scale": {}}, runs=PSD_RUN)
+    with pytest.raises(ValueError, match="cannot be combined"):
+        make_set("trailer", effects={"asymmetric_damper": {}, "suspension_friction": {}}, runs=PSD_RUN)
+    with pytest.raises(ValueError, match="applies to"):
+        make_set("truck", "progressive_spring", runs=PSD_RUN)
+    with pytest.raises(ValueError, match="unknown parameter 'k_tyre'"):
+        make_set("trailer", true_params={"k_tyre": 1000.0}, runs=PSD_RUN)
+    with pytest.raises(ValueError, match="k_tire must be finite and > 0"):
+        make_set("trailer", true_params={"k_tire": -1.0}, runs=PSD_RUN)
+    with pytest.raises(ValueError, match="channel must be one of"):
+        make_set("trailer", "channel_gain", {"channel": "roll"}, runs=PSD_RUN)
+    with pytest.raises(ValueError, match="order must be an integer 1 to 4"):
+        make_set("trailer", "sensor_lowpass", {"order": 5}, runs=PSD_RUN)
+    with pytest.raises(ValueError, match="soil"):
+        make_set("trailer", "asymmetric_damper", runs=PSD_RUN, surfaces={"hard": {"roughness_C_ft": 1e-5,
+                                                                                  "soil": "seed"}})
+    assert set(OUTSIDE_CATALOG) <= set(EFFECTS)

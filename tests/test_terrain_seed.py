@@ -121,3 +121,86 @@ def test_hard_course_periodicity_and_harmonics():
         near = (sp.f > f0 - 0.03) & (sp.f < f0 + 0.03)
         ring = ((sp.f > f0 - 0.10) & (sp.f < f0 - 0.05)) | ((sp.f > f0 + 0.05) & (sp.f < f0 + 0.10))
         assert sp.psd[near].max() > 5 * np.median(sp.psd[ring]), f0
+
+
+# --------------------------------------------------------------------------- issue 12: what the rows can test
+_HARD = [r for r in S.TABLE_A4 if r["surface"] == "hard"]
+
+
+def test_table_a4_400ft_rows_are_decided_by_end_handling():
+    """400 ft rows: the renormalized kernel gives 1.47-1.51 x the seed's RMS, the forward-backward recursion
+    started at the first value 0.83-0.92 x (measured); the seed's values lie between, so the rows cannot
+    test the filter. Over the centre 300 ft the two end handlings agree within 3 %."""
+    from linveh.report.terrain import end_handling_tests_filter
+    for row in _HARD:
+        p = a4_profile(row)
+        k = T.roughness(p, trim_ft=row["trim_ft"]).rms_ft / row["rms_ft"]
+        c = T.roughness(p, trim_ft=row["trim_ft"], method="cascade").rms_ft / row["rms_ft"]
+        if row["trim_ft"]:
+            assert c / k == pytest.approx(1.0, abs=0.03), row
+            assert end_handling_tests_filter(c / k)
+        else:
+            assert 1.45 <= k <= 1.53 and 0.82 <= c <= 0.93, (row, k, c)
+            assert c < 1.0 < k and not end_handling_tests_filter(c / k)
+
+
+def test_table_1_swaps_left_and_right_of_the_centre_portion():
+    """Table 1's centre-portion left/right are Table A-4's right/left; A-4's C follows from its own RMS
+    (Equation 2), and linveh's traces make the right lane the rougher one, as A-4 does."""
+    from linveh.report.terrain import table_1_lane_check
+    chk, swapped = table_1_lane_check()
+    assert swapped
+    a4 = {r["lane"]: r for r in _HARD if r["trim_ft"] and r["decimate"] == 1}
+    assert S.TABLE_1["hard_center300"]["left"] == a4["right"]["C_ft"] != a4["left"]["C_ft"]
+    assert S.TABLE_1["hard_center300"]["right"] == a4["left"]["C_ft"]
+    for lane, (_t1, c_a4, c_from_rms) in chk.items():
+        assert c_from_rms == pytest.approx(c_a4, rel=0.05), lane      # A-4 is self-consistent
+    C = {ln: T.roughness(T.seed_profile("hard", ln), trim_ft=50.0).C_ft for ln in ("left", "right")}
+    assert C["right"] > 1.2 * C["left"]
+
+
+def test_isolated_spike_rule_on_synthetic_traces():
+    """A single misread point is found; a step, a two-point excursion and a plain random walk are not."""
+    import numpy as np
+    from linveh.terrain.spikes import isolated_spikes, interpolate_spikes, spike_threshold
+    rng = np.random.default_rng(3)
+    z = np.cumsum(rng.normal(0.0, 0.01, 600))
+    base = T.Profile(z, 5 / 12)
+    assert len(isolated_spikes(base)) == 0
+    z1 = z.copy()
+    z1[100] += 0.15                                   # spike
+    z1[300:] += 0.2                                   # step
+    z1[450:452] -= 0.15                               # two-point excursion
+    sp = isolated_spikes(T.Profile(z1, 5 / 12))
+    assert sp.index.tolist() == [100] and sp.excess_ft[0] == pytest.approx(0.15, abs=0.03)
+    q = interpolate_spikes(T.Profile(z1, 5 / 12), sp)
+    assert q.z_ft[100] == pytest.approx(0.5 * (z1[99] + z1[101])) and q.flags[100] == "interpolated"
+    np.testing.assert_array_equal(np.delete(q.z_ft, 100), np.delete(z1, 100))
+    # threshold: 2 (n - 2) Q(k)^2 = false_alarm
+    from scipy.stats import norm
+    k = spike_threshold(721, 0.05)
+    assert 2 * 719 * norm.sf(k) ** 2 == pytest.approx(0.05) and k == pytest.approx(2.52, abs=0.01)
+    with pytest.raises(ValueError, match="false_alarm"):
+        spike_threshold(721, 0.0)
+    with pytest.raises(ValueError, match="profile"):
+        isolated_spikes(z1)
+
+
+def test_table_a2_with_isolated_spikes_interpolated():
+    """Soft centre lane (Table A-12): 10 isolated spikes (measured); interpolating them lowers the RMS ratio
+    to Table A-2 from 1.03-1.19 to 1.015-1.13 over λ = 1-10 m (measured 1.015-1.129), and removes 30-55 %
+    of the excess at every λ; the shipped trace is unchanged."""
+    import numpy as np
+    from linveh.terrain.spikes import isolated_spikes, interpolate_spikes
+    p = T.seed_profile("soft", "center")
+    z0 = p.z_ft.copy()
+    sp = isolated_spikes(p)
+    assert len(sp) == 10 and sp.n_candidates == 14
+    q = interpolate_spikes(p, sp)
+    np.testing.assert_array_equal(T.seed_profile("soft", "center").z_ft, z0)
+    for lam_m, (lam_ft, rms, *_rest) in S.TABLE_A2.items():
+        r0 = T.roughness(p, lam_ft).rms_ft
+        r1 = T.roughness(q, lam_ft).rms_ft
+        assert rms < r1 < r0, lam_m
+        assert 1.01 <= r1 / rms <= 1.135, (lam_m, r1 / rms)
+        assert 0.28 <= (r0 - r1) / (r0 - rms) <= 0.56, lam_m

@@ -1,5 +1,7 @@
 """linveh.transfer: vectorized elevation responses, transfer functions, Bode data."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -92,13 +94,43 @@ def test_bode_data_and_plot():
         bd.plot(output="yaw")
 
 
-def test_vectorized_speed():
-    import time
+def test_vectorized_response_across_chunks_equals_pointwise():
+    """More frequencies than one batch (_CHUNK): every chunk equals the point-by-point solution."""
     sys = lm.model("truck_trailer")
-    f = np.logspace(-1, 2, 5000)
-    t = time.perf_counter()
-    lt.elevation_response(sys, f)
-    assert time.perf_counter() - t < 1.0
+    f = np.logspace(-1, 2, lt._CHUNK + 7)
+    H = lt.elevation_response(sys, f)
+    for k in (0, lt._CHUNK - 1, lt._CHUNK, f.size - 1):
+        np.testing.assert_allclose(H[..., k], lt.elevation_response(sys, f[k:k + 1])[..., 0], rtol=1e-10, atol=1e-14)
+
+
+def test_symmetric_tire_groups_and_grid_plot():
+    """The truck's mirror tires are equal up to sign (roll opposite); the grid figure draws each group once."""
+    bd = lt.bode("truck")
+    assert lt.symmetric_tire_groups(bd) == [("fl", "fr"), ("rl", "rr")]
+    i_roll, i_b = bd.outputs.index("roll"), bd.outputs.index("bounce")
+    np.testing.assert_allclose(bd.magnitude[:, 0], bd.magnitude[:, 1], rtol=1e-9)
+    dph_roll = (bd.phase_deg[i_roll, 1] - bd.phase_deg[i_roll, 0]) % 360.0
+    np.testing.assert_allclose(np.minimum(dph_roll, 360 - dph_roll), 180.0, atol=1e-6)
+    np.testing.assert_allclose(bd.phase_deg[i_b, 1], bd.phase_deg[i_b, 0], atol=1e-6)
+    assert lt.symmetric_tire_groups(lt.bode("trailer")) == [("tire",)]
+    # an asymmetric truck (left rate doubled) keeps all four tires apart
+    st = lm.structure("truck")
+    k = st.k_tire.copy()
+    k[0] *= 2
+    asym = dataclasses.replace(st, k_tire=k)
+    assert len(lt.symmetric_tire_groups(lt.bode(asym))) == 4
+    # curves start in (-90, 270] deg; phase ticks on multiples of 90 deg; legend off the axes
+    assert np.all((bd.phase_deg[..., 0] > -90) & (bd.phase_deg[..., 0] <= 270))
+    fig = bd.plot(tire=["fl", "rl"], labels={"fl": "tire fl = fr", "rl": "tire rl = rr"})
+    axes = fig.axes
+    assert len(axes) == 6
+    for ax in axes[3:]:
+        ticks = ax.get_yticks()
+        assert ticks.size >= 2 and np.allclose(np.mod(ticks, 90.0), 0.0)
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["tire fl = fr", "tire rl = rr"]
+    assert "rad/s²/in" in axes[1].get_ylabel()
+    fmt = axes[0].yaxis.get_major_formatter()                 # decades as plain text, no mathtext
+    assert fmt(0.01) == "10⁻²" and fmt(10.0) == "10¹" and fmt(0.02) == ""
 
 
 def test_coupling_check_structure():

@@ -1,8 +1,9 @@
 """Measurement sets: read, write, and the seed's own field measurements.
 
 * :func:`load_measurements` -- read a folder with ``manifest.json`` (strict:
-  every error names file, row and column; see :mod:`linveh.io.manifest` for the
-  format);
+  every error is a :class:`MeasurementError` naming file, row and column or JSON
+  key; files confined to the folder, stated size limits and physical ranges; see
+  :mod:`linveh.io.manifest` for the format);
 * :meth:`MeasurementSet.save` -- write one (never overwrites unless asked);
 * :func:`seed_measurements` -- Table C-1 of the seed as a measurement set.
 """
@@ -15,8 +16,10 @@ from .csvread import MeasurementError, UNIFORM_RTOL
 from .manifest import (CHANNEL_COLUMN, CHANNEL_UNITS, KINDS, SHAKE_INPUTS, VEHICLE_CHANNELS,
                        MeasurementSet, PsdData, RideData, RmsData, Run, Surface, load_measurements)
 from .writer import save_measurements
+from .runs import RunExistsError, save_run, write_time_history
 
-__all__ = ["load_measurements", "save_measurements", "seed_measurements", "MeasurementSet", "Surface",
+__all__ = ["load_measurements", "save_measurements", "save_run", "write_time_history", "RunExistsError",
+           "seed_measurements", "MeasurementSet", "Surface",
            "Run", "RideData", "PsdData", "RmsData", "MeasurementError", "VEHICLE_CHANNELS",
            "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "UNIFORM_RTOL", "SEED_SET_DIR",
            "SEED_TRACE_LANES"]

@@ -43,20 +43,92 @@ Run files (columns carry units; channel names inside linveh do not):
 Every problem raises :class:`~linveh.io.csvread.MeasurementError` (a ValueError)
 naming the file, the row (CSV rows counted from 1 = header; for the manifest a
 JSON location such as ``runs[2] (id 'hard-3')``) and the column or key.
+
+Files and paths
+---------------
+* Every file of a set (``manifest.json``, each ``csv``, each ``profile_csv``)
+  lies inside the set's folder **after resolving symbolic links**: an absolute
+  path, a ``..`` component, a backslash, a link that leads out of the folder, a
+  path over 255 characters (or a component over 255 bytes) and anything but a
+  regular file are refused naming the manifest key, before anything is opened;
+  an outside file is never read, so its content never appears in a message.
+* Text is UTF-8 with or without BOM (the BOM is dropped); another encoding is
+  refused naming the byte offset of the first non-UTF-8 byte. LF, CRLF and CR
+  line ends are all read.
+* The CSV rules (strict decimal numbers -- no ``1_000``, no ``１２`` --, no blank
+  or ragged rows, no unknown or repeated columns) are those of
+  :mod:`linveh.io.csvread`. **Repeated rows are refused in every kind of file**:
+  a ``t_s``, ``f_hz`` or ``x_ft`` that repeats, an rms (surface, speed_mph,
+  channel) or a shake (level, input, freq_hz, channel) that repeats.
+* JSON: a key repeated in one object is refused; integers of more than 20 digits
+  are read as floats (then refused by the ranges); NaN/Infinity are refused
+  where a number belongs; a list or object where text belongs is refused naming
+  the key; every object takes only its known keys (the message lists them),
+  ``soil`` included (:data:`SOIL_KEYS`: ``"soil": {"k_lb_inch": 5}`` is an error,
+  not the seed soil).
+
+Size limits (refused with a named error before reading past them)
+-----------------------------------------------------------------
+=============================  ==============================================
+manifest.json                  1 MiB (:data:`MAX_MANIFEST_BYTES`), JSON nesting
+                               20 levels (:data:`MAX_JSON_DEPTH`)
+runs, surfaces                 1000 runs (:data:`MAX_RUNS`), 100 surfaces
+one CSV file                   64 MiB, 2,000,000 data rows, cells of 100
+                               characters (:mod:`linveh.io.csvread`)
+all files of a set             512 MiB (:data:`MAX_SET_BYTES`)
+ids, surface names             100 characters, no control characters
+=============================  ==============================================
+
+Physical ranges (:data:`LIMITS`; inclusive; chosen so that any real vehicle test
+fits, and a value beyond them is a typo or a unit error, not a measurement)
+------------------------------------------------------------------------------
+=====================================  =======================  ==========================================
+value                                  range                    reason
+=====================================  =======================  ==========================================
+``speed_mph`` (runs, rms rows)         0.1 to 200 mph           the public API's speed range
+``roughness_C_ft``                     1e-9 to 1 ft             the API's range; ISO 8608 class H ~0.017 ft
+ride ``*_g`` cells, rms in g           abs <= 100 g             beyond a ride accelerometer's range
+ride ``*_rad_s2`` cells, rms rad/s²    abs <= 10,000 rad/s²     100 g at 3.9 in from the axis
+rms values                             >= 1e-9 (g or rad/s²)    below any sensor's noise floor
+ride ``t_s``                           abs <= 1e10 s            covers Unix time stamps
+ride sample rate 1/step                1 Hz to 20 kHz           below 1 Hz no ride band; Nyquist <= 1e4 Hz
+ride samples                           >= 16                    the comparison's Welch segments
+ride channel, profile lane, psd        not constant (not all 0) a dead sensor or a placeholder
+psd ``f_hz``                           0, or 0.001 to 1e4 Hz    the public API's frequency range
+psd values                             0 to 1e8 unit²/Hz        a 100 g sine in a 1e-4 Hz bin is 5e7
+psd rows                               >= 2 with f_hz > 0       a spectrum
+profile ``x_ft``                       abs <= 1e7 ft            1,900 miles of road
+profile heights ``*_ft``               abs <= 30,000 ft         elevations on Earth
+profile spacing                        0.001 to 100 ft          profilometers, the seed's 5 and 15 in
+soil ``k_lb_in`` (and aliases)         1 to 1e7 lb/in           seed 715 and 995; 1e7 is rigid
+soil ``c_lb_s_in``                     0 to 1e5 lb·s/in         seed 29 and 37
+soil ``m_e_lb_s2_in``                  1e-6 to 100 lb·s²/in     seed 0.007 and 0.010
+shake ``freq_hz``                      0.001 to 10,000 Hz       the API's frequency range
+shake ``input_disp_pp_in``             1e-9 to 100 in           0.025 nm to a shaker's stroke
+shake ``gain``                         1e-9 to 10,000 per g     output over input acceleration
+shake ``phase_deg``                    abs <= 3600 deg          ten turns of unwrapped phase
+=====================================  =======================  ==========================================
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
+import re
+import stat
 from dataclasses import dataclass
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 import numpy as np
 
-from .csvread import MeasurementError, check_uniform, read_table
+from linveh._validate import C_FT_LIMITS, FREQ_HZ_LIMITS, SPEED_MPH_LIMITS, fmt
 
-__all__ = ["VEHICLE_CHANNELS", "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS",
+from .csvread import (_CONTROL, HEADER_ROW, Limit, MeasurementError, check_increasing, check_uniform,
+                      read_table, read_text)
+
+__all__ = ["VEHICLE_CHANNELS", "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "LIMITS",
+           "SOIL_KEYS", "relative_name_problem",
            "Surface", "RideData", "PsdData", "RmsData", "Run", "MeasurementSet",
            "load_measurements"]
 
@@ -74,6 +146,55 @@ KINDS = ("ride", "psd", "shake", "rms")
 _TOP_KEYS = {"vehicle", "surfaces", "runs", "notes"}
 _SURFACE_KEYS = {"roughness_C_ft", "profile_csv", "soil", "notes"}
 _RUN_KEYS = {"id", "kind", "surface", "speed_mph", "csv", "notes"}
+
+#: Soil parameters of a surface's ``soil`` object: quantity -> accepted key names
+#: (the names :class:`linveh.workbench.VehicleModel` reads; a missing quantity is the seed soil's).
+SOIL_KEYS = {"k_lb_in": ("k_lb_in", "consolidation_lb_in", "P_lb_in", "P"),
+             "c_lb_s_in": ("c_lb_s_in", "damping_lb_s_in", "C_s_lb_s_in", "C_s"),
+             "m_e_lb_s2_in": ("m_e_lb_s2_in", "effective_mass_lb_s2_in", "m_e")}
+
+#: Largest manifest.json (bytes).
+MAX_MANIFEST_BYTES = 1024 * 1024
+#: Deepest nesting of JSON arrays/objects in the manifest (``notes`` included).
+MAX_JSON_DEPTH = 20
+#: Most runs, most surfaces of one set.
+MAX_RUNS = 1000
+MAX_SURFACES = 100
+#: Total size of the files one set names (bytes).
+MAX_SET_BYTES = 512 * 1024 * 1024
+#: Longest id, surface name or JSON key echoed (characters); longest file path (characters).
+MAX_NAME_CHARS = 100
+MAX_PATH_CHARS = 255
+#: Fewest samples of a ride record (the comparison's Welch segments need 16).
+MIN_RIDE_SAMPLES = 16
+
+#: Stated physical ranges of the format (see the module docstring for the reasons).
+LIMITS = {
+    "speed_mph": Limit(*SPEED_MPH_LIMITS, "mph", "the public API's speed range"),
+    "roughness_C_ft": Limit(*C_FT_LIMITS, "ft", "the public API's range of C; ISO 8608 class H tops at ~0.017 ft"),
+    "acceleration_g": Limit(-100.0, 100.0, "g", "beyond what a road vehicle's ride accelerometer records"),
+    "acceleration_rad/s^2": Limit(-1e4, 1e4, "rad/s^2", "100 g at 3.9 in from the axis"),
+    "rms_g": Limit(1e-9, 100.0, "g", "from below any accelerometer's noise floor to beyond a road vehicle's "
+                                     "ride accelerometer"),
+    "rms_rad/s^2": Limit(1e-9, 1e4, "rad/s^2", "from below any sensor's noise floor to 100 g at 3.9 in from "
+                                             "the axis"),
+    "t_s": Limit(-1e10, 1e10, "s", "covers Unix time stamps"),
+    "sample_rate_hz": Limit(1.0, 2e4, "Hz", "below 1 Hz no band of the ride analysis is sampled; above 20 kHz "
+                                            "the Nyquist frequency leaves the public API's frequency range"),
+    "f_hz": Limit(0.0, FREQ_HZ_LIMITS[1], "Hz", "the public API's frequency range"),
+    "psd": Limit(0.0, 1e8, "unit^2/Hz", "a 100 g sine in a 1e-4 Hz bin is 5e7 g^2/Hz"),
+    "x_ft": Limit(-1e7, 1e7, "ft", "1,900 miles of road"),
+    "height_ft": Limit(-3e4, 3e4, "ft", "elevations on Earth (Everest is 29,032 ft)"),
+    "spacing_ft": Limit(1e-3, 100.0, "ft", "profilometers sample every 0.01 to 1 ft, the seed every 5 and 15 in"),
+    "k_lb_in": Limit(1.0, 1e7, "lb/in", "the seed's soils are 715 and 995 lb/in; 1e7 lb/in is rigid for a tire"),
+    "c_lb_s_in": Limit(0.0, 1e5, "lb*s/in", "the seed's soils are 29 and 37 lb*s/in"),
+    "m_e_lb_s2_in": Limit(1e-6, 100.0, "lb*s^2/in", "the seed's soils are 0.007 and 0.010 lb*s^2/in; "
+                                                    "100 lb*s^2/in is 38,600 lb"),
+    "shake_freq_hz": Limit(*FREQ_HZ_LIMITS, "Hz", "the public API's frequency range"),
+    "input_disp_pp_in": Limit(1e-9, 100.0, "in", "from 0.025 nm to a shaker's stroke"),
+    "gain": Limit(1e-9, 1e4, "per g", "output over input acceleration, from below any noise floor"),
+    "phase_deg": Limit(-3600.0, 3600.0, "deg", "ten turns of unwrapped phase"),
+}
 
 
 # ----------------------------------------------------------------------------- objects
@@ -286,38 +407,188 @@ class MeasurementSet:
 
 
 # ----------------------------------------------------------------------------- loading
-def _number(value, file, where, key, positive=True):
+class _DuplicateKey(Exception):
+    pass
+
+
+def _pairs(pairs):
+    out = {}
+    for k, v in pairs:
+        if k in out:
+            raise _DuplicateKey(k)
+        out[k] = v
+    return out
+
+
+def _parse_int(text):
+    # a JSON integer of more than 20 digits is read as a float (inf beyond 1e308), so that it
+    # is refused by the range check naming its key instead of raising OverflowError or ValueError
+    return int(text) if len(text) <= 20 else float(text)
+
+
+_JSON_STRING = re.compile(r'"(?:[^"\\]|\\.)*"', re.DOTALL)
+_JSON_BRACKET = re.compile(r"[\[\]{}]")
+
+
+def _json_depth(text):
+    """Deepest nesting of arrays/objects in JSON ``text`` (strings ignored)."""
+    depth = deepest = 0
+    for m in _JSON_BRACKET.finditer(_JSON_STRING.sub('""', text)):
+        depth += 1 if m.group() in "[{" else -1
+        deepest = max(deepest, depth)
+    return deepest
+
+
+def _read_manifest(real, mfile):
+    text = read_text(real, mfile, MAX_MANIFEST_BYTES, follow_links=False)
+    depth = _json_depth(text)
+    if depth > MAX_JSON_DEPTH:
+        raise MeasurementError(f"JSON nested {depth} levels deep; expected at most {MAX_JSON_DEPTH} "
+                               f"(the stated nesting limit)", mfile)
+    try:
+        return json.loads(text, object_pairs_hook=_pairs, parse_int=_parse_int)
+    except json.JSONDecodeError as exc:
+        raise MeasurementError(f"invalid JSON: {exc.msg} (column {exc.colno})", mfile, exc.lineno) from None
+    except _DuplicateKey as exc:
+        raise MeasurementError("appears twice in one JSON object; expected each key once",
+                               mfile, key=str(exc.args[0])[:MAX_NAME_CHARS]) from None
+    except RecursionError:
+        raise MeasurementError(f"JSON nested too deeply; expected at most {MAX_JSON_DEPTH} levels", mfile) from None
+
+
+def _number(value, file, where, key, positive=True, limit=None):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise MeasurementError(f"{value!r}: expected a number", file, where, key=key)
-    v = float(value)
+        raise MeasurementError(f"{_show(value)}: expected a number", file, where, key=key)
+    try:
+        v = float(value)
+    except OverflowError:
+        v = math.inf
     if not math.isfinite(v) or (positive and v <= 0):
-        raise MeasurementError(f"{value!r}: expected a finite number{' > 0' if positive else ''}",
+        raise MeasurementError(f"{_show(value)}: expected a finite number{' > 0' if positive else ''}",
                                file, where, key=key)
+    if limit is not None:
+        limit.check(v, fmt(v), file, where, key=key)
     return v
+
+
+def _show(value):
+    """A JSON value for a message: short, plain (never a huge echo)."""
+    return fmt(value, 60)
+
+
+def _name(value, file, where, key, what):
+    if not isinstance(value, str) or not value:
+        raise MeasurementError(f"{_show(value)}: expected {what} (non-empty text)", file, where, key=key)
+    if len(value) > MAX_NAME_CHARS:
+        raise MeasurementError(f"{len(value)} characters; expected {what} of at most {MAX_NAME_CHARS}",
+                               file, where, key=key)
+    m = _CONTROL.search(value)
+    if m:
+        raise MeasurementError(f"control character U+{ord(m.group()):04X}; expected {what} without control "
+                               f"characters", file, where, key=key)
+    return value
 
 
 def _check_keys(obj, allowed, required, file, where):
     if not isinstance(obj, dict):
-        raise MeasurementError(f"expected a JSON object, got {type(obj).__name__}", file, where)
+        raise MeasurementError(f"expected a JSON object, got {_json_type(obj)}", file, where)
     for k in obj:
         if k not in allowed:
-            raise MeasurementError(f"unknown key; expected only {sorted(allowed)}", file, where, key=k)
+            raise MeasurementError(f"unknown key; expected only {sorted(allowed)}", file, where,
+                                   key=k[:MAX_NAME_CHARS])
     for k in required:
         if k not in obj:
             raise MeasurementError("missing key", file, where, key=k)
 
 
-def _load_profile(folder, fname, vehicle, surface_name, mfile, where):
+def _json_type(v):
+    return {dict: "an object", list: "a list", str: "text", bool: "true/false", type(None): "null",
+            int: "a number", float: "a number"}.get(type(v), type(v).__name__)
+
+
+def relative_name_problem(name):
+    """What is wrong with ``name`` as the path of a file inside a set folder, or None.
+
+    Refused: more than :data:`MAX_PATH_CHARS` characters, a component over 255
+    bytes, control characters, backslashes, absolute paths (``/x``, ``C:x``) and
+    ``..`` components. (Links are checked where the file is opened.)
+    """
+    parts = PurePosixPath(name).parts
+    if len(name) > MAX_PATH_CHARS:
+        return f"{len(name)} characters; expected a file name of at most {MAX_PATH_CHARS}"
+    if _CONTROL.search(name):
+        return "a file name with a control character; expected a plain relative path"
+    if "\\" in name:
+        return f"{name!r}: use '/' between folder names (a backslash is not portable)"
+    if name.startswith("/") or re.match(r"[A-Za-z]:", name):
+        return f"{name!r} is an absolute path; expected a path relative to the set folder"
+    if ".." in parts:
+        return f"{name!r} leaves the set folder ('..'); expected a file inside it"
+    if any(len(part.encode("utf-8", "replace")) > 255 for part in parts):
+        return "a path component longer than 255 bytes; expected a file name of at most 255"
+    return None
+
+
+class _Files:
+    """Confines the files of one set to its folder and keeps the total size within limits."""
+
+    def __init__(self, folder):
+        self.folder = folder
+        try:
+            self.real = Path(os.path.realpath(folder))
+        except (OSError, ValueError) as exc:
+            raise MeasurementError(f"cannot be resolved ({exc}); expected a measurement-set folder",
+                                   str(folder)) from None
+        self.total = 0
+
+    def resolve(self, name, mfile, where, key):
+        """(resolved path inside the folder, label) of the file ``name`` given by manifest key ``key``
+        (``key=None``: the manifest itself)."""
+        if not isinstance(name, str) or not name:
+            raise MeasurementError(f"{_show(name)}: expected a file name (text, relative to the set folder)",
+                                   mfile, where, key=key)
+        bad = relative_name_problem(name)
+        if bad:
+            raise MeasurementError(bad, mfile, where, key=key)
+        label = str(self.folder / name)
+        try:
+            real = Path(os.path.realpath(self.real / name))
+        except (OSError, ValueError) as exc:
+            raise MeasurementError(f"{name!r} cannot be resolved ({type(exc).__name__})", mfile, where,
+                                   key=key) from None
+        if real != self.real and self.real not in real.parents:
+            if key is None:
+                raise MeasurementError(f"a symbolic link leaving the set folder; expected {name} inside "
+                                       f"{self.folder}", label)
+            raise MeasurementError(f"{name!r} leaves the set folder through a symbolic link; expected a file "
+                                   f"inside {self.folder}", mfile, where, key=key)
+        by = f" (named by {mfile} {where}, key {key!r})" if key else ""
+        try:
+            st = os.stat(real)
+        except FileNotFoundError:
+            raise MeasurementError(f"file not found{by}", label) from None
+        except OSError as exc:
+            raise MeasurementError(f"cannot be read ({exc.strerror or type(exc).__name__}){by}", label) from None
+        if not stat.S_ISREG(st.st_mode):
+            raise MeasurementError(f"not a regular file{by}; expected a text file", label)
+        self.total += st.st_size
+        if self.total > MAX_SET_BYTES:
+            raise MeasurementError(f"the set's files exceed {MAX_SET_BYTES} bytes in total (the stated limit "
+                                   f"of one set)", label)
+        return real, label
+
+
+def _load_profile(files, fname, vehicle, surface_name, mfile, where):
     from linveh.terrain.profile import Profile
-    if not isinstance(fname, str) or not fname:
-        raise MeasurementError(f"{fname!r}: expected a file name", mfile, where, key="profile_csv")
-    path = folder / fname
-    label = str(path)
+    path, label = files.resolve(fname, mfile, where, "profile_csv")
     cols = ("x_ft", "z_ft") if vehicle == "trailer" else ("x_ft", "left_ft", "right_ft")
-    if not path.is_file():
-        raise MeasurementError(f"file not found ({path}), named by {mfile} {where}", label)
-    header, data, rows = read_table(path, required=cols, numeric=cols, first="x_ft", label=label)
+    lim = {c: LIMITS["height_ft"] for c in cols}
+    lim["x_ft"] = LIMITS["x_ft"]
+    header, data, rows = read_table(path, required=cols, numeric=cols, first="x_ft", label=label,
+                                    limits=lim, follow_links=False)
     dx = check_uniform(data["x_ft"], "x_ft", label, rows)
+    LIMITS["spacing_ft"].check(dx, f"spacing {dx:.6g}", label, None, "x_ft")
+    _check_not_constant(data, cols[1:], label, "height (ft)", "a measured profile (heights that vary)")
     x0 = float(data["x_ft"][0])
     src = f"measured profile {fname}"
     try:
@@ -335,107 +606,123 @@ def _load_soil(soil, mfile, where):
     if soil is None or soil == "seed":
         return soil
     if isinstance(soil, dict):
-        out = {}
+        known = [n for names in SOIL_KEYS.values() for n in names]
+        out, given = {}, {}
         for k, v in soil.items():
-            out[k] = _number(v, mfile, where, f"soil.{k}", positive=False)
+            qty = next((q for q, names in SOIL_KEYS.items() if k in names), None)
+            if qty is None:
+                raise MeasurementError(f"unknown soil parameter; expected any of {', '.join(known)} "
+                                       f"(a missing one is the seed soil's)", mfile, where,
+                                       key=f"soil.{k[:MAX_NAME_CHARS]}")
+            if qty in given:
+                raise MeasurementError(f"gives {qty} a second time (already as {given[qty]!r}); expected one "
+                                       f"name per soil parameter", mfile, where, key=f"soil.{k}")
+            given[qty] = k
+            out[k] = _number(v, mfile, where, f"soil.{k}", positive=False, limit=LIMITS[qty])
         return out
-    raise MeasurementError(f"{soil!r}: expected \"seed\" or an object of soil parameter values",
+    raise MeasurementError(f"{_show(soil)}: expected \"seed\", null or an object of soil parameter values",
                            mfile, where, key="soil")
+
+
+def _channel_limits(cols):
+    return {CHANNEL_COLUMN[c]: LIMITS["acceleration_" + CHANNEL_UNITS[c]] for c in CHANNEL_COLUMN
+            if CHANNEL_COLUMN[c] in cols}
 
 
 def _load_ride(path, label, vehicle):
     chans = VEHICLE_CHANNELS[vehicle]
     cols = [CHANNEL_COLUMN[c] for c in chans]
-    header, data, rows = _read_with_channels(path, label, "t_s", cols, vehicle, nonneg=False)
-    check_uniform(data["t_s"], "t_s", label, rows)
+    lim = {"t_s": LIMITS["t_s"], **_channel_limits(cols)}
+    header, data, rows = _read_with_channels(path, label, "t_s", cols, vehicle, nonneg=False, limits=lim)
+    dt = check_uniform(data["t_s"], "t_s", label, rows)
+    LIMITS["sample_rate_hz"].check(1.0 / dt, f"sample rate {1.0 / dt:.6g} Hz (step {dt:.6g} s)", label,
+                                   None, "t_s")
+    if data["t_s"].size < MIN_RIDE_SAMPLES:
+        raise MeasurementError(f"{data['t_s'].size} samples; expected at least {MIN_RIDE_SAMPLES} (a ride "
+                               f"record is analysed in Welch segments of 8 samples or more)", label, None, "t_s")
+    _check_not_constant(data, header[1:], label, "sample", "a measured signal (a constant channel is a dead "
+                                                          "sensor or a placeholder)")
     return RideData(t_s=data["t_s"], channels={c: data[CHANNEL_COLUMN[c]] for c in chans
                                                if CHANNEL_COLUMN[c] in header})
 
 
-def _read_with_channels(path, label, first, cols, vehicle, nonneg):
+def _check_not_constant(data, cols, label, what, expected):
+    for c in cols:
+        if np.ptp(data[c]) == 0:
+            raise MeasurementError(f"every {what} is {fmt(float(data[c][0]))}; expected {expected}",
+                                   label, None, c)
+
+
+def _read_with_channels(path, label, first, cols, vehicle, nonneg, limits):
     # Unknown channel columns get a message naming the vehicle's channels.
     try:
         header, data, rows = read_table(path, required=(first,), optional=cols,
                                         numeric=(first, *cols), first=first, label=label,
-                                        nonnegative=cols if nonneg else ())
+                                        nonnegative=cols if nonneg else (), limits=limits,
+                                        follow_links=False)
     except MeasurementError as exc:
         if exc.detail.startswith("unknown column"):
             raise MeasurementError(f"unknown channel column {exc.column!r} for the {vehicle}; "
                                    f"expected {first} then any of {', '.join(cols)}",
-                                   label, 1, exc.column) from None
+                                   label, HEADER_ROW, exc.column) from None
         raise
     if len(header) < 2:
         raise MeasurementError(f"no channel column; expected {first} then any of {', '.join(cols)}",
-                               label, 1)
+                               label, HEADER_ROW)
     return header, data, rows
 
 
 def _load_psd(path, label, vehicle):
     chans = VEHICLE_CHANNELS[vehicle]
     cols = [CHANNEL_COLUMN[c] for c in chans]
-    header, data, rows = _read_with_channels(path, label, "f_hz", cols, vehicle, nonneg=True)
+    lim = {"f_hz": LIMITS["f_hz"], **{c: LIMITS["psd"] for c in cols}}
+    header, data, rows = _read_with_channels(path, label, "f_hz", cols, vehicle, nonneg=True, limits=lim)
     f = data["f_hz"]
-    if f[0] < 0:
-        raise MeasurementError(f"{f[0]!r}: expected frequencies >= 0", label, int(rows[0]), "f_hz")
-    bad = np.flatnonzero(np.diff(f) <= 0)
-    if bad.size:
-        i = int(bad[0]) + 1
-        raise MeasurementError(f"{f[i]!r} does not increase from the previous row; expected strictly "
-                               f"increasing frequencies", label, int(rows[i]), "f_hz")
+    low = np.flatnonzero((f > 0) & (f < FREQ_HZ_LIMITS[0]))
+    if low.size:
+        i = int(low[0])
+        raise MeasurementError(f"{fmt(f[i])}: outside the accepted range, 0 (the DC bin) or "
+                               f"{fmt(FREQ_HZ_LIMITS[0])} to {fmt(FREQ_HZ_LIMITS[1])} Hz (the public API's "
+                               f"frequency range)", label, int(rows[i]), "f_hz")
+    check_increasing(f, "f_hz", label, rows, "frequencies")
+    if np.count_nonzero(f > 0) < 2:
+        raise MeasurementError(f"{np.count_nonzero(f > 0)} frequency > 0; expected at least 2 (a spectrum)",
+                               label, None, "f_hz")
+    for c in header[1:]:
+        if not np.any(data[c] > 0):
+            raise MeasurementError("every value is 0; expected a measured PSD (a zero channel is a dead "
+                                   "sensor or a placeholder)", label, None, c)
     return PsdData(f_hz=f, channels={c: data[CHANNEL_COLUMN[c]] for c in chans
                                      if CHANNEL_COLUMN[c] in header})
 
 
-def _data_row_numbers(path):
-    """File row numbers (header = 1) of the non-blank data rows, as ShakeResult.from_csv counts them."""
-    import csv
-    with open(path, newline="") as fh:
-        rows = list(csv.reader(fh))
-    return [r for r, row in enumerate(rows[1:], start=2) if any(c.strip() for c in row)]
-
-
 def _load_shake(path, label, vehicle):
-    from linveh.shake.result import ShakeResult
-    if not path.is_file():
-        raise MeasurementError(f"file not found ({path})", label)
-    try:
-        res = ShakeResult.from_csv(path)
-    except MeasurementError:
-        raise
-    except ValueError as exc:
-        raise MeasurementError(str(exc)) from None
-    rownum = _data_row_numbers(path)
-    for col, allowed in (("input", SHAKE_INPUTS[vehicle]), ("channel", VEHICLE_CHANNELS[vehicle])):
-        vals = getattr(res, col)
-        for i, v in enumerate(vals):
-            if v not in allowed:
-                raise MeasurementError(f"{v!r} is not a {col} of the {vehicle}; expected one of "
-                                       f"{', '.join(allowed)}", label, rownum[i], col)
-    return res
+    from linveh.shake.result import read_shake_csv
+    return read_shake_csv(path, label=label, vehicle=vehicle, inputs=SHAKE_INPUTS[vehicle],
+                          channels=VEHICLE_CHANNELS[vehicle], follow_links=False)
 
 
 def _load_rms(path, label, vehicle, surfaces):
     cols = ("surface", "speed_mph", "channel", "rms")
-    header, data, rows = read_table(path, required=cols, numeric=("speed_mph", "rms"),
-                                    positive=("speed_mph", "rms"), label=label)
     chans = VEHICLE_CHANNELS[vehicle]
-    out, seen = [], {}
-    for i, r in enumerate(rows):
-        s, v, c, x = data["surface"][i], data["speed_mph"][i], data["channel"][i], data["rms"][i]
+
+    def check(r, cells):
+        s, c = cells["surface"], cells["channel"]
         if s not in surfaces:
             raise MeasurementError(f"surface {s!r} is not in the manifest; expected one of "
-                                   f"{sorted(surfaces) or '(none declared)'}", label, int(r), "surface")
+                                   f"{sorted(surfaces) or '(none declared)'}", label, r, "surface")
         if c not in chans:
             hint = " (without unit suffix)" if any(c == CHANNEL_COLUMN[k] for k in CHANNEL_COLUMN) else ""
             raise MeasurementError(f"unknown channel {c!r} for the {vehicle}; expected one of "
-                                   f"{', '.join(chans)}{hint}", label, int(r), "channel")
-        key = (s, float(v), c)
-        if key in seen:
-            raise MeasurementError(f"repeats surface {s}, {v:g} mph, channel {c} of row {seen[key]}",
-                                   label, int(r), "channel")
-        seen[key] = int(r)
-        out.append((s, float(v), c, float(x)))
-    return RmsData(rows=out)
+                                   f"{', '.join(chans)}{hint}", label, r, "channel")
+        LIMITS["rms_" + CHANNEL_UNITS[c]].check(cells["rms"], fmt(cells["rms"]), label, r, "rms")
+
+    header, data, rows = read_table(path, required=cols, numeric=("speed_mph", "rms"),
+                                    positive=("speed_mph", "rms"), label=label,
+                                    limits={"speed_mph": LIMITS["speed_mph"]}, extra_check=check,
+                                    unique=("surface", "speed_mph", "channel"), follow_links=False)
+    return RmsData(rows=[(data["surface"][i], float(data["speed_mph"][i]), data["channel"][i],
+                          float(data["rms"][i])) for i in range(len(rows))])
 
 
 def load_measurements(path) -> MeasurementSet:
@@ -453,36 +740,51 @@ def load_measurements(path) -> MeasurementSet:
     Raises
     ------
     MeasurementError (ValueError)
-        Naming file, row (or JSON location) and column (or key) for: missing
-        file, bad JSON, missing or unknown manifest key, unknown vehicle or kind,
-        a surface with both or neither of roughness_C_ft/profile_csv, a run naming
-        an unknown surface, speed missing for ride/psd runs, unknown channel,
-        non-uniform time or distance, NaN/inf or non-numeric cells, ragged rows.
+        For every malformed input (see the module docstring), naming file, row
+        (or JSON location) and column (or key): missing file, bad encoding or
+        JSON, missing, unknown or repeated key, wrong JSON type, unknown vehicle
+        or kind, a surface with both or neither of roughness_C_ft/profile_csv, a
+        run naming an unknown surface, speed missing for ride/psd runs, unknown
+        channel, a path leaving the folder, a file or value beyond the stated
+        limits, non-uniform time or distance, NaN/inf or non-numeric cells,
+        ragged or repeated rows. Nothing outside the folder is read.
     """
+    if not isinstance(path, (str, os.PathLike)):
+        raise MeasurementError(f"path: expected a folder (str or Path), got {_show(path)}")
     path = Path(path)
-    if path.is_file() and path.name == "manifest.json":
-        path = path.parent
-    mpath = path / "manifest.json"
-    mfile = str(mpath)
-    if not path.is_dir():
+    try:
+        if path.name == "manifest.json" and path.is_file():
+            path = path.parent
+        is_dir = path.is_dir()
+    except (OSError, ValueError) as exc:
+        raise MeasurementError(f"cannot be accessed ({getattr(exc, 'strerror', None) or type(exc).__name__}); "
+                               f"expected a measurement-set folder", str(path)) from None
+    if not is_dir:
         raise MeasurementError(f"not a folder ({path}); expected a measurement-set folder with manifest.json",
                                str(path))
-    if not mpath.is_file():
-        raise MeasurementError("file not found; a measurement set needs manifest.json", mfile)
+    files = _Files(path)
+    mfile = str(path / "manifest.json")
     try:
-        man = json.loads(mpath.read_text())
-    except json.JSONDecodeError as exc:
-        raise MeasurementError(f"invalid JSON: {exc.msg} (column {exc.colno})", mfile, exc.lineno) from None
+        mreal, _ = files.resolve("manifest.json", mfile, None, None)
+    except MeasurementError as exc:
+        if exc.detail.startswith("file not found"):
+            raise MeasurementError("file not found; a measurement set needs manifest.json", mfile) from None
+        raise
+    man = _read_manifest(mreal, mfile)
     _check_keys(man, _TOP_KEYS, ("vehicle", "surfaces", "runs"), mfile, "top level")
     vehicle = man["vehicle"]
-    if vehicle not in VEHICLE_CHANNELS:
-        raise MeasurementError(f"unknown vehicle {vehicle!r}; expected one of {', '.join(VEHICLE_CHANNELS)}",
+    if not isinstance(vehicle, str) or vehicle not in VEHICLE_CHANNELS:
+        raise MeasurementError(f"unknown vehicle {_show(vehicle)}; expected one of {', '.join(VEHICLE_CHANNELS)}",
                                mfile, "top level", key="vehicle")
     if not isinstance(man["surfaces"], dict):
-        raise MeasurementError("expected an object of surfaces (may be empty)", mfile, "top level",
-                               key="surfaces")
+        raise MeasurementError(f"expected an object of surfaces (may be empty), got {_json_type(man['surfaces'])}",
+                               mfile, "top level", key="surfaces")
+    if len(man["surfaces"]) > MAX_SURFACES:
+        raise MeasurementError(f"{len(man['surfaces'])} surfaces; expected at most {MAX_SURFACES}", mfile,
+                               "top level", key="surfaces")
     surfaces = {}
     for name, s in man["surfaces"].items():
+        _name(name, mfile, "top level", "surfaces", "a surface name")
         where = f"surfaces.{name}"
         _check_keys(s, _SURFACE_KEYS, (), mfile, where)
         has_c, has_p = "roughness_C_ft" in s, "profile_csv" in s
@@ -492,30 +794,32 @@ def load_measurements(path) -> MeasurementSet:
                                    key="roughness_C_ft/profile_csv")
         soil = _load_soil(s.get("soil"), mfile, where)
         if has_c:
-            surfaces[name] = Surface(name, C_ft=_number(s["roughness_C_ft"], mfile, where, "roughness_C_ft"),
-                                     soil=soil, notes=s.get("notes"))
+            C = _number(s["roughness_C_ft"], mfile, where, "roughness_C_ft", limit=LIMITS["roughness_C_ft"])
+            surfaces[name] = Surface(name, C_ft=C, soil=soil, notes=s.get("notes"))
         else:
-            prof = _load_profile(path, s["profile_csv"], vehicle, name, mfile, where)
+            prof = _load_profile(files, s["profile_csv"], vehicle, name, mfile, where)
             surfaces[name] = Surface(name, profile=prof, soil=soil, profile_csv=s["profile_csv"],
                                      notes=s.get("notes"))
     runs_json = man["runs"]
     if not isinstance(runs_json, list) or not runs_json:
-        raise MeasurementError("expected a non-empty list of runs", mfile, "top level", key="runs")
+        raise MeasurementError(f"expected a non-empty list of runs, got {_json_type(runs_json)}"
+                               + (" (empty)" if runs_json == [] else ""), mfile, "top level", key="runs")
+    if len(runs_json) > MAX_RUNS:
+        raise MeasurementError(f"{len(runs_json)} runs; expected at most {MAX_RUNS}", mfile, "top level",
+                               key="runs")
     runs, ids = [], {}
     for i, r in enumerate(runs_json):
         where = f"runs[{i}]"
-        if isinstance(r, dict) and isinstance(r.get("id"), str):
+        if isinstance(r, dict) and isinstance(r.get("id"), str) and len(r["id"]) <= MAX_NAME_CHARS:
             where += f" (id {r['id']!r})"
         _check_keys(r, _RUN_KEYS, ("id", "kind", "csv"), mfile, where)
-        rid = r["id"]
-        if not isinstance(rid, str) or not rid:
-            raise MeasurementError(f"{rid!r}: expected a non-empty text id", mfile, where, key="id")
+        rid = _name(r["id"], mfile, where, "id", "a run id")
         if rid in ids:
             raise MeasurementError(f"id {rid!r} already used by runs[{ids[rid]}]", mfile, where, key="id")
         ids[rid] = i
         kind = r["kind"]
-        if kind not in KINDS:
-            raise MeasurementError(f"unknown kind {kind!r}; expected one of {', '.join(KINDS)}",
+        if not isinstance(kind, str) or kind not in KINDS:
+            raise MeasurementError(f"unknown kind {_show(kind)}; expected one of {', '.join(KINDS)}",
                                    mfile, where, key="kind")
         surface = speed = None
         if kind in ("ride", "psd"):
@@ -524,23 +828,17 @@ def load_measurements(path) -> MeasurementSet:
                     raise MeasurementError(f"missing key (a {kind} run needs surface and speed_mph)",
                                            mfile, where, key=k)
             surface = r["surface"]
-            if surface not in surfaces:
-                raise MeasurementError(f"unknown surface {surface!r}; the manifest declares "
+            if not isinstance(surface, str) or surface not in surfaces:
+                raise MeasurementError(f"unknown surface {_show(surface)}; the manifest declares "
                                        f"{sorted(surfaces) or '(none)'}", mfile, where, key="surface")
-            speed = _number(r["speed_mph"], mfile, where, "speed_mph")
+            speed = _number(r["speed_mph"], mfile, where, "speed_mph", limit=LIMITS["speed_mph"])
         else:
             for k in ("surface", "speed_mph"):
                 if k in r:
                     raise MeasurementError(f"a {kind} run takes no {k}"
                                            + (" (the rms CSV names surface and speed per row)"
                                               if kind == "rms" else ""), mfile, where, key=k)
-        fname = r["csv"]
-        if not isinstance(fname, str) or not fname:
-            raise MeasurementError(f"{fname!r}: expected a file name", mfile, where, key="csv")
-        fpath = path / fname
-        label = str(fpath)
-        if not fpath.is_file():
-            raise MeasurementError(f"file not found (named by {mfile} {where}, key 'csv')", label)
+        fpath, label = files.resolve(r["csv"], mfile, where, "csv")
         if kind == "ride":
             data = _load_ride(fpath, label, vehicle)
         elif kind == "psd":
@@ -549,5 +847,5 @@ def load_measurements(path) -> MeasurementSet:
             data = _load_shake(fpath, label, vehicle)
         else:
             data = _load_rms(fpath, label, vehicle, surfaces)
-        runs.append(Run(rid, kind, surface, speed, data, csv=fname, notes=r.get("notes")))
+        runs.append(Run(rid, kind, surface, speed, data, csv=r["csv"], notes=r.get("notes")))
     return MeasurementSet(vehicle, path, surfaces, runs, notes=man.get("notes"))

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .manifest import CHANNEL_COLUMN, MeasurementSet
+from .manifest import CHANNEL_COLUMN, MeasurementSet, relative_name_problem
 
 __all__ = ["save_measurements"]
 
@@ -53,7 +53,8 @@ def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
     FileExistsError
         If a file to be written exists and ``overwrite`` is False.
     ValueError
-        If two runs or profiles would be written to the same file.
+        If two runs or profiles would be written to the same file, or a file
+        name would leave the folder (absolute, ``..``, backslash, too long).
     """
     if not isinstance(mset, MeasurementSet):
         raise ValueError(f"mset: expected a MeasurementSet, got {type(mset).__name__}")
@@ -61,6 +62,9 @@ def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
     plan = {}          # file name -> writer
 
     def claim(name, what, fn):
+        problem = relative_name_problem(name)
+        if problem:                      # never write outside the target folder
+            raise ValueError(f"{what}: file name {problem}")
         if name in plan or name == "manifest.json":
             raise ValueError(f"{what}: file name {name!r} is used twice in the set")
         plan[name] = fn

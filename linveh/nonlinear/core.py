@@ -50,9 +50,10 @@ import math
 import numpy as np
 import scipy.linalg
 
+from .. import _validate as check
 from ..units import mph_to_in_s
 
-__all__ = ["run", "SimData", "SwitchingElement", "TireContact", "SoilElement",
+__all__ = ["run", "check_run_options", "SimData", "SwitchingElement", "TireContact", "SoilElement",
            "SuspensionFriction", "BumpStop", "PWASystem", "SimulationError"]
 
 
@@ -274,7 +275,7 @@ class SuspensionFriction(SwitchingElement):
         self.S = np.asarray(S_row, float)
         self.F_c, self.k = float(F_c), float(k_stick)
         if self.F_c < 0 or self.k <= 0:
-            raise ValueError(f"susp friction {name}: expected F_c >= 0 lb and k_stick > 0 lb/in")
+            raise check.ArgumentError(f"susp friction {name}: expected F_c >= 0 lb and k_stick > 0 lb/in")
 
     def place(self, offset):
         self.i_e = offset
@@ -321,7 +322,7 @@ class BumpStop(SwitchingElement):
         self.S = np.asarray(S_row, float)
         self.d, self.k = float(gap_in), float(k_lb_in)
         if self.d < 0 or self.k < 0:
-            raise ValueError("bump_stop: expected gap_in >= 0 in and k_lb_in >= 0 lb/in")
+            raise check.ArgumentError("bump_stop: expected gap_in >= 0 in and k_lb_in >= 0 lb/in")
 
     def _defl(self, lay):
         r = np.zeros(lay.N)
@@ -465,18 +466,18 @@ class SimData:
 def _check_inputs(struct, t_s, zr_in, vr_in):
     t = np.asarray(t_s, float)
     if t.ndim != 1 or t.size < 2:
-        raise ValueError("t_s: expected a 1-D array of at least 2 times (s)")
+        raise check.ArgumentError("t_s: expected a 1-D array of at least 2 times (s)")
     dts = np.diff(t)
     if not np.all(np.isfinite(t)) or dts.min() <= 0 or (dts.max() - dts.min()) > 1e-9 * max(1.0, t[-1]):
-        raise ValueError("t_s: expected uniformly spaced, increasing, finite times (s)")
+        raise check.ArgumentError("t_s: expected uniformly spaced, increasing, finite times (s)")
     nt = len(struct.tires)
     out = []
     for name, a in (("zr_in", zr_in), ("vr_in", vr_in)):
         a = np.asarray(a, float)
         if a.shape != (nt, t.size):
-            raise ValueError(f"{name}: expected shape (n_tire={nt}, len(t_s)={t.size}), got {a.shape}")
+            raise check.ArgumentError(f"{name}: expected shape (n_tire={nt}, len(t_s)={t.size}), got {a.shape}")
         if not np.all(np.isfinite(a)):
-            raise ValueError(f"{name}: contains NaN or inf")
+            raise check.ArgumentError(f"{name}: contains NaN or inf")
         out.append(a)
     return t, float(dts.mean()), out[0], out[1]
 
@@ -492,6 +493,57 @@ def rear_pairs(struct):
             if cands:
                 pairs[i] = cands[0]
     return pairs
+
+
+#: Stated limits of the nonlinear elements' options (lb, lb/in, in).
+FRICTION_LB_LIMITS = (0.0, 1e6)
+STICK_LB_IN_LIMITS = (0.0, 1e10)
+BUMP_GAP_IN_LIMITS = (0.0, 100.0)
+BUMP_K_LB_IN_LIMITS = (0.0, 1e10)
+
+
+def check_run_options(struct, susp_friction_lb=None, susp_k_stick=None, bump_stop=None):
+    """Check the nonlinear elements' options of :func:`run` (named errors, before any run).
+
+    Parameters
+    ----------
+    struct : VehicleStructure
+    susp_friction_lb : None, float or (n_susp,) array
+        Coulomb friction force per suspension element, 0 to 1e6 lb (finite, not a bool).
+    susp_k_stick : None, float or (n_susp,) array
+        Stick stiffness, > 0 and <= 1e10 lb/in; only with ``susp_friction_lb``.
+    bump_stop : None or dict
+        ``dict(gap_in=..., k_lb_in=...)``, both keys required, no others: gap 0 to 100 in,
+        rate 0 to 1e10 lb/in.
+
+    Returns
+    -------
+    dict
+        ``friction`` and ``k_stick`` as (n_susp,) arrays or None, ``bump_stop`` as
+        ``(gap_in, k_lb_in)`` floats or None.
+    """
+    ns = len(struct.susp)
+
+    def per_element(x, name, unit, limits, lo_open, what):
+        a = check.positive_array(x, name, unit, limits, what=what, lo_open=lo_open)
+        if a.ndim > 1 or a.size not in (1, ns):
+            raise check.ArgumentError(f"{name}: expected one value or {ns} (one per suspension element "
+                                      f"{', '.join(struct.susp)}), got shape {a.shape}")
+        return np.broadcast_to(a.ravel() if a.ndim else a, (ns,)).astype(float)
+
+    Fc = ks = bump = None
+    if susp_friction_lb is not None:
+        Fc = per_element(susp_friction_lb, "susp_friction_lb", "lb", FRICTION_LB_LIMITS, False, "friction forces")
+    if susp_k_stick is not None:
+        if susp_friction_lb is None:
+            raise check.ArgumentError("susp_k_stick: only meaningful with susp_friction_lb (the friction "
+                                      "element's stick spring)")
+        ks = per_element(susp_k_stick, "susp_k_stick", "lb/in", STICK_LB_IN_LIMITS, True, "stick stiffnesses")
+    if bump_stop is not None:
+        d = check.options(bump_stop, "bump_stop", ("gap_in", "k_lb_in"), required=("gap_in", "k_lb_in"))
+        bump = (check.in_range(d["gap_in"], "bump_stop['gap_in']", BUMP_GAP_IN_LIMITS, "in"),
+                check.in_range(d["k_lb_in"], "bump_stop['k_lb_in']", BUMP_K_LB_IN_LIMITS, "lb/in"))
+    return dict(friction=Fc, k_stick=ks, bump_stop=bump)
 
 
 def build_system(struct, *, soil=None, speed_mph=None, lift_off=True, susp_friction_lb=None,
@@ -515,9 +567,9 @@ def build_system(struct, *, soil=None, speed_mph=None, lift_off=True, susp_frict
         try:
             sp_v = float(sp_v)
         except (TypeError, ValueError):
-            raise ValueError(f"speed_mph: expected a speed >= 0 mph, got {speed_mph!r}") from None
+            raise check.ArgumentError(f"speed_mph: expected a speed >= 0 mph, got {check.fmt(speed_mph)}") from None
         if not (math.isfinite(sp_v) and sp_v >= 0):
-            raise ValueError(f"speed_mph: expected a speed >= 0 mph, got {speed_mph!r}")
+            raise check.ArgumentError(f"speed_mph: expected a speed >= 0 mph, got {check.fmt(speed_mph)}")
         V = mph_to_in_s(sp_v)
         # stationary vehicle (shake test): no memory decay, every tire on its own soil
         pairs = rear_pairs(struct) if V > 0 else {}
@@ -542,18 +594,15 @@ def build_system(struct, *, soil=None, speed_mph=None, lift_off=True, susp_frict
     elements = list(tires) + (soils or [])
     S = np.asarray(struct.S, float)
     ns = S.shape[0]
-    if susp_friction_lb is not None:
-        Fc = np.broadcast_to(np.asarray(susp_friction_lb, float), (ns,))
-        ks = np.broadcast_to(np.asarray(
-            susp_k_stick if susp_k_stick is not None else STICK_STIFFNESS_FACTOR * np.asarray(struct.k_susp, float),
-            float), (ns,))
+    opts = check_run_options(struct, susp_friction_lb, susp_k_stick, bump_stop)
+    if opts["friction"] is not None:
+        Fc = opts["friction"]
+        ks = opts["k_stick"] if opts["k_stick"] is not None else \
+            np.broadcast_to(STICK_STIFFNESS_FACTOR * np.asarray(struct.k_susp, float), (ns,))
         for j in range(ns):
             elements.append(SuspensionFriction(struct.susp[j], S[j], Fc[j], ks[j]))
-    if bump_stop is not None:
-        try:
-            gap, kb = float(bump_stop["gap_in"]), float(bump_stop["k_lb_in"])
-        except (KeyError, TypeError, ValueError):
-            raise ValueError("bump_stop: expected dict(gap_in=..., k_lb_in=...)") from None
+    if opts["bump_stop"] is not None:
+        gap, kb = opts["bump_stop"]
         for j in range(ns):
             elements.append(BumpStop(struct.susp[j], S[j], gap, kb))
     return PWASystem(struct, elements, n_inputs), dict(tires=tires, soils=soils, pairs=pairs,
@@ -639,14 +688,17 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         Non-finite or diverging state (hint: reduce dt_int or check the parameters).
     """
     t, dt_s, zr, vr = _check_inputs(struct, t_s, zr_in, vr_in)
+    max_events_per_step = check.integer(max_events_per_step, "max_events_per_step", 1, 10_000)
     if dt_int is None:
         nsub = int(np.ceil(dt_s / 1e-3 - 1e-9))
     else:
-        if not dt_int > 0:
-            raise ValueError(f"dt_int: expected a step > 0 s, got {dt_int}")
+        dt_int = check.number(dt_int, "dt_int", "s", lo=0.0, hi=dt_s * (1 + 1e-9), lo_open=True,
+                              what="an internal step")
+        check.sample_count(dt_s / dt_int * t.size, "dt_int", "internal steps")
         nsub = int(round(dt_s / dt_int))
         if nsub < 1 or abs(nsub * dt_int - dt_s) > 1e-6 * dt_s:
-            raise ValueError(f"dt_int: expected a divisor of the sample spacing {dt_s} s, got {dt_int}")
+            raise check.ArgumentError(f"dt_int: expected a divisor of the sample spacing {check.fmt(dt_s)} s, "
+                                      f"got {check.fmt(dt_int)}")
     h = dt_s / nsub
     sysw, info = build_system(struct, soil=soil, speed_mph=speed_mph, lift_off=lift_off,
                               susp_friction_lb=susp_friction_lb, susp_k_stick=susp_k_stick,
@@ -689,7 +741,7 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
     else:
         x0 = np.asarray(x0, float)
         if x0.shape != (lay.nx,) or not np.all(np.isfinite(x0)):
-            raise ValueError(f"x0: expected {lay.nx} finite initial states")
+            raise check.ArgumentError(f"x0: expected {lay.nx} finite initial states")
         xi = np.concatenate([x0, u0, np.zeros(lay.nu), [1.0]])
         modes = [e.initial_mode(xi, lay) for e in sysw.elements]
     # delay bookkeeping
@@ -698,7 +750,7 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         tau = info["tau_s"]
         dsteps = tau / h
         if dsteps < 1.0:
-            raise ValueError("dt_int: the front-to-rear delay must exceed the internal step")
+            raise check.ArgumentError("dt_int: the front-to-rear delay must exceed the internal step")
         front_m_idx = np.array([soils[pairs[ir]].i_m for ir in rear_list])
         mhist = np.empty((len(rear_list), n_steps + 1))
         mhist[:, 0] = xi[front_m_idx]

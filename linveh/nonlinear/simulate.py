@@ -17,11 +17,13 @@ the rear soils is taken from the fast run, since python-control has no delay).
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 
+from .. import _validate as check
 from ..units import IN_PER_FT, mph_to_ft_s
-from .core import run, SimulationError
+from .core import run, SimulationError, check_run_options
 from .inputs import road_inputs
 from .soil import SoilParams
 
@@ -32,31 +34,53 @@ _DT_INT_S = 1e-3
 
 #: ``run`` options that the ``ivp`` method's nlsys also models.
 _IVP_OPTIONS = {"susp_friction_lb", "susp_k_stick", "bump_stop"}
+#: nonlinear elements' options of ``run`` (checked by :func:`linveh.nonlinear.core.check_run_options`).
+_ELEMENT_OPTIONS = {"susp_friction_lb", "susp_k_stick", "bump_stop"}
+#: every ``run`` keyword ``simulate`` passes on.
+_RUN_OPTIONS = _ELEMENT_OPTIONS | {"max_events_per_step"}
 
 
 def resolve_soil(vehicle, soil):
-    """``None`` | ``"seed"`` | SoilParams -> SoilParams or None (ValueError otherwise)."""
+    """``None`` | ``"seed"`` | dict | SoilParams -> SoilParams or None (named error otherwise).
+
+    A dict gives changes to the seed soil of ``vehicle`` (keys: the fields of
+    :class:`SoilParams`, ``m_e``, ``c_s``, ``P``, ``R``, ``rt_in``); unknown keys are refused.
+    """
     if soil is None:
         return None
-    if isinstance(soil, str):
-        if soil != "seed":
-            raise ValueError(f"soil: expected None (rigid), 'seed' or SoilParams, got unknown soil {soil!r}")
+    if isinstance(soil, (str, dict)):
+        if isinstance(soil, str) and soil != "seed":
+            raise check.ArgumentError(f"soil: expected None (rigid), 'seed', a dict of changes to the seed soil "
+                                      f"or SoilParams, got unknown soil {check.fmt(soil)}")
         if vehicle not in ("trailer", "truck"):
-            raise ValueError(f"soil: 'seed' soil exists only for 'trailer' and 'truck', got vehicle {vehicle!r}")
-        return SoilParams.from_seed(vehicle)
+            raise check.ArgumentError(f"soil: the seed soil exists only for 'trailer' and 'truck', got vehicle "
+                                      f"{check.fmt(vehicle)}")
+        seed_soil = SoilParams.from_seed(vehicle)
+        if isinstance(soil, str):
+            return seed_soil
+        changes = check.options(soil, "soil", SoilParams.FIELDS)
+        try:
+            return seed_soil.replace(**changes, source=seed_soil.source + "; user changes " + ", ".join(changes))
+        except (TypeError, ValueError) as e:
+            raise check.ArgumentError(f"soil: {e}") from None
     if isinstance(soil, SoilParams) or hasattr(soil, "per_tire"):
         return soil
-    raise ValueError(f"soil: expected None, 'seed' or a SoilParams, got {type(soil).__name__}")
+    raise check.ArgumentTypeError(f"soil: expected None, 'seed', a dict or a SoilParams, got {check.fmt(soil)}")
 
 
-def _num(v, name, unit):
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number ({unit}), got {v!r}") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{name}: expected a finite number ({unit}), got {v!r}")
-    return x
+def _internal_step(dto, dt_int):
+    """Internal step (s): ``dt_int`` if it divides ``dt_out`` into whole steps, else <= 1 ms dividing it."""
+    if dt_int is None:
+        return dto / math.ceil(dto / _DT_INT_S - 1e-9)
+    h = check.number(dt_int, "dt_int", "s", lo=0.0, lo_open=True, what="an internal step")
+    if h > dto:
+        raise check.ArgumentError(f"dt_int: expected at most dt_out = {check.fmt(dto)} s (a whole fraction of "
+                                  f"it), got {check.fmt(h)} s")
+    ratio = dto / h
+    if abs(ratio - round(ratio)) > 1e-6 * ratio:
+        raise check.ArgumentError(f"dt_int: expected a whole fraction of dt_out = {check.fmt(dto)} s "
+                                  f"(dt_out / dt_int an integer), got {check.fmt(h)} s")
+    return h
 
 
 def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0, dt_out=0.01,
@@ -69,31 +93,42 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     vehicle : str or VehicleStructure
         ``"trailer"`` or ``"truck"`` (or a structure).
     speed : float
-        Speed, mph (> 0).
+        Speed, mph, 0.1 to 200 mph (not a bool).
     surface : float, Profile or dict
-        Roughness C (ft) for a random road; a :class:`linveh.terrain.Profile` for
+        Roughness C (ft, 1e-9 to 1 ft) for a random road; a :class:`linveh.terrain.Profile` for
         an actual profile (all tracks), or ``{"left": Profile, "right": Profile}``.
-    soil : None, "seed" or SoilParams
-        None: rigid; "seed": the seed's soft-course soil for the vehicle.
+    soil : None, "seed", dict or SoilParams
+        None: rigid; "seed": the seed's soft-course soil for the vehicle; a dict:
+        changes to the seed soil (keys ``m_e``, ``c_s``, ``P``, ``R``, ``rt_in`` of
+        :class:`SoilParams`; others refused).
     duration_s : float
-        Simulated time, s (> discard_s).
+        Simulated time, s (> discard_s); at most 2,000,000 internal steps
+        (``linveh._validate.MAX_SAMPLES``: 2000 s at the default 1 ms), refused before allocating.
     discard_s : float
         Start-up time dropped from the result, s (>= 0).
     dt_out : float
-        Output sample interval, s.
-    seed : int or None
-        Random seed (random road).
+        Output sample interval, s (0 < dt_out <= 0.1).
+    seed : None, int, sequence of int, SeedSequence or Generator
+        Random seed (random road), as ``numpy.random.default_rng`` accepts (not a
+        bool, float or string).
     method : {"fast", "ivp"}
     params : ParameterSet or None
         Vehicle parameters (default: the seed's).
-    generator : {"mimic", "random_profile"}
-        Random road generator.
+    generator : {"mimic", "random_profile", "spectral"}
+        Random road generator. "mimic" (default): the seed's (Table E-1), for the
+        seed's numbers; it loses short waves (in-band wheel RMS ~0.9 × predict_rms).
+        "spectral": C·Ω⁻² exactly up to 1/(2·dt_out), no 200 rad/s lag, in-band RMS
+        as :func:`linveh.predict_rms` (see :mod:`linveh.nonlinear.inputs`).
     lift_off : bool
         Limit tire forces to compression (the seed always does).
     dt_int : float, optional
-        Internal step (s) of the fast method; default <= 1 ms dividing dt_out.
+        Internal step (s) of the fast method, a whole fraction of ``dt_out``
+        (dt_out / dt_int an integer); default <= 1 ms dividing dt_out.
     **run_kwargs
-        Passed to :func:`linveh.nonlinear.core.run` (susp_friction_lb, bump_stop...).
+        Passed to :func:`linveh.nonlinear.core.run`: ``susp_friction_lb``,
+        ``susp_k_stick``, ``bump_stop`` (checked by
+        :func:`linveh.nonlinear.core.check_run_options`: finite, in range, only
+        known dict keys) and ``max_events_per_step``; other keywords are refused.
 
     Returns
     -------
@@ -103,7 +138,7 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
         ``separation_fraction`` (dict per tire), ``sim`` (:class:`SimData` on the
         full run), ``residual_profile`` (dict with ``x_ft``, ``profile_ft``,
         ``residual_ft``, ``sinkage_in`` along the first tire's track, with soil),
-        ``notes``.
+        ``road`` (the ``surface`` argument, for :func:`linveh.io.save_run`), ``notes``.
 
     Raises
     ------
@@ -113,37 +148,58 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     from ..models import structure
     import control
 
-    V = _num(speed, "speed", "mph")
-    if V <= 0:
-        raise ValueError(f"speed: expected a speed > 0 mph, got {speed!r}")
-    dur = _num(duration_s, "duration_s", "s")
-    disc = _num(discard_s, "discard_s", "s")
-    if disc < 0:
-        raise ValueError(f"discard_s: expected >= 0 s, got {discard_s!r}")
+    V = check.speed_mph(speed, "speed")
+    dur = check.number(duration_s, "duration_s", "s", lo=0.0, lo_open=True, what="a duration")
+    disc = check.number(discard_s, "discard_s", "s", lo=0.0, what="a duration")
     if dur <= disc:
-        raise ValueError(f"duration_s: expected duration_s > discard_s ({disc:g} s), got {duration_s!r}")
-    dto = _num(dt_out, "dt_out", "s")
-    if not 0 < dto <= 0.1:
-        raise ValueError(f"dt_out: expected 0 < dt_out <= 0.1 s, got {dt_out!r}")
-    if method not in ("fast", "ivp"):
-        raise ValueError(f"method: expected 'fast' or 'ivp', got {method!r}")
-    st = vehicle if hasattr(vehicle, "dofs") else structure(vehicle, params)
+        raise check.ArgumentError(f"duration_s: expected duration_s > discard_s ({check.fmt(disc)} s), "
+                                  f"got {check.fmt(dur)}")
+    dto = check.number(dt_out, "dt_out", "s", lo=0.0, hi=0.1, lo_open=True, what="a sample interval")
+    h = _internal_step(dto, dt_int)
+    check.sample_count(dur / h + 1, "duration_s", f"internal steps of {check.fmt(h)} s")
+    nsamp = int(round(dur / h)) + 1
+    check.choice(method, "method", ("fast", "ivp"))
+    if not isinstance(lift_off, (bool, np.bool_)):
+        raise check.ArgumentTypeError(f"lift_off: expected True or False, got {check.fmt(lift_off)}")
+    unknown = sorted(set(run_kwargs) - _RUN_OPTIONS)
+    if unknown:
+        raise check.ArgumentTypeError(f"simulate(): unknown keyword argument(s) {', '.join(unknown)}; "
+                                      f"known options of the nonlinear run: {', '.join(sorted(_RUN_OPTIONS))}")
+    if hasattr(vehicle, "dofs"):
+        if params is not None:
+            raise check.ArgumentError("params: must be None when vehicle is a VehicleStructure")
+        st = vehicle
+    else:
+        st = structure(vehicle, params)
     vname = st.vehicle
     sp = resolve_soil(vname, soil)
-    if isinstance(surface, str):
-        raise ValueError(f"surface: expected a roughness C (ft) or a Profile, got the string {surface!r}")
-    h = dto / math.ceil(dto / _DT_INT_S - 1e-9) if dt_int is None else float(dt_int)
-    nsamp = int(round(dur / h)) + 1
+    if isinstance(surface, (str, bytes, bool, np.bool_)) or surface is None:
+        raise check.ArgumentTypeError(f"surface: expected a roughness C (ft) or a Profile, got {check.fmt(surface)}")
+    if isinstance(surface, (numbers.Real, np.floating, np.integer)):
+        surface = check.roughness_C(surface, "surface")
+    elif isinstance(surface, dict):
+        check.options(surface, "surface", ("left", "right"), required=("left", "right"))
+    if not all(hasattr(p, "z_ft") for p in (surface.values() if isinstance(surface, dict) else
+                                            () if isinstance(surface, float) else (surface,))):
+        raise check.ArgumentTypeError(f"surface: expected a roughness C (ft), a linveh.terrain.Profile or "
+                                      f"{{'left': Profile, 'right': Profile}}, got {check.fmt(surface)}")
+    check_run_options(st, **{k: v for k, v in run_kwargs.items() if k in _ELEMENT_OPTIONS})
     t = h * np.arange(nsamp)
-    rng = np.random.default_rng(seed)
-    zr, vr, info = road_inputs(st, V, t, surface, rng=rng, generator=generator)
+    rng = check.rng(seed, "seed")
+    stride = int(round(dto / h))
+    i0 = int(math.ceil(disc / h - 1e-9))
+    i0 += (-i0) % stride if stride > 1 else 0
+    idx = np.arange(i0, nsamp, stride)
+    # "spectral" road: periodic with the kept record's length (one period of the steady state)
+    zr, vr, info = road_inputs(st, V, t, surface, rng=rng, generator=generator, f_max_hz=0.5 / dto,
+                               period_s=idx.size * stride * h)
     sim = run(st, t, zr, vr, soil=sp, speed_mph=V, lift_off=lift_off, dt_int=h, **run_kwargs)
     notes = []
     outputs = sim.outputs
     if method == "ivp":
         unsupported = sorted(set(run_kwargs) - _IVP_OPTIONS)
         if unsupported:
-            raise ValueError(f"method: 'ivp' supports {sorted(_IVP_OPTIONS)}, not {unsupported}")
+            raise check.ArgumentError(f"method: 'ivp' supports {sorted(_IVP_OPTIONS)}, not {unsupported}")
         from .nlsys import vehicle_nlsys
         sysn = vehicle_nlsys(st, sp, V, lift_off=lift_off, **run_kwargs)
         U = [zr, vr]
@@ -158,10 +214,6 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
                                   "- try method='fast' or check the parameters")
         outputs = {k: y[i] for i, k in enumerate(st.outputs)}
         notes.append(f"ivp: solve_ivp message: {resp.message}")
-    stride = int(round(dto / h))
-    i0 = int(math.ceil(disc / h - 1e-9))
-    i0 += (-i0) % stride if stride > 1 else 0
-    idx = np.arange(i0, nsamp, stride)
     names = list(st.outputs)
     Y = np.array([outputs[k][idx] for k in names])
     out = control.TimeResponseData(t[idx], Y, output_labels=names, issiso=False,
@@ -171,6 +223,7 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     out.speed_mph = V
     out.soil = sp
     out.surface_info = info
+    out.road = surface              # the road input as given (C or profile(s)), e.g. for linveh.io.save_run
     out.notes = notes
     out.separation_fraction = {tn: float(sim.separated[i, idx].mean()) for i, tn in enumerate(st.tires)}
     rmsd = {k: float(np.sqrt(np.mean(outputs[k][idx] ** 2))) for k in names}
@@ -209,7 +262,7 @@ def _attach_statistics(out, names, Y, dt_s):
 
     def _series(channel):
         if channel not in rows:
-            raise ValueError(f"channel: expected one of {names}, got {channel!r}")
+            raise check.ArgumentError(f"channel: expected one of {names}, got {channel!r}")
         return rows[channel]
 
     def psd(channel, nperseg=None):

@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+from .._validate import ArgumentError, fmt
 from ..data import seed_values as sv
 
 __all__ = ["SoilParams", "table_2_check", "E_MID_LB_FT2"]
@@ -64,16 +65,19 @@ class SoilParams:
     rt_in: float
     source: str = ""
 
+    #: The numeric fields (lb·s²/in, lb·s/in, lb/in, lb/in, in).
+    FIELDS = ("m_e", "c_s", "P", "R", "rt_in")
+
     def __post_init__(self):
-        for k in ("m_e", "c_s", "P", "R", "rt_in"):
+        for k in self.FIELDS:
             v = getattr(self, k)
-            if not (isinstance(v, (int, float)) and math.isfinite(v)):
-                raise ValueError(f"SoilParams.{k}: expected a finite number, got {v!r}")
+            if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v)):
+                raise ArgumentError(f"SoilParams.{k}: expected a finite number, got {fmt(v)}")
         if self.m_e <= 0 or self.P <= 0 or self.R <= 0 or self.rt_in <= 0 or self.c_s < 0:
-            raise ValueError("SoilParams: expected m_e > 0 lb·s²/in, c_s >= 0 lb·s/in, "
+            raise ArgumentError("SoilParams: expected m_e > 0 lb·s²/in, c_s >= 0 lb·s/in, "
                              f"P > 0 and R > 0 lb/in, rt_in > 0 in; got {self}")
         if self.R < self.P:
-            raise ValueError(f"SoilParams: expected R >= P (recovery stiffer than consolidation), "
+            raise ArgumentError(f"SoilParams: expected R >= P (recovery stiffer than consolidation), "
                              f"got R={self.R} lb/in < P={self.P} lb/in")
 
     @property
@@ -96,7 +100,7 @@ class SoilParams:
             Young's modulus (lb/ft²), default the middle of Table B-3.
         """
         if vehicle not in ("trailer", "truck"):
-            raise ValueError(f"vehicle: expected 'trailer' or 'truck', got {vehicle!r}")
+            raise ArgumentError(f"vehicle: expected 'trailer' or 'truck', got {vehicle!r}")
         b3 = sv.TABLE_B3
         rho = b3["rho_lb_s2_ft4"]
         nu = b3["poisson"]

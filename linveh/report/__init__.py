@@ -7,17 +7,24 @@ and one more entry here.
 
 from __future__ import annotations
 
+import datetime
 import importlib
 import json
-import shutil
+import multiprocessing as mp
+import os
+import platform
+import sys
 import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
+
+from linveh.outputs import RUN_LOG, OwnedFolder
 
 from .core import Context, Figure, Table
 
-__all__ = ["write_report", "SECTIONS", "MARKER"]
+__all__ = ["write_report", "check_sections", "SECTIONS", "MARKER", "RUN_LOG", "SectionError"]
 
-#: Section modules, in report order (module name under linveh.report).
+#: Section modules, in report order (module name under linveh.report; a dotted name is imported as given).
 SECTIONS = ["terrain", "models", "frequency", "timedomain", "shake", "diagnosis"]
 
 #: File that marks a folder as written by ``linveh report``.
@@ -46,85 +53,213 @@ def _findings_lines(built) -> list:
     return lines
 
 
-def _check_outdir(outdir: Path, force: bool):
-    if outdir.exists():
-        if not outdir.is_dir():
-            raise FileExistsError(f"--out {outdir}: exists and is not a folder")
-        if any(outdir.iterdir()):
-            if not (outdir / MARKER).exists() and not force:
-                raise FileExistsError(
-                    f"--out {outdir}: folder exists, is not empty and was not written by "
-                    f"'linveh report'; refusing to overwrite it (pass --force to write anyway)")
+class SectionError(RuntimeError):
+    """A report section failed while building (names the section; the cause is chained)."""
 
 
-def write_report(outdir="reports", force=False, sections=None, quick=False) -> Path:
-    """Write the report (Markdown index, PNG figures, CSV tables) into ``outdir``.
+def check_sections(sections) -> list:
+    """The section names to build, in report order as given; ``ValueError`` naming unknown ones.
 
     Parameters
     ----------
-    outdir : path
-        Output folder (created). A non-empty folder not written by linveh is
-        refused unless ``force``.
-    force : bool
-        Write into a folder that linveh did not write.
-    sections : list of str, optional
-        Subset of :data:`SECTIONS`.
-    quick : bool
-        Shorter simulations (for tests); the numbers are then noisier.
-
-    Returns
-    -------
-    Path of ``index.md``.
+    sections : iterable of str or None
+        Names from :data:`SECTIONS` (None: all).
     """
-    outdir = Path(outdir)
-    _check_outdir(outdir, force)
-    outdir.mkdir(parents=True, exist_ok=True)
-    for sub in ("figures", "tables"):
-        if (outdir / MARKER).exists() and (outdir / sub).is_dir():
-            shutil.rmtree(outdir / sub)
-    ctx = Context(outdir=outdir, quick=quick)
-    names = SECTIONS if sections is None else list(sections)
-    unknown = [n for n in names if n not in SECTIONS]
-    if unknown:
-        raise ValueError(f"sections: unknown {unknown}; known: {SECTIONS}")
-    built = []
-    t0 = time.perf_counter()
-    for name in names:
-        try:
-            mod = importlib.import_module(f"linveh.report.{name}")
-        except ModuleNotFoundError as e:
-            if e.name == f"linveh.report.{name}":
-                ctx.progress(f"section {name}: not available in this version")
-                continue
-            raise
-        ctx.progress(f"section {name} ...")
+    if sections is None:
+        return list(SECTIONS)
+    if isinstance(sections, str):
+        sections = [sections]
+    try:
+        names = list(sections)
+    except TypeError:
+        raise ValueError(f"--sections: expected section names, got {sections!r}") from None
+    bad = [n for n in names if not isinstance(n, str) or n not in SECTIONS]
+    if bad:
+        raise ValueError(f"--sections: unknown {', '.join(map(str, bad))}; choose from {' '.join(SECTIONS)}")
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ValueError(f"--sections: {', '.join(dup)} given twice")
+    return names
+
+
+def check_jobs(jobs, n_sections) -> int:
+    """Number of worker processes: ``jobs`` (int >= 1) or None (the CPU count), capped at ``n_sections``."""
+    if jobs is None:
+        jobs = os.cpu_count() or 1
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"--jobs: expected a whole number >= 1, got {jobs!r}")
+    return max(1, min(jobs, n_sections))
+
+
+#: Relative build times of the sections (a parallel run on the 2-core machine, ordering only) that
+#: order the parallel schedule, longest first, when no earlier run log exists.
+_TYPICAL_S = {"diagnosis": 14.0, "shake": 7.6, "timedomain": 5.8, "frequency": 2.5, "models": 1.4,
+              "terrain": 0.8}
+
+
+def _schedule(names, outdir: Path) -> list:
+    """``names`` longest first, by the previous run log's section times (else :data:`_TYPICAL_S`)."""
+    last = {}
+    try:
+        log = json.loads((outdir / RUN_LOG).read_text())
+        last = {k: float(v) for k, v in log.get("section_seconds", {}).items()}
+    except (OSError, ValueError, TypeError, AttributeError):
+        pass
+    return sorted(names, key=lambda n: -last.get(n, _TYPICAL_S.get(n, 1.0)))
+
+
+def _build_section(name, outdir, quick, t0, label):
+    """Build one section into ``outdir``; returns ``(section or None, seconds, timings)``.
+
+    Runs in the parent process (serial) or in a worker process (parallel).
+    """
+    modname = name if "." in name else f"linveh.report.{name}"
+    try:
+        mod = importlib.import_module(modname)
+    except ModuleNotFoundError as e:
+        if e.name == modname:
+            return None, 0.0, {}
+        raise
+    ctx = Context(outdir=Path(outdir), quick=quick, label=label, t0=t0)
+    ctx.progress("started" if label else f"section {name} ...")
+    t1 = time.time()
+    try:
         sec = mod.build(ctx)
-        built.append(sec)
+    except Exception as e:
+        raise SectionError(f"section {name} failed: {type(e).__name__}: {e}") from e
+    el = time.time() - t1
+    ctx.progress(f"built in {el:.1f} s" if label else f"section {name} built in {el:.1f} s")
+    return sec, el, dict(ctx.timings)
+
+
+def _worker_init():
+    """Worker processes draw with Agg. (BLAS threads are left as in a serial run: the same
+    numbers to the last digit, whether a section is built here or in the parent.)"""
+    os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+def _build_all(names, staging: Path, quick, jobs, t0, order):
+    """Build the sections (serially, or in ``jobs`` spawned worker processes); results in ``names`` order."""
+    results = {}
+    if jobs <= 1:
+        for name in names:
+            results[name] = _build_section(name, staging, quick, t0, None)
+        return results
+    ctx = mp.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=_worker_init) as pool:
+        futs = {pool.submit(_build_section, n, str(staging), quick, t0, n): n for n in order}
+        try:
+            for fut in as_completed(futs):
+                results[futs[fut]] = fut.result()
+        except BaseException:
+            # a section failed (or Ctrl-C): stop the others now rather than after their build
+            for proc in list(getattr(pool, "_processes", {}).values()):
+                proc.terminate()
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise
+    return results
+
+
+def _index_lines(built) -> list:
     lines = ["# linveh report: reproduction of NASA CR-1399 (1969)", "",
              "Generated by `linveh report`. Each table sets linveh's value beside the seed's "
              "printed value and their ratio; CSV copies are in `tables/`, figures in `figures/`.",
              "", "## Contents", ""]
     for i, sec in enumerate(built, 1):
-        anchor = _anchor(sec.title)
-        lines.append(f"{i}. [{sec.title}](#{anchor})")
+        lines.append(f"{i}. [{sec.title}](#{_anchor(sec.title)})")
     lines.append("")
     lines += _findings_lines(built)
     for sec in built:
         lines += [f"## {sec.title}", ""]
         for item in sec.items:
             if isinstance(item, Table):
-                item.write_csv(ctx.tabledir)
                 lines += [f"**{item.title}** (`tables/{item.name}.csv`)", "", item.markdown(), ""]
                 if item.notes:
                     lines += [item.notes, ""]
             elif isinstance(item, Figure):
-                lines += [f"![{item.caption}]({item.path})", "", f"*{item.caption}*", ""]
+                lines += [f"![{item.caption}]({Path(item.path).as_posix()})", "", f"*{item.caption}*", ""]
             else:
                 lines += [str(item), ""]
+    return lines
+
+
+def write_report(outdir="reports", force=False, sections=None, quick=False, jobs=1) -> Path:
+    """Write the report (Markdown index, PNG figures, CSV tables) into ``outdir``.
+
+    Every argument is checked before the disk is touched. The sections are built into a
+    staging folder inside ``outdir`` and moved into place at the end (an interrupted or
+    failed run leaves the previous report whole). The marker :data:`MARKER` lists every
+    file written with its SHA-256; a later run deletes or overwrites only those files, and
+    only while unchanged (:class:`linveh.outputs.OwnedFolder`). Timings, the date and the
+    machine go to the run log ``.linveh-run.json`` beside it (keep it out of version control):
+    on the same machine and versions a re-run reproduces every other file byte for byte.
+
+    Parameters
+    ----------
+    outdir : path
+        Output folder; its parent must exist. A non-empty folder not written by
+        ``linveh report`` is refused unless ``force``.
+    force : bool
+        Write into a folder that ``linveh report`` did not write, and overwrite files of
+        the same name that it did not write (or that changed since). Other files are left
+        alone and listed on stderr.
+    sections : list of str, optional
+        Subset of :data:`SECTIONS` (default all).
+    quick : bool
+        Shorter simulations (for tests); the numbers are then noisier.
+    jobs : int or None
+        Worker processes building sections in parallel (spawned; None: the CPU count).
+        1 builds in this process.
+
+    Returns
+    -------
+    Path of ``index.md``.
+
+    Raises
+    ------
+    ValueError
+        Unknown section, bad ``jobs``, or an output path that cannot be written
+        (:class:`linveh.outputs.OutputPathError`).
+    FileExistsError
+        Writing would overwrite a file that ``linveh report`` did not write
+        (:class:`linveh.outputs.OwnershipError`).
+    SectionError
+        A section failed while building (nothing was changed in ``outdir``).
+    """
+    names = check_sections(sections)
+    jobs = check_jobs(jobs, len(names))
+    outdir = Path(outdir)
+    folder = OwnedFolder(outdir, MARKER, "linveh report", force=force, option="--out").check()
+    order = _schedule(names, outdir)
+    t0 = time.time()
+    staging = folder.stage()
+    try:
+        results = _build_all(names, staging, quick, jobs, t0, order)
+        built, absent = [], []
+        for name in names:
+            sec = results[name][0]
+            if sec is None:
+                absent.append(name)
+                print(f"linveh report: section {name}: not available in this version", file=sys.stderr)
+            else:
+                built.append(sec)
+        for sec in built:
+            for item in sec.items:
+                if isinstance(item, Table):
+                    (staging / "tables").mkdir(exist_ok=True)
+                    item.write_csv(staging / "tables")
+        (staging / "index.md").write_text("\n".join(_index_lines(built)), encoding="utf-8")
+        from linveh import __version__
+        run_log = {"date_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+                   "linveh": __version__, "python": platform.python_version(), "machine": platform.machine(),
+                   "cpu_count": os.cpu_count(), "jobs": jobs, "quick": bool(quick),
+                   "seconds_total": round(time.time() - t0, 2),
+                   "section_seconds": {n: round(results[n][1], 2) for n in names if results[n][0] is not None},
+                   "timings": {n: results[n][2] for n in names if results[n][2]}}
+        folder.commit(info={"sections": [s.title for s in built], "quick": bool(quick)}, run_log=run_log)
+    except BaseException:
+        folder.abort()
+        raise
     index = outdir / "index.md"
-    index.write_text("\n".join(lines))
-    from linveh import __version__
-    (outdir / MARKER).write_text(json.dumps({"linveh": __version__, "sections": [s.title for s in built],
-                                             "seconds": round(time.perf_counter() - t0, 1)}) + "\n")
-    ctx.progress(f"report written: {index}")
+    print(f"[{time.time() - t0:7.1f} s] report written: {index}", file=sys.stderr, flush=True)
     return index

@@ -16,7 +16,9 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["Table", "Figure", "Section", "Context", "ratio", "fmt"]
+from linveh.outputs import PNG_METADATA
+
+__all__ = ["Table", "Figure", "Section", "Context", "ratio", "fmt", "PNG_METADATA"]
 
 
 def fmt(x, digits=4):
@@ -144,11 +146,30 @@ class Section:
 
 @dataclass
 class Context:
-    """What a section builder gets: output folders and a progress printer."""
+    """What a section builder gets: its output folder, a progress printer, a timing log.
+
+    Parameters
+    ----------
+    outdir : Path
+        Folder the section writes into (figures under ``figdir``); during ``linveh report``
+        a staging folder that is moved into place when every section is built.
+    quick : bool
+        Shorter simulations (tests); noisier numbers.
+    label : str, optional
+        Shown in progress lines (the section name when sections run in parallel).
+    t0 : float
+        Start of the run (``time.time()``, s): progress lines show the time since then.
+
+    Timings (s) never go into tables, text or findings (a re-run must reproduce the
+    committed files): record them with :meth:`timing`; ``linveh report`` writes them to the
+    run log (``.linveh-run.json``, not under version control).
+    """
 
     outdir: Path
     quick: bool = False
-    _t0: float = field(default_factory=time.perf_counter)
+    label: str = None
+    t0: float = field(default_factory=time.time)
+    timings: dict = field(default_factory=dict)
 
     @property
     def figdir(self) -> Path:
@@ -163,13 +184,21 @@ class Context:
         return p
 
     def progress(self, msg: str):
-        """Print ``[  12.3 s] msg`` on stderr."""
-        print(f"[{time.perf_counter() - self._t0:7.1f} s] {msg}", file=sys.stderr, flush=True)
+        """Print ``[  12.3 s] msg`` (with the label, if any) on stderr."""
+        lab = f"{self.label}: " if self.label and not str(msg).startswith(self.label) else ""
+        print(f"[{time.time() - self.t0:7.1f} s] {lab}{msg}", file=sys.stderr, flush=True)
+
+    def timing(self, name: str, seconds: float):
+        """Record a timing (``seconds``, s) under ``name`` for the run log; returns ``seconds``."""
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"timing: expected a non-empty name, got {name!r}")
+        self.timings[name] = round(float(seconds), 3)
+        return seconds
 
     def savefig(self, fig, name: str, caption: str) -> Figure:
-        """Save a matplotlib figure as ``figures/<name>.png`` and close it."""
+        """Save a matplotlib figure as ``figures/<name>.png`` (fixed metadata) and close it."""
         import matplotlib.pyplot as plt
         path = self.figdir / f"{name}.png"
-        fig.savefig(path, dpi=90, bbox_inches="tight")
+        fig.savefig(path, dpi=90, bbox_inches="tight", metadata=PNG_METADATA)
         plt.close(fig)
         return Figure(path=Path("figures") / path.name, caption=caption)

@@ -72,7 +72,8 @@ def _ranking_table(name, title, d, notes=""):
 
 
 def _selection_text(d):
-    lines = [f"Baseline discrepancy D = {d.baseline_error:.2f} dB ({d.n_cells} cells; {d.heldout_scheme}). "]
+    lines = [" ".join(d.summary_sentences()) + " ",
+             f"Baseline discrepancy D = {d.baseline_error:.2f} dB ({d.n_cells} cells; {d.heldout_scheme}). "]
     if d.selected:
         lines.append(f"Selected: **{', '.join(d.selected)}**; final D = {d.final_error:.2f} dB in-sample, "
                      f"{d.final_heldout_error:.2f} dB held-out "
@@ -81,7 +82,8 @@ def _selection_text(d):
     else:
         lines.append("Nothing selected: no effect lowered the held-out score by the required margin.")
     for s in d.steps:
-        lines.append(f" Step {s['step']} ({s['candidate']}): {s['score_before']:.2f} → {s['score_after']:.2f} dB, "
+        after = "n/a" if s["score_after"] is None else f"{s['score_after']:.2f}"
+        lines.append(f" Step {s['step']} ({s['action']} {s['candidate']}): {s['score_before']:.2f} → {after} dB, "
                      f"{'accepted' if s['accepted'] else 'rejected'} ({s['why']}).")
     return "".join(lines)
 
@@ -108,22 +110,43 @@ def build(ctx) -> Section:
         "compared, is added to the prediction (linveh.workbench.comparison). The seed did this "
         "by hand (Sections 5–6): its suspects were suspension friction, tire envelopment, left/right profile "
         "correlation, hitch and tow-arm motion, and the soil parameters.")
+    sec.text(
+        "Hypotheses are the catalog's effects *and* the base model's parameters (`parameter:<name>`: a "
+        "stiffness, damping, mass, inertia or geometry of Table D-1/D-3 that may be wrong, bounded ×0.5 … ×2). "
+        "Every remaining hypothesis is refitted on top of the selection at every step, with a backward check; "
+        "what remains is tested against the data's noise (χ² per run and channel, family-wise 1 %), giving the "
+        "verdict: explained, partly explained, not explained, or nothing to explain "
+        "(linveh.workbench.verdict).")
     # --- the seed's Table C-1
+    t_total = 0.0
     for veh in ("trailer", "truck"):
         ctx.progress(f"diagnosis: seed Table C-1, {veh}")
         t0 = time.perf_counter()
         d = diagnose(seed_measurements(veh), progress=ctx.progress)
         el = time.perf_counter() - t0
+        t_total += el
+        caveat = (f"the verdict tests {d.n_cells} RMS values against a stated RMS uncertainty of "
+                  f"{d.rms_uncertainty_db:g} dB (nine numbers cannot estimate their own scatter); with so few "
+                  "numbers any selection is suggestive, and a wrong parameter and a missing effect that move the "
+                  "same RMS values cannot be told apart")
+        alt = (f"; about as good: {', '.join(a['hypothesis'] for a in d.alternatives)}" if d.alternatives else "")
         if d.selected:
-            sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values): the diagnosis selects "
-                        f"**{', '.join(d.selected)}**, lowering the held-out discrepancy from "
-                        f"{d.baseline_error:.2f} to {d.final_heldout_error:.2f} dB "
-                        f"({1 - d.final_heldout_error / d.baseline_error:.0%}); suggestive only, with so few "
-                        "numbers.")
+            sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values), with parameter hypotheses: "
+                        f"verdict **{d.verdict}**; selected **{', '.join(d.selected)}**, the held-out "
+                        f"discrepancy falls from {d.baseline_error:.2f} to {d.final_heldout_error:.2f} dB"
+                        f"{alt}. Caveat: {caveat}.")
         else:
-            sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values): no effect lowers the "
-                        f"held-out discrepancy ({d.baseline_error:.2f} dB) by the required margin.")
+            sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values), with parameter hypotheses: "
+                        f"verdict **{d.verdict}**; no hypothesis lowers the held-out discrepancy "
+                        f"({d.baseline_error:.2f} dB) by the required margin. Caveat: {caveat}.")
         sec.text(f"### Seed Table C-1, {veh}\n\n" + _selection_text(d) + f" ({el:.1f} s)")
+        lc = next((r for r in d.ranking if r.effect == "lane_coherence"), None)
+        if "lane_coherence" in d.selected and lc is not None:    # a second conclusion on lane correlation
+            from .frequency import lane_consistency_note
+            note = lane_consistency_note(float(lc.params["gamma"]), d.n_cells)
+            if note:
+                sec.text(note[0])
+                sec.finding(note[1])
         sec.table(_ranking_table(
             f"diagnosis_seed_{veh}", f"Table C-1 ({veh}): candidate effects ranked by held-out score", d,
             notes=("Fitting few numbers: "
@@ -179,6 +202,7 @@ def build(ctx) -> Section:
         for f in _figures(ctx, d, f"diagnosis_synthetic_{i}", f"synthetic {label}"):
             sec.figure(f)
     sec.table(hid)
+    sec.text(f"Diagnosis time of the seed's Table C-1 sets (both vehicles, every hypothesis): {t_total:.0f} s.")
     hr = hid.records()
     known = [r for r in hr if r["hidden_effect"] != "none (null set)"]
     found = [r for r in known if r["ranked_first"] == r["hidden_effect"]

@@ -174,9 +174,7 @@ def _table_lanes(ctx, sv, predict_rms, got):
                   sv.TABLE_D5["truck"][(surface, speed)][ch], sv.TABLE_C1["truck"][(surface, speed)][ch])
     fmax = {s: float(cs[s].f[-1]) for s in cs}
     # where the correlation sits: mean Re γ below / inside the wavenumbers the band covers at 3 mph
-    om_lo = 0.318 / (3.0 * 5280 / 3600)                           # cycles/ft
-    mean_co = {s: (float(np.mean(cs[s].co[cs[s].f < om_lo])), float(np.mean(cs[s].co[cs[s].f >= om_lo])))
-               for s in cs}
+    om_lo, mean_co = _band_coherence(cs)
     t.notes = (
         "Columns: ρ constant from Table A-5's outer pair (hard .574, soft .285); ρ constant from linveh's "
         f"left-right traces (hard {cs['hard'].rho:.3f}, soft {cs['soft'].rho:.3f}); and the measured coherency "
@@ -196,56 +194,106 @@ def _table_lanes(ctx, sv, predict_rms, got):
     return pair_rows, t, cs
 
 
+#: Linear-frequency zoom of the truck PSD figures (Hz): the wheelbase notches, spaced V/wheelbase
+#: (0.47 Hz at 3 mph), merge into a band on the log axis above about 5 Hz.
+_ZOOM_HZ = (5.0, 12.0)
+
+
+def _wheelbase_in():
+    from linveh.models import structure
+    x = structure("truck").tire_x_in
+    return float(np.max(x) - np.min(x))
+
+
+def _psd_figure(ctx, sv, predict_psd, num, veh, ch, runs, wheelbase_in):
+    """One "after Figure D-n" PSD figure; truck figures get a linear-frequency zoom of the notches."""
+    from matplotlib.figure import Figure
+    from linveh.plotstyle import decade_labels, psd_unit, unit_label
+    from linveh.units import mph_to_in_s
+    zoom = veh == "truck"
+    fig = Figure(figsize=(6.4, 5.6 if zoom else 3.6))
+    axes = fig.subplots(2, 1, height_ratios=[1.25, 1]) if zoom else [fig.add_subplot(1, 1, 1)]
+    ax = axes[0]
+    unit = psd_unit(_UNITS[ch])
+    for k, (surface, speed) in enumerate(runs):
+        C = sv.C_LINEAR[surface]
+        p = predict_psd(C, speed, vehicle=veh)
+        rms = p.rms()[ch]
+        ax.loglog(p.f_hz, p.psd[ch], lw=0.7, color=f"C{k}",
+                  label=f"{surface} (C = {C:g} ft), {speed:g} mph: RMS {rms:.3g} "
+                        f"(seed {sv.TABLE_D5[veh][(surface, speed)][ch]:.3g}) {unit_label(_UNITS[ch])}")
+        if zoom:
+            fz = np.linspace(*_ZOOM_HZ, 1400)
+            pz = predict_psd(C, speed, vehicle=veh, f_hz=fz)
+            axes[1].semilogy(fz, pz.psd[ch], lw=0.8, color=f"C{k}")
+    ax.set_xlabel("frequency (Hz = cps)", fontsize=8)
+    ax.set_ylabel(f"{ch} PSD ({unit})", fontsize=8)
+    ax.set_title(f"after Figure {num}: {veh} {ch} acceleration PSD", fontsize=9)
+    ax.grid(True, which="major", alpha=0.3)
+    ax.legend(fontsize=6.5, loc="lower left")
+    cap = ""
+    if zoom:
+        ax.axvspan(*_ZOOM_HZ, color="0.85", zorder=0, lw=0)
+        az = axes[1]
+        speeds = sorted({v for _, v in runs})
+        spacing = [mph_to_in_s(v) / wheelbase_in for v in speeds]
+        az.set_xlim(*_ZOOM_HZ)
+        az.set_xlabel("frequency (Hz, linear axis)", fontsize=8)
+        az.set_ylabel(f"{ch} PSD ({unit})", fontsize=8)
+        az.set_title(f"zoom {_ZOOM_HZ[0]:g}-{_ZOOM_HZ[1]:g} Hz (shaded above): wheelbase notches every "
+                     + ", ".join(f"{d:.2f} Hz" for d in spacing) + " (V/wheelbase at "
+                     + ", ".join(f"{v:g}" for v in speeds) + " mph)", fontsize=8)
+        az.grid(True, which="major", alpha=0.3)
+        cap = (f" Lower panel: {_ZOOM_HZ[0]:g}-{_ZOOM_HZ[1]:g} Hz on a linear frequency axis (1400 points), "
+               "where the notches of the front-to-rear lag (spacing V/wheelbase, wheelbase "
+               f"{wheelbase_in:g} in) merge into a band on the log axis.")
+    for a in axes:
+        a.tick_params(labelsize=7)
+        decade_labels(a)
+    fig.subplots_adjust(hspace=0.45)
+    return ctx.savefig(fig, f"fig_{num.replace('-', '')}_{veh}_{ch}",
+                       f"After Figure {num}: {veh} {ch} acceleration PSD "
+                       f"({', '.join(f'{s} {v:g} mph' for s, v in runs)}), linveh linear model, "
+                       "uncorrelated left/right tracks. The numbering of D-4..D-11 is our reading." + cap)
+
+
 def _figures(ctx, sv, predict_psd, cs):
     from matplotlib.figure import Figure
-    figs = []
-    for num, veh, ch, runs in _FIGS:
-        fig = Figure(figsize=(6.0, 3.6))
-        ax = fig.add_subplot(1, 1, 1)
-        unit = None
-        for surface, speed in runs:
-            p = predict_psd(sv.C_LINEAR[surface], speed, vehicle=veh)
-            unit = p.units[ch]
-            rms = p.rms()[ch]
-            ax.loglog(p.f_hz, p.psd[ch], label=f"{surface} (C = {sv.C_LINEAR[surface]:g} ft), {speed:g} mph: "
-                      f"RMS {rms:.3g} (seed {sv.TABLE_D5[veh][(surface, speed)][ch]:.3g}) {_UNITS[ch]}")
-        ax.set_xlabel("frequency (Hz = cps)")
-        ax.set_ylabel(f"{ch} PSD ({unit})")
-        ax.set_title(f"after Figure {num}: {veh} {ch} acceleration PSD", fontsize=9)
-        ax.grid(True, which="major", alpha=0.3)
-        ax.legend(fontsize=6.5)
-        figs.append(ctx.savefig(fig, f"fig_{num.replace('-', '')}_{veh}_{ch}",
-                                f"After Figure {num}: {veh} {ch} acceleration PSD "
-                                f"({', '.join(f'{s} {v:g} mph' for s, v in runs)}), linveh linear model, "
-                                "uncorrelated left/right tracks. The numbering of D-4..D-11 is our reading."))
+    from linveh.plotstyle import decade_labels, psd_unit
+    wb = _wheelbase_in()
+    figs = [_psd_figure(ctx, sv, predict_psd, num, veh, ch, runs, wb) for num, veh, ch, runs in _FIGS]
     if cs is None:
         return figs
     # truck PSDs with and without the measured correlation
     fig = Figure(figsize=(6.5, 6.0))
+    axes = fig.subplots(3, 1, sharex=True)
     for i, ch in enumerate(_CH["truck"]):
-        ax = fig.add_subplot(3, 1, i + 1)
+        ax = axes[i]
         for lab, coh in (("uncorrelated", 0.0), ("ρ = .574 (Table A-5)", sv.TABLE_A5["hard"][2]),
                          ("measured γ(Ω)", cs["hard"])):
             p = predict_psd(sv.C_LINEAR["hard"], 3.0, vehicle="truck", coherence=coh)
-            ax.loglog(p.f_hz, p.psd[ch], label=lab)
-        ax.set_ylabel(f"{ch} PSD ({p.units[ch]})", fontsize=8)
+            ax.loglog(p.f_hz, p.psd[ch], lw=0.7, label=lab)
+        ax.set_ylabel(f"{ch} PSD ({psd_unit(_UNITS[ch])})", fontsize=8)
         ax.grid(True, which="major", alpha=0.3)
-        if i == 0:
-            ax.legend(fontsize=7)
-    ax.set_xlabel("frequency (Hz)")
-    fig.tight_layout()
+        ax.tick_params(labelsize=7)
+        decade_labels(ax)
+    axes[-1].set_xlabel("frequency (Hz)")
+    h, lab = axes[0].get_legend_handles_labels()
+    fig.legend(h, lab, loc="upper center", ncol=3, fontsize=7, frameon=False)
+    fig.subplots_adjust(top=0.93, hspace=0.12)
     figs.append(ctx.savefig(fig, "fig_truck_lane_correlation",
                             "Truck acceleration PSDs on the hard surface at 3 mph: uncorrelated tracks (the seed's "
                             "Appendix D), constant ρ = .574, and the measured left/right coherency."))
-    fig = Figure(figsize=(6.0, 3.4))
+    fig = Figure(figsize=(6.0, 3.6))
     ax = fig.add_subplot(1, 1, 1)
     for s in ("hard", "soft"):
-        ax.plot(cs[s].f, cs[s].co, label=f"{s}: co-spectrum (normalized), ρ = {cs[s].rho:.3f}")
+        ax.plot(cs[s].f, cs[s].co, lw=0.9, label=f"{s}: co-spectrum (normalized), ρ = {cs[s].rho:.3f}")
     ax.axhline(0, color="k", lw=0.5)
     ax.set_xlabel("wavenumber Ω (cycles/ft)")
     ax.set_ylabel("Re γ (dimensionless)")
+    ax.set_ylim(-1.05, 1.05)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, frameon=False)
     figs.append(ctx.savefig(fig, "fig_lane_coherency", "Normalized left/right co-spectrum of the seed traces "
                             "(after Tables A-14/A-15), used as the measured coherency γ(Ω)."))
     return figs
@@ -284,12 +332,110 @@ def build(ctx) -> Section:
     ctx.progress("frequency: figures D-3..D-11")
     for fig in _figures(ctx, sv, predict_psd, cs):
         sec.figure(fig)
-    _findings(sec, sv, t5, got, lanes if cs is not None else None)
+    _findings(sec, sv, t5, got, lanes if cs is not None else None, cs)
     _comfort_table(sec, sv)
     return sec
 
 
-def _findings(sec, sv, t5, got, lanes):
+def _band_coherence(cs):
+    """Lowest wavenumber of the band at 3 mph (cycles/ft) and, per surface, the mean Re γ of the traces
+    below it and inside it (up to the traces' resolution)."""
+    om_lo = 0.318 / (3.0 * 5280 / 3600)                           # cycles/ft
+    mean_co = {s: (float(np.mean(cs[s].co[cs[s].f < om_lo])), float(np.mean(cs[s].co[cs[s].f >= om_lo])))
+               for s in cs}
+    return om_lo, mean_co
+
+
+def _lane_verdict(records, cs):
+    """The lane-correlation conclusion from the records of ``table_truck_lane_correlation``.
+
+    Returns a dict: ``max_change`` (largest |RMS with the measured coherency / uncorrelated − 1| over the
+    truck channels and runs), ``roll_rho`` ((min, max) roll scaling with a constant ρ), ``measured_over_linear``
+    (largest Table C-1 roll / uncorrelated linveh roll), ``explains`` (whether the measured coherency could
+    account for the roll over-prediction), ``band_gamma`` ({surface: mean Re γ inside the band at 3 mph}) and
+    ``rho`` ({surface: constant ρ of the traces}).
+    """
+    ch_m = max(abs(r["measured_coherency"] / r["uncorrelated"] - 1) for r in records)
+    roll = [r for r in records if r["channel"] == "roll"]
+    roll_rho = [r[k] / r["uncorrelated"] for r in roll for k in ("rho_A5_outer", "rho_traces")]
+    meas = max(r["seed_measured_C1"] / r["uncorrelated"] for r in roll)
+    _, mean_co = _band_coherence(cs)
+    return dict(max_change=ch_m, roll_rho=(min(roll_rho), max(roll_rho)), measured_over_linear=meas,
+                explains=not meas < 1 - ch_m, band_gamma={s: v[1] for s, v in mean_co.items()},
+                rho={s: float(cs[s].rho) for s in cs})
+
+
+class _Quiet:
+    """Stand-in context without progress output (for :func:`lane_correlation_summary`)."""
+
+    def progress(self, msg):
+        pass
+
+
+def lane_correlation_summary():
+    """The frequency section's lane-correlation verdict, computed afresh (see :func:`_lane_verdict`).
+
+    For other sections (the diagnosis) that must compare their conclusion with this one; the
+    sections may be built in separate processes, so nothing is shared at run time.
+    """
+    from linveh.data import seed_values as sv
+    from linveh.frequency import predict_rms
+    got = {("truck", s, v): predict_rms(sv.C_LINEAR[s], v, vehicle="truck") for s, v in sv.RUNS}
+    _, lanes, cs = _table_lanes(_Quiet(), sv, predict_rms, got)
+    return _lane_verdict(lanes.records(), cs)
+
+
+def lane_consistency_note(gamma_fit, n_values, summary=None):
+    """Markdown note for a section that selects a constant lane coherence (the diagnosis), set against this
+    section's conclusion; ``None`` when the two agree.
+
+    Parameters
+    ----------
+    gamma_fit : float
+        The constant left/right coherency the other section fitted (dimensionless).
+    n_values : int
+        Number of measured values it was fitted to.
+    summary : dict, optional
+        :func:`lane_correlation_summary` (computed if omitted).
+
+    Returns
+    -------
+    (str, str) or None
+        The paragraph and a one-sentence finding.
+    """
+    from linveh.data import seed_values as sv
+    v = summary or lane_correlation_summary()
+    if v["explains"]:
+        return None
+    a5 = sv.TABLE_A5
+    above = [f"{s} {x:.3f}" for s, x in (("hard", a5["hard"][2]), ("soft", a5["soft"][2])) if gamma_fit > x]
+    bg = v["band_gamma"]
+    para = (
+        "**Two sections, two conclusions on lane correlation.** The frequency section (Appendix D, truck lane "
+        "correlation table) finds that lane correlation does not explain the truck's roll over-prediction: with "
+        f"the surveyed traces' own left/right coherency γ(Ω) the truck RMS moves at most {100 * v['max_change']:.0f} % "
+        f"from the uncorrelated prediction, while the measured roll (Table C-1) is at most "
+        f"{v['measured_over_linear']:.2f} × linveh's. This diagnosis selects lane_coherence with a constant γ = {gamma_fit:.2f}. **Believe the "
+        "frequency section on the cause.** It uses the profiles themselves, wavenumber by wavenumber: inside the "
+        f"band the traces' mean Re γ is {bg['hard']:+.2f} (hard) and {bg['soft']:+.2f} (soft); their single ρ "
+        f"({v['rho']['hard']:.2f} hard, {v['rho']['soft']:.2f} soft) comes from waves longer than the band sees. "
+        f"The diagnosis fits one constant γ to {n_values} RMS values of Table C-1 and sees no profile: there γ is "
+        "the one parameter that lowers roll against bounce and pitch, so it absorbs any cause of that pattern "
+        "(suspension friction, the measurement chain, linveh's own departure from Table D-5's truck bounce). "
+        + (f"Its γ = {gamma_fit:.2f} is above the traces' in-band coherence"
+           + (f" and above Table A-5's outer-lane ρ ({', '.join(above)})" if above else "") + ". "
+           if gamma_fit > max(bg.values()) else "")
+        + "Read the selection as \"the measured roll is low relative to bounce and pitch\", not as evidence "
+        "that the lanes are correlated.")
+    finding = (f"Lane correlation, two sections: the diagnosis's lane_coherence (γ = {gamma_fit:.2f}, fitted to "
+               f"{n_values} RMS values) contradicts the frequency section, which finds from the surveyed traces "
+               f"(in-band Re γ {bg['hard']:+.2f} hard, {bg['soft']:+.2f} soft) that lane correlation does not "
+               "explain the roll over-prediction; the frequency section's profile data are the better evidence, "
+               "the selection only says that measured roll is low relative to bounce and pitch.")
+    return para, finding
+
+
+def _findings(sec, sv, t5, got, lanes, cs=None):
     """Key findings from Table D-5, its √C consistency and the lane-correlation table."""
     rec = t5.records()
     tr = max(abs(r["ratio"] - 1) for r in rec if r["vehicle"] == "trailer")
@@ -314,19 +460,16 @@ def _findings(sec, sv, t5, got, lanes):
                 + (", consistent." if consistent else
                    f", so its hard-course truck bounce is inconsistent with its soft one (which linveh "
                    f"matches: ratio {soft_r:.2f}), most likely an error in the seed's entry."))
-    if lanes is None:
+    if lanes is None or cs is None:
         return
-    lr = lanes.records()
-    ch_m = max(abs(r["measured_coherency"] / r["uncorrelated"] - 1) for r in lr)
-    roll = [r for r in lr if r["channel"] == "roll"]
-    roll_rho = [r[k] / r["uncorrelated"] for r in roll for k in ("rho_A5_outer", "rho_traces")]
-    meas = max(r["seed_measured_C1"] / r["uncorrelated"] for r in roll)
+    v = _lane_verdict(lanes.records(), cs)
     sec.finding(f"Left/right lane correlation: with the traces' measured coherency γ(Ω) the truck RMS moves at "
-                f"most {100 * ch_m:.0f} % from the uncorrelated prediction (a constant ρ, from Table A-5 or from the "
-                f"traces, as in the seed's Table A-6 reasoning, would scale roll by {min(roll_rho):.2f}-"
-                f"{max(roll_rho):.2f}, overstating the effect: the correlation sits in waves longer than the "
-                f"band sees), while the measured roll (Table C-1) is at most {meas:.2f} × linveh's: lane "
-                "correlation " + ("does not explain" if meas < 1 - ch_m else "could account for")
+                f"most {100 * v['max_change']:.0f} % from the uncorrelated prediction (a constant ρ, from Table A-5 "
+                f"or from the traces, as in the seed's Table A-6 reasoning, would scale roll by "
+                f"{v['roll_rho'][0]:.2f}-{v['roll_rho'][1]:.2f}, overstating the effect: the correlation sits in "
+                f"waves longer than the band sees), while the measured roll (Table C-1) is at most "
+                f"{v['measured_over_linear']:.2f} × linveh's: lane correlation "
+                + ("could account for" if v["explains"] else "does not explain")
                 + " the linear model's over-prediction of roll.")
 
 

@@ -1,9 +1,11 @@
 """Report section "Linear models" (seed Appendix D, Tables D-1 to D-4).
 
 Parameter tables (Tables D-1, D-3, with sources and linveh's choices), static
-loads beside Table 3, modal tables beside Tables D-2 and D-4, the 15
-road-elevation Bode plots (truck: 4 tires x bounce/pitch/roll; trailer:
-bounce/pitch/wheel) and the truck-trailer coupling check.
+loads beside Table 3, modal tables beside Tables D-2 and D-4, the
+road-elevation Bode figures (one per vehicle: truck bounce/pitch/roll from the
+front and rear tires, the left-right mirror tires being equal by symmetry;
+trailer bounce/pitch/wheel), the table of the 15 transfer functions and the
+truck-trailer coupling check.
 """
 
 from __future__ import annotations
@@ -51,7 +53,8 @@ def _modal_table(vehicle, name, title, seed_table):
 def build(ctx) -> Section:
     """Build the section (see the module docstring)."""
     from ..models import default_params, structure, check_model, output_units, VEHICLES
-    from ..transfer import bode, coupling_check
+    from ..transfer import bode, coupling_check, symmetric_tire_groups
+    from ..plotstyle import unit_label
     from ..data import seed_values as sv
 
     sec = Section("Linear models (Appendix D)")
@@ -156,20 +159,32 @@ def build(ctx) -> Section:
         check.add(v, s.n, len(s.tires), 2 * s.n, bool(check_model(v)))
     sec.table(check)
 
-    ctx.progress("models: 15 Bode plots")
+    ctx.progress("models: Bode figures (one per vehicle)")
     sec.text("Road-elevation frequency responses (magnitude per inch of elevation under one tire, and phase). "
              "Truck tires: fl, fr (front left/right), rl, rr (rear). The seed prints no Bode plots (it "
              "refers to ref. 23 for the truck transfer functions); these are linveh's.")
     f = np.logspace(-1, np.log10(50.0), 500)
-    for vehicle, tires in (("truck", ["fl", "fr", "rl", "rr"]), ("trailer", ["tire"])):
+    for vehicle in ("truck", "trailer"):
         bd = bode(vehicle, f)
-        for tire in tires:
-            for out in bd.outputs:
-                fig = bd.plot(output=out, tire=tire)
-                fig.set_size_inches(5.0, 4.6)
-                sec.figure(ctx.savefig(fig, f"bode_{vehicle}_{out}_{tire}",
-                                       f"Bode: {vehicle} {out} ({bd.units[bd.outputs.index(out)]}) per inch of "
-                                       f"road elevation under tire {tire}"))
+        groups = symmetric_tire_groups(bd)
+        fig = bd.plot(tire=[g[0] for g in groups], labels={g[0]: "tire " + " = ".join(g) for g in groups})
+        sym = ""
+        pairs = [g for g in groups if len(g) > 1]
+        if pairs:
+            i0, i1 = bd.tires.index(pairs[0][0]), bd.tires.index(pairs[0][1])
+            dph = np.abs((bd.phase_deg[:, i1] - bd.phase_deg[:, i0] + 180.0) % 360.0 - 180.0).max(axis=-1)
+            same = [o for o, d in zip(bd.outputs, dph) if d < 90.0]
+            opp = [o for o, d in zip(bd.outputs, dph) if d >= 90.0]
+            sym = (" By the model's left-right symmetry " + " and ".join(" = ".join(g) for g in pairs)
+                   + " in magnitude (equal within 1e-9 on this grid); their phases are "
+                   + (f"equal for {', '.join(same)}" if same else "")
+                   + (" and " if same and opp else "")
+                   + (f"opposite (180° apart) for {', '.join(opp)}" if opp else "")
+                   + ", so one curve is drawn for each pair.")
+        units = ", ".join(f"{o} ({unit_label(u)}/in)" for o, u in zip(bd.outputs, bd.units))
+        sec.figure(ctx.savefig(fig, f"bode_{vehicle}",
+                               f"Bode: {vehicle}, road elevation under each tire to {units}; phase in degrees."
+                               + sym))
 
     tft = Table("road_transfer_functions",
                 "The 15 road-elevation transfer functions (control.TransferFunction, linveh.transfer.road_tfs)",

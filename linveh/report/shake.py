@@ -28,8 +28,6 @@ trailer sweeps.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from linveh.units import G_IN_S2
@@ -100,19 +98,18 @@ def build(ctx) -> Section:
         "separates when the table's downward acceleration exceeds 1 g).")
     quick = bool(getattr(ctx, "quick", False))
     lin_tab = Table("shake_linear_check", "Linear equality: sine simulation vs frequency response (seed sequence)",
-                    ["vehicle", "input", "channel", "n_dwells", "max_gain_diff_pct", "max_phase_diff_deg",
-                     "sim_time_s"],
+                    ["vehicle", "input", "channel", "n_dwells", "max_gain_diff_pct", "max_phase_diff_deg"],
                     notes="Sine simulation with `linveh.nonlinear.core.run` (no friction, tire lift-off on), started "
                           "from the linear steady state, fundamental fitted over whole periods; the frequency "
                           "response is `linveh.transfer.elevation_response`. Tolerance of the tests: 0.5 %.")
     flag_tab = Table("shake_flags", "Amplitude diagnostics of the simulated seed sequences",
                      ["vehicle", "model", "flag", "homogeneous", "levels", "bounce_peak_hz_per_level",
-                      "lift_off_dwells", "sim_time_s"],
+                      "lift_off_dwells"],
                      notes="Flag rule (linveh.shake.diagnostics): a refitted suspension damping that falls from "
                            "the smallest to the largest level by > 10 % and > 3 standard errors -> friction-like; "
                            "a stiffness that rises likewise -> bump-stop-like; neither and the gains overlay "
                            "within 5 % -> consistent with linear. The linear row is diagnosed on the frequency-"
-                           "response gains; its sim_time_s is the sine simulation of the linear check. "
+                           "response gains (lift_off_dwells from the sine simulation of the linear check). "
                            "lift_off_dwells: dwells in which the tire left the shaker (seed: at 1 g 'the trailer "
                            "was close to separating').")
     refit_tab = Table("shake_refit", "Per-level linear refit (equivalent suspension stiffness and damping, per element)",
@@ -125,28 +122,25 @@ def build(ctx) -> Section:
             seq = type(seq)(seq.vehicle, seq.inputs, seq.levels, seq.freqs_hz[::2], seq.note)
         ctx.progress(f"shake: {vehicle}: {seq.n_points} dwells per model")
         lin = run_sequence(seq)
-        t0 = time.perf_counter()
         sim = run_sequence(seq, method="simulate")          # tire lift-off on, as on the real shaker
-        t_sim = time.perf_counter() - t0
         for inp in lin.inputs():
             for ch in lin.channels():
                 a, b = lin.select(input=inp, channel=ch), sim.select(input=inp, channel=ch)
                 dph = (b.phase_deg - a.phase_deg + 180) % 360 - 180
                 lin_tab.add(vehicle, inp, ch, len(a), float(np.max(np.abs(b.gain / a.gain - 1)) * 100),
-                            float(np.max(np.abs(dph))), t_sim)
+                            float(np.max(np.abs(dph))))
         lin.meta["lift_off_dwells"] = sim.meta["lift_off_dwells"]
-        models_ = {"linear": (lin, t_sim)}
+        models_ = {"linear": lin}
         for name, kw in (("friction", dict(susp_friction_lb=FRICTION_LB[vehicle])),
                          ("bump stop", dict(bump_stop=BUMP_STOP[vehicle]))):
-            t0 = time.perf_counter()
             ctx.progress(f"shake: {vehicle}: {name} model")
-            models_[name] = (run_sequence(seq, **kw), time.perf_counter() - t0)
-        for name, (res, dt) in models_.items():
+            models_[name] = run_sequence(seq, **kw)
+        for name, res in models_.items():
             d = diagnose_amplitude(res, vehicle)
             peaks = [f"{r['level']}:{r['input']}:{r['peak_freq_hz']:.2f}" for r in d.resonance_rows
                      if r["channel"] == "bounce"]
             flag_tab.add(vehicle, name, d.flag, d.homogeneous, " ".join(res.levels()), " ".join(peaks),
-                         len(res.meta.get("lift_off_dwells", [])), dt)
+                         len(res.meta.get("lift_off_dwells", [])))
             for r in d.refit_rows:
                 for key, val in r.items():
                     if key.startswith(("k_", "c_")):

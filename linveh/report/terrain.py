@@ -29,6 +29,8 @@ import numpy as np
 
 from linveh import terrain as T
 from linveh.data import seed_values as S
+from linveh.plotstyle import decade_labels
+from linveh.terrain.spikes import interpolate_spikes, isolated_spikes
 from .core import Section, Table, ratio
 
 __all__ = ["build", "a4_profile", "table_a5_pairs", "correlation"]
@@ -103,33 +105,68 @@ def _hard_diagnostics():
                 low=(min(low), max(low)), tot=(min(tot), max(tot)), extra=(min(extra), max(extra)))
 
 
-def _soft_center_despike_diagnostic(threshold_ft=0.15):
-    """Diagnostic only (not adopted): replace single-point jumps (|second difference| > threshold)
-    of the soft centre trace by their neighbours' mean; RMS ratio to Table A-2 over λ."""
-    p = T.seed_profile("soft", "center")
-    z = p.z_ft.copy()
-    idx = np.flatnonzero(np.abs(z[1:-1] - 0.5 * (z[:-2] + z[2:])) > threshold_ft) + 1
-    z[idx] = 0.5 * (p.z_ft[idx - 1] + p.z_ft[idx + 1])
-    q = p.with_heights(z)
-    r = [T.roughness(q, lf).rms_ft / rms for lf, rms, *_ in S.TABLE_A2.values()]
-    return idx.size, min(r), max(r)
+def _table_a2_despiked(p):
+    """Diagnostic variant of Table A-2: the soft centre trace with its isolated spikes interpolated."""
+    sp = isolated_spikes(p)
+    q = interpolate_spikes(p, sp)
+    t = Table("table_A2_despiked", "Table A-2, diagnostic variant: soft centre lane with its isolated "
+              "single-point spikes interpolated (the shipped trace stays as printed)",
+              ["lambda_m", "seed_rms_ft", "rms_ratio_as_printed", "rms_ratio_despiked", "seed_aa_ft",
+               "aa_ratio_as_printed", "aa_ratio_despiked", "seed_rms_over_aa", "rms_over_aa_despiked",
+               "share_of_rms_excess_removed"])
+    shares = []
+    for m, (lf, rms, aa, rat, _C) in S.TABLE_A2.items():
+        r0, r1 = T.roughness(p, lf), T.roughness(q, lf)
+        share = (r0.rms_ft - r1.rms_ft) / (r0.rms_ft - rms) if r0.rms_ft > rms else None
+        if share is not None:
+            shares.append(share)
+        t.add(m, rms, r0.rms_ft / rms, r1.rms_ft / rms, aa, r0.aa_ft / aa, r1.aa_ft / aa, rat, r1.ratio, share)
+    rec = t.records()
+    rng = lambda k: (min(x[k] for x in rec), max(x[k] for x in rec))
+    pos = ", ".join(f"{x:.2f} ({e:+.2f})" for x, e in zip(sp.x_ft, sp.excess_ft))
+    t.notes = (
+        "Definition (linveh.terrain.spikes, decided before comparing): with s the robust scale of the trace's "
+        "first differences (1.4826 × their median absolute deviation), a point is a spike candidate when the "
+        "jumps into and out of it have the same sign and both exceed k·s; an isolated spike is a candidate "
+        "whose neighbours are not candidates. k is the level at which a Gaussian random walk (the seed's "
+        f"P = CΩ⁻² road) of the same length would give {sp.false_alarm:g} false candidates per trace: "
+        f"k = {sp.k:.2f}, s = {sp.scale_ft:.4f} ft. The trace has {sp.n_candidates} candidates, "
+        f"{len(sp)} of them isolated, replaced by the mean of their two neighbours; at x (ft) and height "
+        f"above that mean (ft): {pos}. The larger jumps of the filter-forms note (x ≈ 88.3-88.8, 215.4, "
+        "283.8-284.2 ft) span two or more points and are not isolated spikes. "
+        f"Result: the RMS ratio goes from {rng('rms_ratio_as_printed')[0]:.3f}-{rng('rms_ratio_as_printed')[1]:.3f} "
+        f"to {rng('rms_ratio_despiked')[0]:.3f}-{rng('rms_ratio_despiked')[1]:.3f} over λ = 1-10 m, the AA ratio "
+        f"from {rng('aa_ratio_as_printed')[0]:.3f}-{rng('aa_ratio_as_printed')[1]:.3f} to "
+        f"{rng('aa_ratio_despiked')[0]:.3f}-{rng('aa_ratio_despiked')[1]:.3f}: the isolated spikes explain "
+        f"{100 * min(shares):.0f}-{100 * max(shares):.0f} % of linveh's RMS excess over Table A-2 "
+        "(share_of_rms_excess_removed), not all of it; the small-λ excess that remains sits in multi-point "
+        "features and the digitizing itself. Diagnostic only: the shipped trace, and every other table, use "
+        "the trace as printed.")
+    return t, dict(n=len(sp), rms=rng("rms_ratio_despiked"), share=(min(shares), max(shares)),
+                   rms0=rng("rms_ratio_as_printed"))
 
 
 def _table_a4(ctx):
     t = Table("table_A4", "Table A-4: summary of surface roughness (λ = 16.4040 ft)",
               ["trace", "n_points", "seed_n_points", "rms_ft", "seed_rms_ft", "rms_ratio",
                "aa_ft", "seed_aa_ft", "aa_ratio", "rms_over_aa", "seed_rms_over_aa",
-               "C_ft", "seed_C_ft", "C_ratio", "within_tolerance"])
+               "C_ft", "seed_C_ft", "C_ratio", "within_tolerance", "rms_ratio_fwd_bwd_recursion",
+               "end_handling_spread", "tests_filter"])
     res = []
     for row in S.TABLE_A4:
-        r = T.roughness(a4_profile(row), trim_ft=row["trim_ft"])
+        p = a4_profile(row)
+        r = T.roughness(p, trim_ft=row["trim_ft"])
+        rc = T.roughness(p, trim_ft=row["trim_ft"], method="cascade")
         ok = (_within(r.rms_ft, row["rms_ft"], TOL["rms"]) and _within(r.aa_ft, row["aa_ft"], TOL["aa"])
               and _within(r.ratio, row["ratio"], abs_=TOL["ratio"]) and _within(r.C_ft, row["C_ft"], TOL["C"]))
+        spread = rc.rms_ft / r.rms_ft
         t.add(_a4_label(row), r.n_points, row["n_points"], r.rms_ft, row["rms_ft"], ratio(r.rms_ft, row["rms_ft"]),
               r.aa_ft, row["aa_ft"], ratio(r.aa_ft, row["aa_ft"]), r.ratio, row["ratio"],
-              r.C_ft, row["C_ft"], ratio(r.C_ft, row["C_ft"]), ok)
+              r.C_ft, row["C_ft"], ratio(r.C_ft, row["C_ft"]), ok, ratio(rc.rms_ft, row["rms_ft"]),
+              spread, end_handling_tests_filter(spread))
         res.append((row, r, ok))
     hd = _hard_diagnostics()
+    ends = _end_handling_summary(res, t)
     soft_ok = sum(ok for row, _, ok in res if row["surface"] == "soft")
     hard_ok = sum(ok for row, _, ok in res if row["surface"] == "hard")
     t.notes = (
@@ -152,13 +189,53 @@ def _table_a4(ctx):
         "the excess is at low frequency and common to all four lanes, not in single digitized values. "
         "Removing more low-frequency content after trimming (filtering the 300 ft again, or a quadratic "
         f"fit) gives {hd['extra'][0]:.2f}-{hd['extra'][1]:.2f} times the seed's values: consistent with the seed's residual lacking those "
-        "wavelengths, but which step (if any) the seed used cannot be told from the text.")
-    return t, res, hd
+        "wavelengths, but which step (if any) the seed used cannot be told from the text.\n\n"
+        + ends["note"])
+    return t, res, hd, ends
+
+
+def end_handling_tests_filter(spread, tol=TOL["rms"]):
+    """Whether a Table A-4 row can test the filter: its RMS under the two end handlings the seed's text
+    allows (kernel renormalized at the ends; forward-backward recursion started at the first value)
+    agrees within the RMS tolerance ``tol``; ``spread`` is the ratio of the two RMS values."""
+    return bool(abs(spread - 1.0) <= tol)
+
+
+def _end_handling_summary(res, t):
+    """Ranges of the two end handlings on the 400 ft and centre 300 ft hard rows, and the note."""
+    rec = t.records()
+    full = [x for (row, _, _), x in zip(res, rec) if row["surface"] == "hard" and not row["trim_ft"]]
+    cent = [x for (row, _, _), x in zip(res, rec) if row["surface"] == "hard" and row["trim_ft"]]
+    rng = lambda rows, k: (min(x[k] for x in rows), max(x[k] for x in rows))
+    out = dict(kernel_400=rng(full, "rms_ratio"), recursion_400=rng(full, "rms_ratio_fwd_bwd_recursion"),
+               spread_400=rng(full, "end_handling_spread"), spread_300=rng(cent, "end_handling_spread"),
+               n_untestable=sum(not x["tests_filter"] for x in rec),
+               untestable_are_400=all((not x["tests_filter"]) == (row["surface"] == "hard" and not row["trim_ft"])
+                                      for (row, _, _), x in zip(res, rec)))
+    k4, c4, s3 = out["kernel_400"], out["recursion_400"], out["spread_300"]
+    between = c4[1] < 1.0 < k4[0]
+    out["note"] = (
+        "**The 400 ft rows cannot test the filter.** Their RMS is decided by the filter's end handling, which "
+        "the seed does not define (\"a special zero phase shift, 6 db per octave digital filter\", Reference I "
+        f"not available): the kernel renormalized at the ends (linveh's default) gives {k4[0]:.2f}-{k4[1]:.2f} × "
+        f"the seed's RMS, the forward-backward first-order recursion started at the first value (`cascade`, "
+        f"column rms_ratio_fwd_bwd_recursion) {c4[0]:.2f}-{c4[1]:.2f} ×"
+        + (", and the seed's values lie between the two. " if between else ". ")
+        + "Both have Equation 2's interior response; on the grade of the hard traces they differ by a factor "
+        f"{out['spread_400'][0]:.2f}-{out['spread_400'][1]:.2f} (end_handling_spread = recursion / kernel RMS) "
+        f"over 400 ft, but only {100 * (1 - s3[0]):.1f} % or less over the centre 300 ft, where the seed "
+        "dropped the contaminated ends. tests_filter: the two end handlings agree within the RMS tolerance "
+        f"(±{TOL['rms']:.0%}); {out['n_untestable']} rows fail it"
+        + (", exactly the five 400 ft rows. " if out["untestable_are_400"] and out["n_untestable"] == len(full)
+           else ". ")
+        + "So only the centre 300 ft rows (and the soft rows) compare filters; the 400 ft rows' agreement or "
+        "disagreement says nothing about the filter.")
+    return out
 
 
 def _table_a2():
     p = T.seed_profile("soft", "center")
-    nsp, dlo, dhi = _soft_center_despike_diagnostic()
+    tdes, des = _table_a2_despiked(p)
     t = Table("table_A2", "Table A-2: effect of λ on the estimate of C (soft centre lane, 5 in)",
               ["lambda_m", "lambda_ft", "rms_ft", "seed_rms_ft", "rms_ratio", "aa_ft", "seed_aa_ft",
                "rms_over_aa", "seed_rms_over_aa", "C_ft", "seed_C_ft", "C_ratio",
@@ -170,21 +247,45 @@ def _table_a2():
               and _within(r.ratio, rat, abs_=TOL["ratio"]) and _within(r.C_ft, C, TOL["C"]))
         t.add(m, lf, r.rms_ft, rms, ratio(r.rms_ft, rms), r.aa_ft, aa, r.ratio, rat, r.C_ft, C,
               ratio(r.C_ft, C), ratio(ra.rms_ft, rms), ok)
+    rec = {r["lambda_m"]: r for r in t.records()}
+    mid = [rec[m]["rms_ratio"] - 1 for m in (5, 6, 7, 8)]
+    aa = [r["aa_ft"] / r["seed_aa_ft"] - 1 for r in rec.values()]
     t.notes = ("Same tolerances as Table A-4. `rms_ratio_average_form` is the RMS ratio with the "
                "`average` discrete form (investigation only). linveh's RMS excess over the seed grows as λ "
-               "shrinks (about 16 % at 1 m, 3 % at 5-8 m) and the AA is 6-12 % high at every λ. "
+               f"shrinks ({100 * (rec[1]['rms_ratio'] - 1):.0f} % at 1 m, {100 * min(mid):.0f}-{100 * max(mid):.0f} % "
+               f"at 5-8 m) and the AA is {100 * min(aa):.0f}-{100 * max(aa):.0f} % high at every λ. "
                "Short-wavelength content adds most at small λ: the digitized 5 in trace has single-point "
-               f"jumps of 0.3-0.5 ft (for diagnosis only, replacing the {nsp} points whose second difference "
-               f"exceeds 0.15 ft by their neighbours' mean brings the RMS to {dlo:.2f}-{dhi:.2f} of the seed's "
-               "at every λ; not adopted). The seed's discrete filter form acts in the same direction (the "
-               "`average` form scales the trace by (1+e^(−Δ/λ))/2, 0.94 at λ = 1 m).")
-    return t
+               f"spikes (the diagnostic variant below interpolates its {des['n']} isolated ones: RMS "
+               f"{des['rms'][0]:.2f}-{des['rms'][1]:.2f} of the seed's over λ = 1-10 m; not adopted). The "
+               "seed's discrete filter form acts in the same direction (the `average` form scales the trace by "
+               "(1+e^(−Δ/λ))/2, 0.94 at λ = 1 m).")
+    return t, tdes, des
+
+
+def table_1_lane_check():
+    """Table 1's centre-portion column against Table A-4 (both from ``seed_values``), lane by lane.
+
+    Returns ``{lane: (table_1_C_ft, table_A4_C_ft_same_lane, table_A4_C_ft_from_its_rms)}`` for the
+    hard centre 300 ft (lanes left, trailer, right; Table 1 calls the trailer lane "center") and
+    ``swapped``: True when Table 1's left and right values are Table A-4's right and left ones.
+    """
+    a4 = {row["lane"]: row for row in S.TABLE_A4 if row["surface"] == "hard" and row["trim_ft"]
+          and row["decimate"] == 1}
+    t1 = S.TABLE_1["hard_center300"]
+    out = {}
+    for lane, t1_lane in (("left", "left"), ("trailer", "center"), ("right", "right")):
+        row = a4[lane]
+        out[lane] = (t1[t1_lane], row["C_ft"], T.C_from_variance(row["rms_ft"] ** 2))
+    swapped = (t1["left"] != a4["left"]["C_ft"] and t1["left"] == a4["right"]["C_ft"]
+               and t1["right"] == a4["left"]["C_ft"])
+    return out, swapped
 
 
 def _table_1(a4res):
     t = Table("table_1", "Table 1: surface roughness coefficients C (λ = 5 m)",
-              ["surface", "lane", "C_ft", "seed_C_ft", "C_ratio"])
+              ["surface", "lane", "C_ft", "seed_C_ft", "C_ratio", "seed_A4_C_ft_same_lane"])
     look = {(row["surface"], row["lane"], row["trim_ft"], row["decimate"]): r for row, r, _ in a4res}
+    a4 = {(row["surface"], row["lane"], row["trim_ft"], row["decimate"]): row for row in S.TABLE_A4}
     for surface, key, trim in (("soft", "soft", 0.0), ("hard", "hard", 0.0), ("hard", "hard_center300", 50.0)):
         vals = []
         for lane in ("left", "center", "right"):
@@ -193,14 +294,28 @@ def _table_1(a4res):
             ln = "trailer" if (surface == "hard" and lane == "center") else lane
             r = look[(surface, ln, trim, 1)]
             vals.append(r.C_ft)
-            t.add(key, ln, r.C_ft, seed, ratio(r.C_ft, seed))
+            t.add(key, ln, r.C_ft, seed, ratio(r.C_ft, seed), a4[(surface, ln, trim, 1)]["C_ft"])
         avg = float(np.mean(vals))
-        t.add(key, "average", avg, S.TABLE_1[key]["average"], ratio(avg, S.TABLE_1[key]["average"]))
-    t.notes = ("Table 1's hard 'center' column equals Table A-4's trailer-lane rows (.000149), so it is "
-               "compared with the trailer lane. The seed's Table 1 assigns the centre-portion values to "
-               "lanes differently from Table A-4 (Table 1: left .000019, right .000012; Table A-4: left "
-               ".000012, right .000019); the comparison here follows the lane names of Table 1 and so "
-               "inherits that inconsistency. The hard values disagree for the reason given under Table A-4.")
+        t.add(key, "average", avg, S.TABLE_1[key]["average"], ratio(avg, S.TABLE_1[key]["average"]), None)
+    chk, swapped = table_1_lane_check()
+    lin = {ln: look[("hard", ln, 50.0, 1)].C_ft for ln in ("left", "right")}
+    side = "right" if lin["right"] > lin["left"] else "left"
+    a4_side = "right" if chk["right"][1] > chk["left"][1] else "left"
+    t.notes = (
+        "Table 1's hard 'center' column equals Table A-4's trailer-lane rows (.000149), so it is compared with "
+        "the trailer lane. "
+        + ("**Table 1 swaps left and right in its centre-portion column against Table A-4**: Table 1 prints "
+           f"left {chk['left'][0]:.6f}, right {chk['right'][0]:.6f}; Table A-4 prints left {chk['left'][1]:.6f}, "
+           f"right {chk['right'][1]:.6f} ft (seed_A4_C_ft_same_lane). Table A-4 is consistent with itself: "
+           f"Equation 2 on its own RMS column gives left {chk['left'][2]:.3g}, right {chk['right'][2]:.3g} ft. "
+           f"linveh's traces make the {side} lane the rougher one over the centre 300 ft (C left {lin['left']:.3g}, "
+           f"right {lin['right']:.3g} ft), "
+           + ("as Table A-4 does, so Table 1's centre-portion left/right labels are the likely error. "
+              if side == a4_side else "unlike Table A-4. ")
+           + "The comparison here follows Table 1's lane names as printed (its average is unaffected). "
+           if swapped else
+           "Table 1's centre-portion column agrees lane by lane with Table A-4. ")
+        + "The hard values disagree for the reason given under Table A-4.")
     return t
 
 
@@ -331,6 +446,7 @@ def _figures(ctx, sec):
         ax.set_ylabel("PSD (ft²/(cycle/ft))")
         ax.set_title(f"Figure {num}: PSD of the hard surface centre lane ({cap})", fontsize=9)
         ax.legend(fontsize=8)
+        decade_labels(ax)
         sec.figure(ctx.savefig(fig, f"figure_{num.replace('-', '')}_psd_hard_center_{window}",
                                f"Figure {num}: PSD of the detrended hard centre lane (centre 300 ft, 5 in "
                                f"spacing, λ = 16.404 ft), {cap}; dotted: 0.25 cycle/ft (4 ft) and its "
@@ -347,6 +463,7 @@ def _figures(ctx, sec):
     ax.set_ylabel("PSD (ft²/(cycle/ft))")
     ax.set_title("Figure A-5: PSD of the soft surface centre lane", fontsize=9)
     ax.legend(fontsize=8)
+    decade_labels(ax)
     sec.figure(ctx.savefig(fig, "figure_A5_psd_soft_center",
                            "Figure A-5: PSD of the detrended soft centre lane (Hamming window) with the "
                            "CΩ⁻² line of its C and the filter's low-frequency roll-off."))
@@ -362,7 +479,7 @@ def _figures(ctx, sec):
                                "(the Gaussian with the same mean and standard deviation is the straight line)."))
 
 
-def _findings(sec, a4res, hd, trand, tfilt):
+def _findings(sec, a4res, hd, trand, tfilt, ends):
     """Key findings from the Table A-4 results, the hard-course diagnostics and the random-profile table."""
     def count(surface):
         rows = [ok for row, _, ok in a4res if row["surface"] == surface]
@@ -388,9 +505,16 @@ def _findings(sec, a4res, hd, trand, tfilt):
     full = [r.rms_ft / row["rms_ft"] for row, r, _ in a4res if row["surface"] == "hard" and not row["trim_ft"]]
     cent = [r.rms_ft / row["rms_ft"] for row, r, _ in a4res if row["surface"] == "hard" and row["trim_ft"]]
     if full and cent:
-        verdict = ("**linveh disagrees with the seed**" if h_ok < h_n else "linveh agrees with the seed")
-        sec.finding(f"Hard course: {verdict}: RMS {min(full):.2f}-{max(full):.2f} × the seed's over 400 ft and "
-                    f"{min(cent):.2f}-{max(cent):.2f} × over the centre 300 ft. Most likely reason: the hill's "
+        c_ok = [ok for row, _, ok in a4res if row["surface"] == "hard" and row["trim_ft"]]
+        verdict = ("**linveh disagrees with the seed**" if not all(c_ok) else "linveh agrees with the seed")
+        k4, c4 = ends["kernel_400"], ends["recursion_400"]
+        sec.finding(f"Hard course, 400 ft rows: the RMS depends on the filter's end handling, which the seed does "
+                    f"not define ({k4[0]:.2f}-{k4[1]:.2f} × the seed's with the renormalized kernel, "
+                    f"{c4[0]:.2f}-{c4[1]:.2f} × with the forward-backward recursion started at the first value), "
+                    "so these rows cannot test the filter.")
+        sec.finding(f"Hard course, centre 300 ft: {verdict}: RMS "
+                    f"{min(cent):.2f}-{max(cent):.2f} × the seed's (the recursion's RMS within "
+                    f"{100 * (1 - ends['spread_300'][0]):.1f} % of it). Most likely reason: the hill's "
                     "grade break (x ≈ 150-250 ft) leaves a slow residual that Equation 2's filter cannot remove "
                     f"(50 ft window RMS {hd['win_break'][0]:.3f}-{hd['win_break'][1]:.3f} ft there, "
                     f"{hd['win_other'][0]:.3f}-{hd['win_other'][1]:.3f} ft elsewhere); the seed's detrended "
@@ -473,7 +597,9 @@ def _figure_a14_a15(ctx, sec, cmps):
                 ax.set_xlabel("spatial frequency (cycle/ft)")
             if j == 0:
                 ax.set_ylabel("normalized cross spectral density (dimensionless)", fontsize=7)
-    axes[0, 0].legend(fontsize=6, loc="lower left")
+    h, lab = axes[0, 0].get_legend_handles_labels()
+    fig.legend(h, lab, loc="upper center", ncol=4, fontsize=8, frameon=False)
+    fig.subplots_adjust(top=0.9)
     sec.figure(ctx.savefig(fig, "figure_A14_A15_cross_spectra",
                            "Tables A-14 (soft) and A-15 (hard): normalized co-spectra (blue) and quadrature "
                            "spectra (red) of the lane pairs LR, LT, RT; points: the seed's table values as "
@@ -509,17 +635,24 @@ def build(ctx) -> Section:
     t1.notes = "flagged_points: values marked `repaired` or `interpolated` by the digitization (PROVENANCE.md)."
     sec.table(t1)
     ctx.progress("terrain: Table A-4")
-    t4, a4res, hd = _table_a4(ctx)
+    t4, a4res, hd, ends = _table_a4(ctx)
     sec.table(t4)
     ctx.progress("terrain: Table A-2, Table 1, Table A-5")
-    sec.table(_table_a2())
+    ta2, ta2d, des = _table_a2()
+    sec.table(ta2)
+    sec.table(ta2d)
+    sec.finding(f"Table A-2 (soft centre lane): interpolating its {des['n']} isolated single-point spikes (an "
+                "objective rule, linveh.terrain.spikes) brings linveh's RMS from "
+                f"{des['rms0'][0]:.2f}-{des['rms0'][1]:.2f} to {des['rms'][0]:.2f}-{des['rms'][1]:.2f} × the "
+                f"seed's over λ = 1-10 m: the spikes explain {100 * des['share'][0]:.0f}-{100 * des['share'][1]:.0f} % "
+                "of the excess (diagnostic; the shipped trace stays as printed).")
     sec.table(_table_1(a4res))
     sec.table(_table_a5())
     tfilt = sec.table(_table_filter())
     ctx.progress("terrain: random profiles, ISO 8608")
     trand = sec.table(_table_random(ctx))
     sec.table(_table_iso())
-    _findings(sec, a4res, hd, trand, tfilt)
+    _findings(sec, a4res, hd, trand, tfilt, ends)
     ctx.progress("terrain: Tables A-14/A-15")
     t1415, cmps = _table_a14_a15()
     sec.table(t1415)

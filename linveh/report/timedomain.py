@@ -168,6 +168,7 @@ def _psd_fig(ctx, rand):
     from matplotlib.figure import Figure
     from ..frequency import predict_psd
     from ..stats import welch_psd, constant_q_smooth
+    from ..plotstyle import decade_labels, psd_unit
     cases = [("trailer", "soft-nosoil", 3.0, "soft"), ("trailer", "soft", 3.0, "soft"),
              ("truck", "hard", 3.0, "hard")]
     fig = Figure(figsize=(11, 8))
@@ -198,8 +199,9 @@ def _psd_fig(ctx, rand):
             ax.set_xlim(0.3, 35)
             ax.set_title(f"{veh} {cond} {speed:g} mph: {ch}", fontsize=8)
             ax.set_xlabel("frequency (Hz)", fontsize=7)
-            ax.set_ylabel(f"PSD ({_UNIT[ch]})²/Hz", fontsize=7)
+            ax.set_ylabel(f"PSD ({psd_unit(_UNIT[ch])})", fontsize=7)
             ax.grid(alpha=0.3, which="both")
+            decade_labels(ax)
             rows.append((veh, cond, speed, ch, float(np.sqrt(np.trapezoid(sp.psd, sp.f))),
                          lin.rms((0.05, fs / 2))[ch]))
     axes[0, 0].legend(fontsize=6)

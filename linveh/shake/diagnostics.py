@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from linveh._validate import fmt
 from linveh.shake.result import ShakeResult
 from linveh.shake.sequence import tire_name
 
@@ -100,7 +101,7 @@ def homogeneity(res: ShakeResult, rel_tol: float = 0.05):
     |g/g_ref − 1|, %) and ``overlays`` (bool); the reference level has no row.
     """
     if not rel_tol > 0:
-        raise ValueError(f"rel_tol: expected > 0 (relative tolerance), got {rel_tol!r}")
+        raise ValueError(f"rel_tol: expected > 0 (relative tolerance), got {fmt(rel_tol)}")
     sigma, dof = _within_sigma(res)
     thr = 3 * math.sqrt(2) * sigma if sigma is not None and sigma > 0 else math.log1p(rel_tol)
     levels = res.levels()

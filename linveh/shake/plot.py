@@ -1,14 +1,16 @@
 """Shake-test plots: measured points against model curves (the seed's Figures 10-18).
 
 One column per channel; per driven input two rows, magnitude (gain, log-log) and
-phase (deg, log frequency). Levels are distinguished by colour and marker.
-Phases are unwrapped per curve and shifted by whole turns to start in (-270, 90] deg.
+phase (deg, log frequency, ticks on multiples of 90°). Levels are distinguished by
+colour and marker; the legend sits above the panels. Phases are unwrapped per curve
+and shifted by whole turns to start in (-270, 90] deg.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from linveh.plotstyle import decade_labels, phase_axis, unit_label
 from linveh.shake.result import ShakeResult, CHANNEL_UNITS
 
 __all__ = ["plot_shake"]
@@ -101,7 +103,7 @@ def plot_shake(measured, model=None, *, vehicle=None, channels=None, inputs=None
                            or any(np.isfinite(r.phase_deg).any() for _, r, _ in curves))
     rows_per = 2 if has_phase else 1
     nr, nc = rows_per * len(inps), len(chans)
-    fig = Figure(figsize=(figsize_per_panel[0] * nc, figsize_per_panel[1] * nr), layout="constrained")
+    fig = Figure(figsize=(figsize_per_panel[0] * nc, figsize_per_panel[1] * nr))
     axes = np.array(fig.subplots(nr, nc, squeeze=False, sharex="col"))
     for ii, inp in enumerate(inps):
         for ci, ch in enumerate(chans):
@@ -134,15 +136,25 @@ def plot_shake(measured, model=None, *, vehicle=None, channels=None, inputs=None
             axm.set_yscale("log")
             axm.grid(True, which="both", alpha=0.3)
             axm.set_title(f"input {inp} -> {ch}")
-            axm.set_ylabel(f"gain {ch}, {CHANNEL_UNITS[ch]}")
+            axm.set_ylabel(f"gain {ch}, {unit_label(CHANNEL_UNITS[ch])}")
+            decade_labels(axm)
             if axp is not None:
                 axp.set_xscale("log")
                 axp.grid(True, which="both", alpha=0.3)
-                axp.set_ylabel("phase, deg")
+                phase_axis(axp, "phase, deg")
+                decade_labels(axp)
                 axp.set_xlabel("frequency, Hz")
             else:
                 axm.set_xlabel("frequency, Hz")
-    axes[0, 0].legend(fontsize=7, loc="best")
+    # legend above the panels (off the data); fixed margins instead of a layout engine (cheaper)
+    h, lab = axes[0, 0].get_legend_handles_labels()
+    height = figsize_per_panel[1] * nr
+    ncol = max(1, min(4, len(lab), int(figsize_per_panel[0] * nc / 1.8)))
+    top_in = (0.35 if title else 0.0) + 0.2 * (1 + (len(lab) - 1) // ncol) + 0.45
+    fig.legend(h, lab, loc="upper center", bbox_to_anchor=(0.5, 1 - (0.35 if title else 0.05) / height),
+               ncol=ncol, fontsize=7, frameon=False)
+    fig.subplots_adjust(left=0.8 / (figsize_per_panel[0] * nc), right=1 - 0.15 / (figsize_per_panel[0] * nc),
+                        bottom=0.5 / height, top=1 - top_in / height, wspace=0.3, hspace=0.25)
     if title:
-        fig.suptitle(title)
+        fig.suptitle(title, y=1 - 0.08 / height, va="top")
     return fig

@@ -14,7 +14,11 @@ the columns ``level,input,freq_hz,input_disp_pp_in,channel,gain`` and optionally
 * ``phase_deg`` – phase of the output acceleration relative to the input
   acceleration, degrees (optional; empty cells allowed, read as NaN).
 
-Extra columns are an error (nothing is silently dropped).
+Extra columns are an error (nothing is silently dropped). The file is read by
+linveh's one strict CSV reader (:mod:`linveh.io.csvread`: UTF-8 with or without
+BOM, size limits, strict numbers, blank lines refused); values must lie within
+the ranges of :data:`linveh.io.manifest.LIMITS` and a (level, input, freq_hz,
+channel) must not repeat (:func:`read_shake_csv`).
 """
 
 from __future__ import annotations
@@ -25,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["ShakeResult", "CSV_COLUMNS", "CHANNELS", "INPUTS", "CHANNEL_UNITS"]
+__all__ = ["ShakeResult", "read_shake_csv", "CSV_COLUMNS", "CHANNELS", "INPUTS", "CHANNEL_UNITS"]
 
 CSV_COLUMNS = ("level", "input", "freq_hz", "input_disp_pp_in", "channel", "gain")
 OPTIONAL_COLUMNS = ("phase_deg",)
@@ -169,70 +173,9 @@ class ShakeResult:
 
     @classmethod
     def from_csv(cls, path) -> "ShakeResult":
-        """Read a shake CSV; errors name the file, the row (1 = header) and the column."""
-        path = Path(path)
-        if not path.is_file():
-            raise ValueError(f"path: {path} is not a file")
-        with path.open(newline="") as fh:
-            rows = list(csv.reader(fh))
-        if not rows:
-            raise ValueError(f"{path}: empty file; expected a header {','.join(CSV_COLUMNS)}[,phase_deg]")
-        header = [h.strip() for h in rows[0]]
-        missing = [c for c in CSV_COLUMNS if c not in header]
-        if missing:
-            raise ValueError(f"{path}, row 1 (header): missing column(s) {', '.join(missing)}; "
-                             f"expected {','.join(CSV_COLUMNS)}[,phase_deg]")
-        extra = [c for c in header if c not in CSV_COLUMNS + OPTIONAL_COLUMNS]
-        if extra:
-            raise ValueError(f"{path}, row 1 (header): unknown column(s) {', '.join(extra)}; "
-                             f"expected only {','.join(CSV_COLUMNS + OPTIONAL_COLUMNS)}")
-        dup = [c for c in set(header) if header.count(c) > 1]
-        if dup:
-            raise ValueError(f"{path}, row 1 (header): duplicated column(s) {', '.join(dup)}")
-        col = {c: header.index(c) for c in header}
-        out = {c: [] for c in CSV_COLUMNS + OPTIONAL_COLUMNS}
-        for r, row in enumerate(rows[1:], start=2):
-            if not any(cell.strip() for cell in row):
-                continue  # blank line
-            if len(row) != len(header):
-                raise ValueError(f"{path}, row {r}: {len(row)} cells, header has {len(header)}")
-            cell = {c: row[i].strip() for c, i in col.items()}
-            for c in ("level",):
-                if not cell[c]:
-                    raise ValueError(f"{path}, row {r}, column {c}: empty; expected a level label")
-            if cell["input"] not in INPUTS:
-                raise ValueError(f"{path}, row {r}, column input: {cell['input']!r}; expected one of {INPUTS}")
-            if cell["channel"] not in CHANNELS:
-                raise ValueError(f"{path}, row {r}, column channel: {cell['channel']!r}; expected one of {CHANNELS}")
-            for c in ("freq_hz", "input_disp_pp_in", "gain"):
-                try:
-                    v = float(cell[c])
-                except ValueError:
-                    raise ValueError(f"{path}, row {r}, column {c}: {cell[c]!r} is not a number") from None
-                if not (np.isfinite(v) and v > 0):
-                    raise ValueError(f"{path}, row {r}, column {c}: {cell[c]!r}; expected a finite number > 0")
-                out[c].append(v)
-            if "phase_deg" in cell and cell["phase_deg"] != "":
-                try:
-                    ph = float(cell["phase_deg"])
-                except ValueError:
-                    raise ValueError(f"{path}, row {r}, column phase_deg: {cell['phase_deg']!r} "
-                                     f"is not a number (leave the cell empty if unknown)") from None
-                if not np.isfinite(ph):
-                    raise ValueError(f"{path}, row {r}, column phase_deg: {cell['phase_deg']!r}; expected finite")
-            else:
-                ph = np.nan
-            out["phase_deg"].append(ph)
-            for c in ("level", "input", "channel"):
-                out[c].append(cell[c])
-        if not out["gain"]:
-            raise ValueError(f"{path}: no data rows after the header")
-        inp = set(out["input"])
-        if "tire" in inp and len(inp) > 1:
-            raise ValueError(f"{path}, column input: mixes the trailer input 'tire' with truck inputs {sorted(inp - {'tire'})}")
-        return cls(np.array(out["level"], object), np.array(out["input"], object), np.array(out["freq_hz"]),
-                   np.array(out["input_disp_pp_in"]), np.array(out["channel"], object), np.array(out["gain"]),
-                   np.array(out["phase_deg"]), meta={"source": str(path)})
+        """Read a shake CSV strictly (see :func:`read_shake_csv`); errors name the file, the row
+        (1 = header) and the column."""
+        return read_shake_csv(path)
 
     # ---------------------------------------------------------------- helpers
     def plot(self, model=None, **kw):
@@ -248,3 +191,59 @@ class ShakeResult:
     def __repr__(self):
         return (f"ShakeResult({len(self)} rows, levels={self.levels()}, inputs={self.inputs()}, "
                 f"channels={self.channels()})")
+
+
+def read_shake_csv(path, label=None, vehicle=None, inputs=INPUTS, channels=CHANNELS, follow_links=True):
+    """Read a shake CSV with the one strict reader of linveh (:func:`linveh.io.csvread.read_table`).
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+    label : str, optional
+        File name used in messages (default ``str(path)``).
+    vehicle : str, optional
+        Vehicle named in messages about inputs and channels.
+    inputs, channels : sequence of str
+        Accepted ``input`` and ``channel`` values (default: every vehicle's).
+    follow_links : bool
+        See :func:`linveh.io.csvread.read_bytes`.
+
+    Returns
+    -------
+    ShakeResult
+
+    Raises
+    ------
+    linveh.io.MeasurementError
+        A ``ValueError`` naming file, row (1 = header) and column: encoding, size,
+        header, ragged or blank rows, bad or out-of-range numbers (ranges of
+        :data:`linveh.io.manifest.LIMITS`: ``freq_hz``, ``input_disp_pp_in``,
+        ``gain``, ``phase_deg``), unknown input or channel, a repeated
+        (level, input, freq_hz, channel) row.
+    """
+    from linveh.io.csvread import MeasurementError, read_table
+    from linveh.io.manifest import LIMITS
+    name = label or str(path)
+    of = f" of the {vehicle}" if vehicle else ""
+    limits = {"freq_hz": LIMITS["shake_freq_hz"], "input_disp_pp_in": LIMITS["input_disp_pp_in"],
+              "gain": LIMITS["gain"], "phase_deg": LIMITS["phase_deg"]}
+    _, d, _ = read_table(path, required=CSV_COLUMNS, optional=OPTIONAL_COLUMNS,
+                         numeric=("freq_hz", "input_disp_pp_in", "gain", "phase_deg"),
+                         positive=("freq_hz", "input_disp_pp_in", "gain"), blank_ok=("phase_deg",),
+                         label=name, limits=limits, follow_links=follow_links,
+                         choices={"input": (tuple(inputs), f"an input{of}"),
+                                  "channel": (tuple(channels), f"a channel{of}")},
+                         unique=("level", "input", "freq_hz", "channel"))
+    inp = set(d["input"])
+    if "tire" in inp and len(inp) > 1:
+        raise MeasurementError(f"mixes the trailer input 'tire' with truck inputs {sorted(inp - {'tire'})}",
+                               name, None, "input")
+    n = len(d["gain"])
+    phase = d["phase_deg"] if "phase_deg" in d else np.full(n, np.nan)
+    try:
+        return ShakeResult(np.array(d["level"], object), np.array(d["input"], object), d["freq_hz"],
+                           d["input_disp_pp_in"], np.array(d["channel"], object), d["gain"], phase,
+                           meta={"source": str(path)})
+    except ValueError as exc:
+        raise MeasurementError(str(exc), name) from None

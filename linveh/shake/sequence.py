@@ -22,12 +22,13 @@ accepted; results carry the CSV spelling.
 
 from __future__ import annotations
 
-import math
+import numbers
 import re
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from linveh._validate import ArgumentError, fmt, in_range
 from linveh.units import G_IN_S2
 
 __all__ = ["ShakeLevel", "parse_level", "ShakeSequence", "seed_test_sequence",
@@ -41,11 +42,12 @@ TIRE_TO_CSV = {v: k for k, v in CSV_TO_TIRE.items()}
 
 def tire_name(name: str) -> str:
     """Shake-CSV or linveh input name -> linveh tire name (``rf`` -> ``fr``)."""
-    if name in CSV_TO_TIRE:
+    if isinstance(name, str) and name in CSV_TO_TIRE:
         return CSV_TO_TIRE[name]
-    if name in TIRE_TO_CSV:
+    if isinstance(name, str) and name in TIRE_TO_CSV:
         return name
-    raise ValueError(f"input: expected one of {sorted(set(CSV_TO_TIRE) | set(TIRE_TO_CSV))}, got {name!r}")
+    raise ArgumentError(f"input: expected one of {', '.join(sorted(set(CSV_TO_TIRE) | set(TIRE_TO_CSV)))}, "
+                        f"got {fmt(name)}")
 
 
 def csv_input_name(name: str) -> str:
@@ -64,9 +66,9 @@ class ShakeLevel:
         acceleration ceiling; ``"accel"``: constant peak-to-peak acceleration
         ``value`` (g).
     value : float
-        in (``disp``) or g (``accel``), peak to peak, > 0.
+        in (``disp``) or g (``accel``), peak to peak, 1e-6 to 100 (``LEVEL_LIMITS``).
     ceiling_g_peak : float
-        ``disp`` only: acceleration ceiling, g **peak** (default 1.0, the seed's
+        ``disp`` only: acceleration ceiling, g **peak**, > 0 (default 1.0, the seed's
         "one g level"; ``inf`` for none).
     label : str
         Text label used in the CSV ``level`` column (default ``"0.1in"`` / ``"0.3g"``).
@@ -78,12 +80,13 @@ class ShakeLevel:
     label: str = ""
 
     def __post_init__(self):
-        if self.kind not in ("disp", "accel"):
-            raise ValueError(f"ShakeLevel kind: expected 'disp' or 'accel', got {self.kind!r}")
-        if not (isinstance(self.value, (int, float)) and math.isfinite(self.value) and self.value > 0):
-            raise ValueError(f"ShakeLevel value: expected a finite number > 0, got {self.value!r}")
-        if not self.ceiling_g_peak > 0:
-            raise ValueError(f"ShakeLevel ceiling_g_peak: expected > 0, got {self.ceiling_g_peak!r}")
+        if not isinstance(self.kind, str) or self.kind not in ("disp", "accel"):
+            raise ArgumentError(f"level: ShakeLevel kind expected 'disp' or 'accel', got {fmt(self.kind)}")
+        unit = "in p-p" if self.kind == "disp" else "g p-p"
+        object.__setattr__(self, "value", in_range(self.value, "ShakeLevel value", LEVEL_LIMITS, unit))
+        c = self.ceiling_g_peak
+        if isinstance(c, (bool, str)) or not isinstance(c, numbers.Real) or not c > 0:
+            raise ArgumentError(f"ceiling_g_peak: expected a number > 0 g (or inf), got {fmt(c)}")
         if not self.label:
             unit = "in" if self.kind == "disp" else "g"
             object.__setattr__(self, "label", f"{self.value:g}{unit}")
@@ -108,7 +111,10 @@ class ShakeLevel:
         return float(self.value)
 
 
-_LEVEL_RE = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(in|g)\s*(?:pp|p-p)?\s*$")
+#: Accepted level sizes: peak-to-peak displacement (in) or acceleration (g).
+LEVEL_LIMITS = (1e-6, 100.0)
+
+_LEVEL_RE = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(in|g)\s*(?:pp|p-p)?\s*$", re.ASCII)
 
 
 def parse_level(level, ceiling_g_peak: float = 1.0) -> ShakeLevel:
@@ -129,8 +135,8 @@ def parse_level(level, ceiling_g_peak: float = 1.0) -> ShakeLevel:
         if m:
             kind = "disp" if m.group(2) == "in" else "accel"
             return ShakeLevel(kind, float(m.group(1)), ceiling_g_peak=ceiling_g_peak, label=level.strip())
-    raise ValueError(f"level: expected a ShakeLevel or a string like '0.1in' (peak-to-peak displacement, in) "
-                     f"or '0.3g' (peak-to-peak acceleration, g), got {level!r}")
+    raise ArgumentError(f"level: expected a ShakeLevel or a string like '0.1in' (peak-to-peak displacement, in) "
+                        f"or '0.3g' (peak-to-peak acceleration, g), got {fmt(level)}")
 
 
 @dataclass(frozen=True)
@@ -192,4 +198,4 @@ def seed_test_sequence(vehicle: str) -> ShakeSequence:
         return ShakeSequence("truck", tuple(st["truck_inputs"]), levels, np.array(TRUCK_FREQS_HZ),
                              "Section 5.2: one wheel at a time (rf, rr), 0.1 g and 0.3 g p-p; "
                              "frequency grid chosen by linveh")
-    raise ValueError(f"vehicle: expected 'trailer' or 'truck' (the seed's shake tests), got {vehicle!r}")
+    raise ArgumentError(f"vehicle: expected 'trailer' or 'truck' (the seed's shake tests), got {vehicle!r}")

@@ -34,6 +34,7 @@ import time
 
 import numpy as np
 
+from linveh import _validate as check
 from linveh.units import G_IN_S2
 from linveh.shake.result import ShakeResult
 from linveh.shake.sequence import parse_level, tire_name, csv_input_name, ShakeSequence
@@ -42,48 +43,69 @@ __all__ = ["shake_test", "linear_gains", "run_sequence", "steady_sine", "fit_fun
 
 # ----------------------------------------------------------------- helpers
 def _check_freqs(freqs_hz):
-    f = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
-    if f.ndim != 1 or f.size == 0:
-        raise ValueError(f"freqs_hz: expected a non-empty 1-D array of frequencies in Hz, got shape {f.shape}")
-    if not np.all(np.isfinite(f)) or np.any(f <= 0):
-        bad = f[~(np.isfinite(f) & (f > 0))]
-        raise ValueError(f"freqs_hz: every frequency must be finite and > 0 Hz, got {bad.tolist()}")
+    f = np.atleast_1d(check.positive_array(freqs_hz, "freqs_hz", "Hz", check.FREQ_HZ_LIMITS, what="frequencies"))
+    if f.ndim != 1:
+        raise check.ArgumentError(f"freqs_hz: expected a 1-D array of frequencies in Hz, got shape {f.shape}")
     return f
 
 
 def _check_levels(levels, ceiling_g_peak=1.0):
-    if isinstance(levels, (str,)) or not hasattr(levels, "__iter__"):
+    if isinstance(levels, (str, dict)) or not hasattr(levels, "__iter__"):
         levels = [levels]
-    levels = [parse_level(l, ceiling_g_peak) for l in levels]
+    parsed = []
+    for i, lev in enumerate(levels):
+        try:
+            parsed.append(parse_level(lev, ceiling_g_peak))
+        except check.ArgumentError as e:
+            raise type(e)(f"levels[{i}]: {e}") from None
+    levels = parsed
     if not levels:
-        raise ValueError("levels: expected at least one level, e.g. ['0.1in', '0.5in'] or ['0.3g'], got none")
+        raise check.ArgumentError("levels: expected at least one level, e.g. ['0.1in', '0.5in'] or ['0.3g'], "
+                                  "got none")
     labels = [l.label for l in levels]
     if len(set(labels)) != len(labels):
-        raise ValueError(f"levels: labels must be distinct, got {labels}")
+        raise check.ArgumentError(f"levels: labels must be distinct, got {labels}")
     return levels
 
 
-def _check_inputs(input, struct):
-    inputs = [input] if isinstance(input, str) else list(input)
-    if not inputs:
-        raise ValueError("input: expected a tire name or a list of them, got an empty list")
+def _names(value, name, what):
+    """A str or a non-empty sequence of str -> list of str (named error otherwise)."""
+    items = [value] if isinstance(value, str) else value
+    if not isinstance(items, (list, tuple, np.ndarray)) or not all(isinstance(i, str) for i in items):
+        raise check.ArgumentTypeError(f"{name}: expected {what} or a list of them, got {check.fmt(value)}")
+    if len(items) == 0:
+        raise check.ArgumentError(f"{name}: expected {what} or a list of them, got an empty list")
+    return list(items)
+
+
+def _input_tires(input, available, owner):
+    """linveh tire names of the driven inputs, each a tire in ``available`` of ``owner``."""
+    inputs = _names(input, "input", "a tire name")
     tires = [tire_name(i) for i in inputs]
     for i, t in zip(inputs, tires):
-        if t not in struct.tires:
-            raise ValueError(f"input: {i!r} is not a tire of {struct.vehicle!r} (tires {list(struct.tires)}; "
-                             f"shake-CSV names rf, lf, rr, lr map to fr, fl, rr, rl)")
+        if t not in available:
+            raise check.ArgumentError(f"input: {i!r} is not a tire of {owner} (tires {list(available)}; "
+                                      f"shake-CSV names rf, lf, rr, lr map to fr, fl, rr, rl)")
     return tires
+
+
+def _check_inputs(input, struct):
+    return _input_tires(input, struct.tires, repr(struct.vehicle))
+
+
+def _select_channels(channels, avail, owner):
+    if channels is None:
+        return list(avail)
+    chans = _names(channels, "channels", "a channel name")
+    for c in chans:
+        if c not in avail:
+            raise check.ArgumentError(f"channels: {c!r} is not an output of {owner} (available {avail})")
+    return chans
 
 
 def _channels(struct, channels):
     avail = [c for c in ("bounce", "pitch", "roll", "wheel") if c in struct.outputs]
-    if channels is None:
-        return avail
-    channels = [channels] if isinstance(channels, str) else list(channels)
-    for c in channels:
-        if c not in avail:
-            raise ValueError(f"channels: {c!r} is not an output of {struct.vehicle!r} (available {avail})")
-    return channels
+    return _select_channels(channels, avail, repr(struct.vehicle))
 
 
 def _as_struct(vehicle, model, params):
@@ -93,8 +115,8 @@ def _as_struct(vehicle, model, params):
         return models.structure(vehicle, params)
     if hasattr(model, "M") and hasattr(model, "tires") and hasattr(model, "outputs"):
         return model
-    raise ValueError(f"model: expected None, a control.StateSpace, a VehicleStructure or an object with "
-                     f"shake_gains(freqs_hz, levels, input), got {type(model).__name__}")
+    raise check.ArgumentError(f"model: expected None, a control.StateSpace, a VehicleStructure or an object with "
+                              f"shake_gains(freqs_hz, levels, input), got {type(model).__name__}")
 
 
 def _is_statespace(model):
@@ -142,16 +164,8 @@ def linear_gains(vehicle, freqs_hz, levels, input="tire", model=None, *, channel
     if _is_statespace(model):
         sys_or_struct = model
         avail = [c for c in ("bounce", "pitch", "roll", "wheel") if c in model.output_labels]
-        chans = avail if channels is None else ([channels] if isinstance(channels, str) else list(channels))
-        for c in chans:
-            if c not in avail:
-                raise ValueError(f"channels: {c!r} is not an output of the model (available {avail})")
-        tires_av = [n[3:] for n in model.input_labels if n.startswith("zr_")]
-        inputs = [input] if isinstance(input, str) else list(input)
-        tires = [tire_name(i) for i in inputs]
-        for i, t in zip(inputs, tires):
-            if t not in tires_av:
-                raise ValueError(f"input: {i!r} is not a tire of the model (tires {tires_av})")
+        chans = _select_channels(channels, avail, "the model")
+        tires = _input_tires(input, [n[3:] for n in model.input_labels if n.startswith("zr_")], "the model")
     else:
         sys_or_struct = _as_struct(vehicle, model, params)
         chans = _channels(sys_or_struct, channels)
@@ -175,6 +189,37 @@ def fit_fundamental(t_s, y, f_hz):
     coef, *_ = np.linalg.lstsq(X, np.asarray(y).reshape(-1, len(t_s)).T, rcond=None)
     Y = coef[1] - 1j * coef[0]
     return Y.reshape(np.shape(y)[:-1])
+
+
+#: Options of :func:`steady_sine` that ``shake_test(**sim_kw)`` passes on, with their checks.
+_SIM_KW = {
+    "n_tau": lambda v, k: check.number(v, k, "", 0.0, 1e3, lo_open=True),
+    "settle_max_s": lambda v, k: check.number(v, k, "s", 0.0, 1e4, lo_open=True),
+    "n_fit_periods": lambda v, k: None if v is None else check.integer(v, k, 1, 1e6),
+    "fit_min_s": lambda v, k: check.number(v, k, "s", 0.0, 1e4, lo_open=True),
+    "steps_per_period": lambda v, k: check.integer(v, k, 8, 100_000),
+    "dt_max_s": lambda v, k: check.number(v, k, "s", 0.0, 1.0, lo_open=True),
+    "soil": lambda v, k: _check_soil(v),
+}
+
+
+def _check_soil(soil):
+    """A soil under the shaken tires (passed to ``core.run``): None or a SoilParams-like object."""
+    from linveh.nonlinear.soil import SoilParams
+    if soil is not None and not isinstance(soil, SoilParams) and not hasattr(soil, "per_tire"):
+        raise check.ArgumentTypeError(f"soil: expected None or a linveh.nonlinear.soil.SoilParams, "
+                                      f"got {check.fmt(soil)}")
+    return soil
+
+
+def _check_sim_kw(sim_kw):
+    """Check ``shake_test``'s extra keywords (the dwell options of :func:`steady_sine`)."""
+    unknown = sorted(set(sim_kw) - set(_SIM_KW))
+    if unknown:
+        raise check.ArgumentTypeError(f"shake_test(): unknown keyword argument(s) {', '.join(unknown)}; "
+                                      f"known dwell options: {', '.join(_SIM_KW)}")
+    for k, v in sim_kw.items():
+        _SIM_KW[k](v, k)
 
 
 def _slowest_decay_s(struct):
@@ -254,9 +299,10 @@ def steady_sine(struct, tire, f_hz, amp_in, channels, *, start="ramp", n_tau=5.0
         settle = min(max(n_tau * decay_s, 3 * period), settle_max_s)
         n_settle = int(math.ceil(settle / period))
     else:
-        raise ValueError(f"start: expected 'ramp' or 'steady', got {start!r}")
+        raise check.ArgumentError(f"start: expected 'ramp' or 'steady', got {start!r}")
     n_fit = n_fit_periods or max(4, int(math.ceil(fit_min_s / period)))
-    n_t = (n_settle + n_fit) * n_per + 1
+    n_t = check.sample_count((n_settle + n_fit) * n_per + 1, "freqs_hz",
+                             f"samples for the dwell at {check.fmt(float(f_hz))} Hz")
     t = np.arange(n_t) * dt
     if start == "ramp":
         t_r = 0.5 * n_settle * period
@@ -265,8 +311,9 @@ def steady_sine(struct, tire, f_hz, amp_in, channels, *, start="ramp", n_tau=5.0
         x0 = None
     else:
         if run_kw.get("soil") is not None:
-            raise ValueError("start: 'steady' is not available with soil (its states have no linear steady state); "
-                             "use start='ramp'")
+            raise check.ArgumentError("start: 'steady' is not available with soil (its states have no linear "
+                                      "steady state); "
+                                      "use start='ramp'")
         e, de = np.ones_like(t), np.zeros_like(t)
         x0 = _linear_steady_x0(struct, list(struct.tires).index(tire), amp_in, w)
         if run_kw.get("susp_friction_lb") is not None:
@@ -296,10 +343,11 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
     vehicle : str
         ``"trailer"``, ``"truck"`` or a user vehicle name (used when ``model`` is None).
     freqs_hz : array_like
-        Drive frequencies, Hz (> 0).
+        Drive frequencies, Hz, 1e-3 to 1e4 Hz (a simulated dwell must also fit in
+        2,000,000 samples: refused before allocating otherwise).
     levels : sequence of (ShakeLevel or str)
         ``"0.1in"``: constant peak-to-peak displacement (in) with the 1 g **peak**
-        ceiling; ``"0.3g"``: constant peak-to-peak acceleration (g).
+        ceiling; ``"0.3g"``: constant peak-to-peak acceleration (g); sizes 1e-6 to 100.
     input : str or sequence of str
         Driven tire(s), one at a time: ``"tire"`` (trailer), ``rf, lf, rr, lr``
         (shake-CSV names) or ``fr, fl, rr, rl`` (linveh names).
@@ -307,7 +355,7 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
         None: the default linear model of ``vehicle``. A StateSpace is linear
         (frequency response only). An object with a method ``shake_gains`` is
         the workbench's hook: ``shake_gains(rows)`` returning one gain per row of
-        a template :class:`ShakeResult` (as :class:`linveh.effects.base.VehicleModel`
+        a template :class:`ShakeResult` (as :class:`linveh.workbench.VehicleModel`
         does, by describing functions; phase then unknown) or
         ``shake_gains(freqs_hz, levels, input)`` returning a ShakeResult. A model
         with ``structure()`` and ``nonlinear_options()`` (a workbench
@@ -330,12 +378,22 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
     lift_off : bool
         Tire force limited to compression (the tire may leave the shaker); default True.
     start : {"ramp", "steady"} or None
-        Start of each dwell (default: "steady" for a linear model, "ramp" otherwise).
+        Start of each dwell (default: "steady" for a linear model, "ramp" otherwise);
+        any other value is refused.
     progress : bool
         Print one line per level on stderr.
     **sim_kw
-        Passed to :func:`steady_sine` (``n_tau``, ``settle_max_s``, ``n_fit_periods``,
-        ``steps_per_period``, ``dt_max_s``).
+        Passed to :func:`steady_sine`: ``soil`` (a SoilParams under the shaken tire), ``n_tau`` (0-1000),
+        ``settle_max_s`` (0-1e4 s),
+        ``n_fit_periods`` (integer >= 1 or None), ``fit_min_s`` (0-1e4 s),
+        ``steps_per_period`` (integer 8-100000), ``dt_max_s`` (0-1 s); other keywords
+        are refused.
+
+    Raises
+    ------
+    linveh._validate.ArgumentError
+        (a ValueError) naming the argument; ``ArgumentTypeError`` (also a TypeError)
+        for a wrong type. Every argument is checked before the first dwell.
 
     Returns
     -------
@@ -348,10 +406,16 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
     """
     f = _check_freqs(freqs_hz)
     levels = _check_levels(levels)
-    if method not in ("auto", "frequency", "simulate"):
-        raise ValueError(f"method: expected 'auto', 'frequency' or 'simulate', got {method!r}")
+    check.choice(method, "method", ("auto", "frequency", "simulate"))
+    if start is not None:
+        check.choice(start, "start", ("ramp", "steady"))
+    for name, flag in (("lift_off", lift_off), ("progress", progress)):
+        if not isinstance(flag, (bool, np.bool_)):
+            raise check.ArgumentTypeError(f"{name}: expected True or False, got {check.fmt(flag)}")
+    _check_sim_kw(sim_kw)
     if susp_k_stick is not None and susp_friction_lb is None:
-        raise ValueError("susp_k_stick: only meaningful with susp_friction_lb (the friction element's stick spring)")
+        raise check.ArgumentError("susp_k_stick: only meaningful with susp_friction_lb (the friction element's "
+                                  "stick spring)")
     nl = dict(susp_friction_lb=susp_friction_lb, susp_k_stick=susp_k_stick, bump_stop=bump_stop)
     nonlinear = any(v is not None for v in nl.values())
     if model is not None and _is_workbench(model) and (method == "simulate" or nonlinear):
@@ -362,24 +426,27 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
                           lift_off=lift_off, start=start, progress=progress, **opts, **sim_kw)
     if model is not None and callable(getattr(model, "shake_gains", None)):
         if method == "simulate":
-            raise ValueError("method: 'simulate' needs a VehicleStructure or a model with structure() and "
-                             "nonlinear_options(); this model only offers shake_gains")
+            raise check.ArgumentError("method: 'simulate' needs a VehicleStructure or a model with structure() and "
+                                      "nonlinear_options(); this model only offers shake_gains")
         return _call_hook(model, f, levels, input, channels)
     if _is_statespace(model):
         if nonlinear or method == "simulate":
-            raise ValueError("model: a control.StateSpace is linear and is evaluated by its frequency response; "
-                             "pass a VehicleStructure (linveh.models.structure) to simulate it or add friction")
+            raise check.ArgumentError("model: a control.StateSpace is linear and is evaluated by its frequency "
+                                      "response; pass a VehicleStructure (linveh.models.structure) to simulate it "
+                                      "or add friction")
         return linear_gains(vehicle, f, levels, input, model, channels=channels)
     if method == "frequency" or (method == "auto" and not nonlinear):
         if nonlinear:
-            raise ValueError("method: 'frequency' is only for linear models; drop the friction/bump-stop "
-                             "options or use method='simulate'")
+            raise check.ArgumentError("method: 'frequency' is only for linear models; drop the friction/bump-stop "
+                                      "options or use method='simulate'")
         return linear_gains(vehicle, f, levels, input, model, channels=channels, params=params)
     struct = _as_struct(vehicle, model, params)
     chans = _channels(struct, channels)
     tires = _check_inputs(input, struct)
+    from linveh.nonlinear.core import check_run_options
+    check_run_options(struct, **nl)
     if start is None:
-        start = "ramp" if nonlinear else "steady"
+        start = "ramp" if nonlinear or sim_kw.get("soil") is not None else "steady"
     run_kw = {k: v for k, v in nl.items() if v is not None}
     run_kw["lift_off"] = lift_off
     decay = _slowest_decay_s(struct)
@@ -412,7 +479,7 @@ def _is_workbench(model):
 
 def _call_hook(model, f, levels, input, channels):
     """Gains from ``model.shake_gains``: either ``shake_gains(rows)`` -> gain per row
-    (the workbench's :class:`linveh.effects.base.VehicleModel`, describing-function
+    (the workbench's :class:`linveh.workbench.VehicleModel`, describing-function
     linearization; no phase) or ``shake_gains(freqs_hz, levels, input)`` -> ShakeResult."""
     import inspect
     try:
@@ -423,15 +490,15 @@ def _call_hook(model, f, levels, input, channels):
     if n_args >= 3:
         res = model.shake_gains(f, levels, input)
         if not isinstance(res, ShakeResult):
-            raise ValueError(f"model.shake_gains: expected it to return a ShakeResult, got {type(res).__name__}")
+            raise check.ArgumentError(f"model.shake_gains: expected it to return a ShakeResult, "
+                                      f"got {type(res).__name__}")
         return res
     struct = model.structure() if callable(getattr(model, "structure", None)) else None
     if struct is None and channels is None:
-        raise ValueError("channels: required when the model has no structure() to name its outputs")
-    chans = _channels(struct, channels) if struct is not None else \
-        ([channels] if isinstance(channels, str) else list(channels))
-    tires = _check_inputs(input, struct) if struct is not None else [tire_name(i) for i in
-                                                                      ([input] if isinstance(input, str) else input)]
+        raise check.ArgumentError("channels: required when the model has no structure() to name its outputs")
+    chans = _channels(struct, channels) if struct is not None else _names(channels, "channels", "a channel name")
+    tires = _check_inputs(input, struct) if struct is not None else \
+        [tire_name(i) for i in _names(input, "input", "a tire name")]
     parts = []
     for t in tires:
         # template rows (gain placeholder 1, phase unknown), ordered level, channel, frequency
@@ -439,7 +506,8 @@ def _call_hook(model, f, levels, input, channels):
         tmpl = ShakeResult(**cols, level_order=tuple(l.label for l in levels))
         g = np.asarray(model.shake_gains(tmpl), float)
         if g.shape != (len(tmpl),):
-            raise ValueError(f"model.shake_gains: expected {len(tmpl)} gains (one per row), got shape {g.shape}")
+            raise check.ArgumentError(f"model.shake_gains: expected {len(tmpl)} gains (one per row), "
+                                      f"got shape {g.shape}")
         tmpl.gain = g
         tmpl.phase_deg = np.full(len(tmpl), np.nan)
         parts.append(tmpl)

@@ -7,7 +7,8 @@
 * :func:`random_profile` -- P(Ω) = CΩ⁻² tracks, optionally two with a coherence;
 * :class:`ProfileSpectrum` -- the input spectrum of a measured trace (or pair) as the
   vehicle sees it (linear interpolation), for predictions on actual profiles;
-* :func:`iso8608_class`, :func:`C_to_Gd`, :func:`Gd_to_C`.
+* :func:`iso8608_class`, :func:`C_to_Gd`, :func:`Gd_to_C`;
+* :func:`iri` -- International Roughness Index (ASTM E1926), m/km and in/mi.
 
 Units: positions, heights and C in ft; spatial frequency in cycles/ft; PSD in ft²/(cycle/ft).
 """
@@ -21,10 +22,11 @@ from .random import random_profile
 from .iso8608 import iso8608_class, C_to_Gd, Gd_to_C, CLASSES as ISO8608_CLASSES
 from .seed_cross import seed_cross_spectra
 from .input_spectrum import ProfileSpectrum, profile_spectrum
+from .iri import iri, Iri
 
 __all__ = ["Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS",
            "detrend", "detrend_heights", "highpass_gain", "LAMBDA_SEED_FT",
            "variance_from_C", "C_from_variance", "Roughness", "roughness",
            "psd", "apd", "cross_spectrum", "CrossSpectrum", "random_profile",
            "iso8608_class", "C_to_Gd", "Gd_to_C", "ISO8608_CLASSES", "seed_cross_spectra",
-           "ProfileSpectrum", "profile_spectrum"]
+           "ProfileSpectrum", "profile_spectrum", "iri", "Iri"]

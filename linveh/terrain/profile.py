@@ -10,14 +10,15 @@ and are loaded with :func:`seed_profile`.
 
 from __future__ import annotations
 
-import csv
-import io
 import math
+import re
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from linveh._validate import finite_1d, positive
+from linveh.io.csvread import MAX_FILE_BYTES, MeasurementError, csv_rows, number_cell
+from linveh.io.manifest import LIMITS
 
 __all__ = ["Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS"]
 
@@ -36,6 +37,7 @@ SEED_LANES = {
 }
 
 _FLAGS = ("", "repaired", "interpolated")
+_INDEX = re.compile(r"[0-9]{1,9}")
 
 
 @dataclass(frozen=True)
@@ -209,7 +211,7 @@ class Profile:
 
 # ---------------------------------------------------------------------- seed data
 def _check_choice(value, name, choices):
-    if value not in choices:
+    if not isinstance(value, str) or value not in choices:
         raise ValueError(f"{name}: expected one of {sorted(set(choices))}, got {value!r}")
 
 
@@ -221,51 +223,80 @@ def _read_csv(fname):
     return res.read_text(encoding="utf-8")
 
 
+def _profile_error(fname, row, column, message):
+    where = f"{fname}: row {row}" + (f", column {column}" if column else "")
+    err = MeasurementError(f"{where}: {message}")
+    err.file, err.row, err.column, err.detail = fname, row, column, message
+    return err
+
+
 def parse_profile_csv(text, fname="<csv>"):
     """Parse a profile CSV (``index,x_ft,z_ft,flag``) into (x_ft, z_ft, flags).
 
-    Raises ValueError naming the file, row and column of the first bad cell.
-    Rows must be consecutive indices from 0 with increasing, evenly spaced x_ft.
+    Parameters
+    ----------
+    text : str
+        The CSV text (a leading UTF-8 BOM is dropped; LF, CRLF or CR line ends).
+    fname : str
+        File name used in messages.
+
+    Returns
+    -------
+    x_ft, z_ft : ndarray
+        Positions and heights (ft).
+    flags : tuple of str
+
+    Raises
+    ------
+    linveh.io.MeasurementError
+        A ``ValueError`` naming the file, row and column of the first bad cell.
+        Rows must be consecutive indices from 0 with increasing, evenly spaced
+        x_ft; numbers are strict decimals (no ``1_000`` or non-ASCII digits),
+        finite, within the format's ranges (``x_ft`` and heights, see
+        :data:`linveh.io.manifest.LIMITS`); cells, rows and the text are bounded
+        as in :mod:`linveh.io.csvread`. Blank lines are skipped.
     """
-    rows = list(csv.reader(io.StringIO(text)))
-    rows = [r for r in rows if r and any(c.strip() for c in r)]
+    if not isinstance(text, str):
+        raise MeasurementError(f"{fname}: expected the CSV text (str), got {type(text).__name__}")
+    if len(text) > MAX_FILE_BYTES:
+        raise MeasurementError(f"{fname}: {len(text)} characters; expected at most {MAX_FILE_BYTES}")
+    text = text[1:] if text.startswith("\ufeff") else text
+    rows = [(r, c) for r, c in csv_rows(text, fname) if c and any(x.strip() for x in c)]
     if not rows:
-        raise ValueError(f"{fname}: empty file, expected header index,x_ft,z_ft,flag")
-    head = [c.strip() for c in rows[0]]
+        raise MeasurementError(f"{fname}: empty file, expected header index,x_ft,z_ft,flag")
+    head = [c.strip() for c in rows[0][1]]
     want = ["index", "x_ft", "z_ft", "flag"]
     if head != want:
-        raise ValueError(f"{fname}: row 1: expected header {','.join(want)}, got {','.join(head)}")
+        raise _profile_error(fname, rows[0][0], None, f"expected header {','.join(want)}, got "
+                                                      f"{','.join(head)[:200]}")
+    lim = {"x_ft": LIMITS["x_ft"], "z_ft": LIMITS["height_ft"]}
     xs, zs, flags = [], [], []
-    for i, r in enumerate(rows[1:], start=2):
+    for k, (i, r) in enumerate(rows[1:]):
         if len(r) not in (3, 4):
-            raise ValueError(f"{fname}: row {i}: expected 4 columns, got {len(r)}")
+            raise _profile_error(fname, i, None, f"expected 4 columns, got {len(r)}")
         r = [c.strip() for c in r] + ([""] if len(r) == 3 else [])
-        try:
-            idx = int(r[0])
-        except ValueError:
-            raise ValueError(f"{fname}: row {i}, column index: expected an integer, got {r[0]!r}") from None
-        if idx != i - 2:
-            raise ValueError(f"{fname}: row {i}, column index: expected {i - 2}, got {idx}")
+        if not _INDEX.fullmatch(r[0]):
+            raise _profile_error(fname, i, "index", f"expected an integer, got {r[0]!r}")
+        idx = int(r[0])
+        if idx != k:
+            raise _profile_error(fname, i, "index", f"expected {k}, got {idx}")
         for col, val, out in (("x_ft", r[1], xs), ("z_ft", r[2], zs)):
             try:
-                v = float(val)
-            except ValueError:
-                raise ValueError(f"{fname}: row {i}, column {col}: expected a number (ft), got {val!r}") from None
-            if not math.isfinite(v):
-                raise ValueError(f"{fname}: row {i}, column {col}: expected a finite number (ft), got {val!r}")
-            out.append(v)
+                out.append(number_cell(val, fname, i, col, limit=lim[col], unit="ft"))
+            except MeasurementError as exc:
+                raise _profile_error(fname, i, col, exc.detail) from None
         if r[3] not in _FLAGS:
-            raise ValueError(f"{fname}: row {i}, column flag: expected one of {_FLAGS}, got {r[3]!r}")
+            raise _profile_error(fname, i, "flag", f"expected one of {_FLAGS}, got {r[3]!r}")
         flags.append(r[3])
     x = np.array(xs)
     if x.size < MIN_POINTS:
-        raise ValueError(f"{fname}: expected at least {MIN_POINTS} data rows, got {x.size}")
+        raise MeasurementError(f"{fname}: expected at least {MIN_POINTS} data rows, got {x.size}")
     d = np.diff(x)
     h = float(np.mean(d))
     if h <= 0 or np.max(np.abs(d - h)) > 1e-6 * max(1.0, abs(x[-1])):
         j = int(np.argmax(np.abs(d - h)))
-        raise ValueError(f"{fname}: row {j + 3}, column x_ft: expected evenly increasing x_ft "
-                         f"(spacing {h:g} ft), got step {d[j]:g} ft")
+        raise _profile_error(fname, rows[j + 2][0], "x_ft", f"expected evenly increasing x_ft "
+                                                           f"(spacing {h:g} ft), got step {d[j]:g} ft")
     return x, np.array(zs), tuple(flags)
 
 

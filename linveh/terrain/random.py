@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from linveh._validate import positive
+from linveh._validate import ArgumentError, fmt, number, positive, rng as as_rng, roughness_C, sample_count
 
 __all__ = ["random_profile"]
 
@@ -33,9 +33,10 @@ def random_profile(C_ft, length_ft, spacing_ft, seed=None, coherence=None):
     Parameters
     ----------
     C_ft : float
-        Roughness coefficient C, ft (> 0).
+        Roughness coefficient C, ft, 1e-9 to 1 ft.
     length_ft : float
-        Length of the trace, ft; the trace has ``floor(length_ft/spacing_ft) + 1`` points.
+        Length of the trace, ft; the trace has ``floor(length_ft/spacing_ft) + 1`` points,
+        at most 2,000,000 (``linveh._validate.MAX_SAMPLES``).
     spacing_ft : float
         Sample spacing, ft (> 0).
     seed : int, numpy.random.Generator or None
@@ -51,23 +52,19 @@ def random_profile(C_ft, length_ft, spacing_ft, seed=None, coherence=None):
     """
     from .profile import MIN_POINTS, Profile
 
-    C = positive(C_ft, "C_ft", "ft")
+    C = roughness_C(C_ft, "C_ft")
     L = positive(length_ft, "length_ft", "ft")
     h = positive(spacing_ft, "spacing_ft", "ft")
+    sample_count(L / h + 1, "length_ft", f"points at spacing {fmt(h)} ft")
     n = int(math.floor(L / h + 1e-9)) + 1
     if n < MIN_POINTS:
-        raise ValueError(f"length_ft: {L:g} ft at spacing {h:g} ft gives {n} points, "
-                         f"expected at least {MIN_POINTS}")
+        raise ArgumentError(f"length_ft: {fmt(L)} ft at spacing {fmt(h)} ft gives {n} points, "
+                            f"expected at least {MIN_POINTS}")
     if coherence is not None:
-        try:
-            g = float(coherence)
-        except (TypeError, ValueError):
-            raise ValueError(f"coherence: expected a constant in [-1, 1] or None, got {coherence!r}") from None
-        if not math.isfinite(g) or abs(g) > 1:
-            raise ValueError(f"coherence: expected a constant in [-1, 1], got {coherence!r}")
-    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+        g = number(coherence, "coherence", "", -1.0, 1.0, what="a constant in [-1, 1] or None")
+    rng = as_rng(seed, "seed")
     sigma = math.pi * math.sqrt(2.0 * C * h)
-    src = f"random_profile(C_ft={C:g}, length_ft={L:g}, spacing_ft={h:g}, seed={seed!r}"
+    src = f"random_profile(C_ft={C:g}, length_ft={L:g}, spacing_ft={h:g}, seed={fmt(seed)}"
 
     def walk(e):
         return np.concatenate([[0.0], np.cumsum(sigma * e)])

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from linveh import stats
+from linveh._validate import integer, positive
 
 __all__ = ["psd", "apd", "cross_spectrum", "CrossSpectrum", "PSD_UNITS", "F_UNITS"]
 
@@ -81,12 +82,7 @@ def psd(profile, window="hamming", nperseg=None, exp_bins=2.0):
     if window == "exponential":
         if nperseg is not None:
             raise ValueError("nperseg: expected None with window='exponential' (whole-trace periodogram)")
-        try:
-            b = float(exp_bins)
-        except (TypeError, ValueError):
-            raise ValueError(f"exp_bins: expected a positive number of bins, got {exp_bins!r}") from None
-        if not np.isfinite(b) or b <= 0:
-            raise ValueError(f"exp_bins: expected a positive number of bins, got {exp_bins!r}")
+        b = positive(exp_bins, "exp_bins", "bins", hi=p.n)
         raw = stats.welch_psd(p.z_ft, fs, nperseg=None, window="boxcar", detrend="constant",
                               units=PSD_UNITS, f_units=F_UNITS, label=p.name)
         sm = raw.psd.copy()
@@ -209,7 +205,7 @@ def cross_spectrum(a, b, nperseg=None):
         f = np.fft.rfftfreq(a.n, a.spacing_ft)
         meta = dict(method="one-segment periodogram, Hamming spectral window", df=fs / a.n)
     else:
-        kw = dict(fs=fs, window="hamming", nperseg=int(nperseg), detrend="constant")
+        kw = dict(fs=fs, window="hamming", nperseg=integer(nperseg, "nperseg", 8, a.n), detrend="constant")
         f, gab = signal.csd(x, y, **kw)
         _, gaa = signal.welch(x, **kw)
         _, gbb = signal.welch(y, **kw)

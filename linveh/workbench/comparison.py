@@ -66,12 +66,19 @@ Also reported per (run, channel): the log-spectral distance
 
 from __future__ import annotations
 
+import hashlib
+import inspect
 import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["compare", "Comparison", "ride_segment_length", "band_powers", "SEED_BAND_HZ"]
+from linveh.stats import third_octave_bands, welch_psd
+from linveh.workbench.effects.constant_q_processing import constant_q_smooth
+
+__all__ = ["compare", "residual_vector", "Comparison", "ErrorMap", "ride_segment_length", "band_powers", "band_matrix",
+           "SEED_BAND_HZ"]
 
 #: The seed's analysis band, ω = 2 to 200 rad/s (Appendix C), Hz.
 SEED_BAND_HZ = (0.318, 31.8)
@@ -129,8 +136,48 @@ def band_powers(f, P, edges):
     return at(edges[:, 1]) - at(edges[:, 0])
 
 
+_BAND_MATRICES: dict = {}
+
+
+def band_matrix(f, edges):
+    """The linear map of :func:`band_powers`: ``band_powers(f, P, edges) == P @ band_matrix(f, edges).T``.
+
+    Band integration (trapezoid, linear interpolation at the edges) is linear in the PSD, so
+    it is one matrix product; the matrix is cached per (grid, edges) — the diagnosis compares
+    the same grids hundreds of times.
+
+    Parameters
+    ----------
+    f : (nf,) ndarray
+        Frequencies (Hz), strictly increasing.
+    edges : (nb, 2) ndarray
+        Band (low, high) edges (Hz).
+
+    Returns
+    -------
+    (nb, nf) ndarray
+    """
+    f = np.ascontiguousarray(f, dtype=float)
+    edges = np.ascontiguousarray(edges, dtype=float)
+    # the grid's size, ends, first step, middle and sum identify it (hashing 2048 floats each call costs
+    # more than the product)
+    key = (f.size, float(f[0]), float(f[1]), float(f[f.size // 2]), float(f[-1]), float(f.sum()),
+           hashlib.sha1(edges.tobytes()).hexdigest())
+    W = _BAND_MATRICES.get(key)
+    if W is None:
+        W = np.empty((edges.shape[0], f.size))
+        step = 256
+        for j in range(0, f.size, step):
+            eye = np.zeros((min(step, f.size - j), f.size))
+            eye[np.arange(eye.shape[0]), j + np.arange(eye.shape[0])] = 1.0
+            W[:, j:j + eye.shape[0]] = band_powers(f, eye, edges).T
+        if len(_BAND_MATRICES) > 64:
+            _BAND_MATRICES.clear()
+        _BAND_MATRICES[key] = W
+    return W
+
+
 def _bands(band_hz):
-    from linveh.stats import third_octave_bands
     return third_octave_bands(band_hz[0], band_hz[1])
 
 
@@ -144,19 +191,23 @@ def _apply_processing(f, psd, processing):
         q = processing.get("constant_q", processing.get("q"))
         if q is None:
             return psd
-        from linveh.workbench.effects.constant_q_processing import constant_q_smooth
         return constant_q_smooth(f, psd, float(q))
     raise ValueError(f"processing: expected None, a callable (f_hz, psd) -> psd or {{'constant_q': Q}}, "
                      f"got {processing!r}")
 
 
+_RUN_KIND_OK: dict = {}
+
+
 def _accepts_run_kind(model) -> bool:
-    """Whether ``model.predict_psd`` takes ``run_kind=`` (linveh's VehicleModel does)."""
-    import inspect
-    try:
-        return "run_kind" in inspect.signature(model.predict_psd).parameters
-    except (TypeError, ValueError):
-        return False
+    """Whether ``model.predict_psd`` takes ``run_kind=`` (linveh's VehicleModel does); cached per class."""
+    key = type(model)
+    if key not in _RUN_KIND_OK:
+        try:
+            _RUN_KIND_OK[key] = "run_kind" in inspect.signature(model.predict_psd).parameters
+        except (TypeError, ValueError):
+            _RUN_KIND_OK[key] = False
+    return _RUN_KIND_OK[key]
 
 
 def _chain_processing(model, f, meas):
@@ -182,10 +233,45 @@ def _db_power(meas, pred, what):
     pred = np.asarray(pred, float)
     if np.any(~np.isfinite(pred)) or np.any(pred <= 0):
         raise ValueError(f"{what}: the model predicts a non-positive or non-finite value "
-                         f"({pred[~(np.isfinite(pred) & (pred > 0))][:3]}); cannot form a dB error")
+                         f"({[float(x) for x in pred[~(np.isfinite(pred) & (pred > 0))][:3]]}); "
+                         "cannot form a dB error")
+    if np.any(~np.isfinite(meas)):
+        raise ValueError(f"{what}: a measured value is not finite (overflow of a huge input?); "
+                         "cannot form a dB error")
     if np.any(meas <= 0):
-        raise ValueError(f"{what}: measured value <= 0 ({meas[meas <= 0][:3]}); cannot form a dB error")
-    return 10.0 * np.log10(meas / pred)
+        raise ValueError(f"{what}: measured value <= 0 ({[float(x) for x in meas[meas <= 0][:3]]}); "
+                         "cannot form a dB error")
+    e = 10.0 * np.log10(meas / pred)
+    if np.any(~np.isfinite(e)):
+        raise ValueError(f"{what}: the measured/predicted ratio overflows; cannot form a dB error")
+    return e
+
+
+@dataclass
+class ErrorMap:
+    """A comparison's cells as a plain table (the analysis layer does not import the report layer).
+
+    Same fields as :class:`linveh.report.core.Table` (``name, title, columns, rows, notes``), so a
+    report can turn it into one with ``Table(m.name, m.title, m.columns, m.rows, m.notes)``.
+    """
+
+    name: str
+    title: str
+    columns: list
+    rows: list
+    notes: str = ""
+
+    def column(self, name):
+        """The cells of column ``name`` (list, in row order); ``ValueError`` for an unknown column."""
+        if name not in self.columns:
+            raise ValueError(f"error map: no column {name!r}; columns: {self.columns}")
+        i = self.columns.index(name)
+        return [r[i] for r in self.rows]
+
+    def to_frame(self):
+        """A :class:`pandas.DataFrame` of the rows (pandas is imported here: an optional dependency)."""
+        import pandas as pd
+        return pd.DataFrame(self.rows, columns=self.columns)
 
 
 @dataclass
@@ -203,7 +289,10 @@ class Comparison:
         ride/psd, gain for shake, RMS for rms), ``error_db``, ``n_rows`` (shake rows
         in the cell), ``surface, speed_mph``; ride cells also ``scatter_db``, the
         expected sampling scatter 4.34/√(B·T) dB of a band power from a T-second
-        record (B the band width; ≈ 1.4 dB in the lowest band at 100 s).
+        record (B the band width; ≈ 1.4 dB in the lowest band at 100 s); psd cells on a
+        uniform (Welch) grid too, with T = 2/Δf (Δf the grid step: the shortest record a
+        Welch estimate of that resolution comes from, since a psd file does not state its
+        length); other grids (analyser scans, log grids) carry no such estimate.
     channels : list of dict
         Per (run, channel) of ride/psd runs: ``lsd_db, rms_measured, rms_predicted, rms_ratio``.
     skipped : list of str
@@ -247,24 +336,21 @@ class Comparison:
         return np.array([c["error_db"] for c in self.cells], float)
 
     def error_map(self):
-        """The error map as a :class:`linveh.report.core.Table` (one row per cell).
+        """The error map as an :class:`ErrorMap` (plain data: one row per cell, ``to_frame()``).
 
         Columns: ``run, kind, channel, level, input, band_lo_hz, band_hz, band_hi_hz,
         measured, predicted, error_db, weight``; band columns are empty for rms cells
         (their band is :attr:`band_hz`), level/input empty except for shake cells.
         """
-        from linveh.report.core import Table
         cols = ["run", "kind", "channel", "level", "input", "band_lo_hz", "band_hz", "band_hi_hz",
                 "measured", "predicted", "error_db", "weight"]
-        t = Table("error_map", f"Band error map, {self.vehicle} vs {self.model}", cols,
-                  notes=("error_db = 10·log10(measured/predicted band power) for ride/psd, "
-                         "20·log10(measured/predicted) for shake gains and RMS values; "
-                         "positive = model too low. measured/predicted: band power (unit²) for "
-                         "ride/psd, gain for shake, RMS (g, rad/s²) for rms cells. "
-                         f"Overall discrepancy D = {self.overall:.3f} dB (every run weighted equally)."))
-        for c in self.cells:
-            t.add(*[c.get(k) for k in cols])
-        return t
+        return ErrorMap("error_map", f"Band error map, {self.vehicle} vs {self.model}", cols,
+                        [[c.get(k) for k in cols] for c in self.cells],
+                        notes=("error_db = 10·log10(measured/predicted band power) for ride/psd, "
+                               "20·log10(measured/predicted) for shake gains and RMS values; "
+                               "positive = model too low. measured/predicted: band power (unit²) for "
+                               "ride/psd, gain for shake, RMS (g, rad/s²) for rms cells. "
+                               f"Overall discrepancy D = {self.overall:.3f} dB (every run weighted equally)."))
 
     def _label(self, c):
         return (f"{c['run']}/{c['channel']}" + (f"/{c['input']}/{c['level']}" if c["kind"] == "shake" else ""))
@@ -300,11 +386,12 @@ class Comparison:
         return "\n".join(lines)
 
     # ------------------------------------------------------------------ figure
-    def plot_map(self, ax=None, vmax_db=None, title=None):
+    def plot_map(self, ax=None, vmax_db=None, title=None, caption=None):
         """Heat map of the cell errors: rows run × channel (× input × level for shake), columns bands.
 
         RMS cells go to last columns, one per (surface, speed) condition. Colour: error in dB, diverging,
-        symmetric (red = measured above predicted, i.e. model too low); grey = no cell.
+        symmetric (red = measured above predicted, i.e. model too low); grey = no cell (noted on the figure
+        when there are empty cells). ``caption``: text under the axes (default: what the map shows).
 
         Returns
         -------
@@ -341,7 +428,13 @@ class Comparison:
         ax.set_title(title or f"{self.vehicle}: error map, D = {self.overall:.2f} dB", fontsize=9)
         cb = fig.colorbar(im, ax=ax)
         cb.set_label("error 10·log10(measured/predicted) (dB)")
+        n_empty = int(np.isnan(Z).sum())
+        text = caption or ("Rows: run / channel (shake: / input / level); columns: 1/3-octave band centres (Hz) "
+                           "and RMS conditions; colour: error in dB, red = model too low.")
+        if n_empty:
+            text += f" Grey: {n_empty} empty cells (band or condition not measured in that run)."
         fig.tight_layout()
+        fig.text(0.01, 0.005, text, fontsize=6, wrap=True, va="bottom")
         return fig
 
 
@@ -374,16 +467,47 @@ def noise_floor_psd(f, meas, pred, edge_hz, n_sub=4):
     return max(0.0, min(float(np.mean(meas[p] - pred[p])) for p in parts))
 
 
-def _spectral_cells(run, f, meas, pred, bands, band_hz, cells, chans_out, skipped, noise_floor=True):
+_FLOOR_MATRICES: dict = {}
+
+
+def _floor_matrix(f, edge_hz, n_sub=4, f_top=None):
+    """Averaging matrix (n_sub, nf) of the parts of :func:`noise_floor_psd` (None: too few points); cached.
+    ``f_top``: the last frequency of the full grid (default ``f[-1]``) when ``f`` was cut at 0.75·f_top."""
+    f_top = float(f[-1]) if f_top is None else float(f_top)
+    key = (f.size, float(f[0]), float(f[1]), float(f[-1]), float(f.sum()), float(edge_hz), n_sub, f_top)
+    if key not in _FLOOR_MATRICES:
+        idx = np.flatnonzero((f > edge_hz) & (f < 0.75 * f_top))
+        A = None
+        if idx.size >= _FLOOR_MIN_POINTS:
+            A = np.zeros((n_sub, f.size))
+            for j, part in enumerate(np.array_split(idx, n_sub)):
+                A[j, part] = 1.0 / part.size
+        if len(_FLOOR_MATRICES) > 64:
+            _FLOOR_MATRICES.clear()
+        _FLOOR_MATRICES[key] = A
+    return _FLOOR_MATRICES[key]
+
+
+def _spectral_cells(run, f, meas, pred, bands, band_hz, cells, chans_out, skipped, noise_floor=True, lite=None,
+                    f_top=None):
     fmin, fmax = f[0], f[-1]
+    chans = list(meas)
+    Pm = np.stack([np.asarray(meas[ch], float) for ch in chans])            # (nch, nf)
+    Pp = np.stack([np.asarray(pred[ch], float) for ch in chans])            # a copy: the caller's stay
+    if not np.all(np.isfinite(Pm)):
+        bad = chans[int(np.flatnonzero(~np.all(np.isfinite(Pm), axis=1))[0])]
+        raise ValueError(f"run {run.id} channel {bad}: a measured PSD value is not finite (overflow of a huge "
+                         "input?); cannot form a dB error")
+    if not np.all(np.isfinite(Pp)):
+        bad = chans[int(np.flatnonzero(~np.all(np.isfinite(Pp), axis=1))[0])]
+        raise ValueError(f"run {run.id} channel {bad}: the model predicts a non-finite PSD")
     floors = {}
     if noise_floor:
-        pred = dict(pred)                      # the caller's arrays stay as predicted
-        for ch in meas:
-            fl = noise_floor_psd(f, meas[ch], pred[ch], bands[-1, 2])
-            if fl is not None:
-                floors[ch] = fl
-                pred[ch] = pred[ch] + fl
+        A = _floor_matrix(f, bands[-1, 2], f_top=f_top)
+        if A is not None:                   # noise_floor_psd for every channel at once
+            fl = np.maximum(0.0, ((Pm - Pp) @ A.T).min(axis=1))
+            Pp = Pp + fl[:, None]
+            floors = {ch: float(x) for ch, x in zip(chans, fl)}
     ok = (bands[:, 0] >= fmin - 1e-12) & (bands[:, 2] <= fmax + 1e-12)
     for b in bands[~ok]:
         skipped.append(f"run {run.id}: band {b[0]:.3g}–{b[2]:.3g} Hz outside the data grid "
@@ -391,20 +515,25 @@ def _spectral_cells(run, f, meas, pred, bands, band_hz, cells, chans_out, skippe
     use = bands[ok]
     inband = (f >= band_hz[0]) & (f <= band_hz[1])
     br = np.array([[max(band_hz[0], fmin), min(band_hz[1], fmax)]])
-    for ch in meas:
-        pm = band_powers(f, meas[ch], use[:, [0, 2]])
-        pp = band_powers(f, pred[ch], use[:, [0, 2]])
+    W = band_matrix(f, np.vstack([use[:, [0, 2]], br]))                      # bands + the RMS band
+    Bm, Bp = Pm @ W.T, Pp @ W.T
+    if lite is not None:                   # residuals only (the fitter): no cell dicts, no LSD
+        for i, ch in enumerate(chans):
+            lite.append((run.id, _db_power(Bm[i, :-1], Bp[i, :-1], f"run {run.id} channel {ch}")))
+        return
+    for i, ch in enumerate(chans):
+        pm, pp = Bm[i, :-1], Bp[i, :-1]
         e = _db_power(pm, pp, f"run {run.id} channel {ch}")
         for b, a, c, x in zip(use, pm, pp, e):
             cells.append(_cell(run.id, run.kind, ch, b[0], b[1], b[2], float(a), float(c), x,
                                run.surface, run.speed_mph))
-        m = inband & (meas[ch] > 0) & (pred[ch] > 0)
-        lsd = float(np.sqrt(np.mean((10 * np.log10(meas[ch][m] / pred[ch][m])) ** 2))) if m.any() else float("nan")
-        rm = float(np.sqrt(band_powers(f, meas[ch], br)[0]))
-        rp = float(np.sqrt(band_powers(f, pred[ch], br)[0]))
+        m = inband & (Pm[i] > 0) & (Pp[i] > 0)
+        lsd = float(np.sqrt(np.mean((10 * np.log10(Pm[i][m] / Pp[i][m])) ** 2))) if m.any() else None
+        rm = float(np.sqrt(max(Bm[i, -1], 0.0)))
+        rp = float(np.sqrt(max(Bp[i, -1], 0.0)))
         chans_out.append(dict(run=run.id, kind=run.kind, channel=ch, lsd_db=lsd,
                               lsd_points=int(m.sum()), lsd_points_dropped=int(inband.sum() - m.sum()),
-                              rms_measured=rm, rms_predicted=rp, rms_ratio=rm / rp if rp > 0 else float("nan"),
+                              rms_measured=rm, rms_predicted=rp, rms_ratio=rm / rp if rp > 0 else None,
                               noise_floor_psd=floors.get(ch)))
 
 
@@ -419,7 +548,6 @@ def measured_ride_psd(run, processing=None):
         Channel -> one-sided PSD (unit²/Hz).
     nperseg : int
     """
-    from linveh.stats import welch_psd
     d = run.data
     key = None if callable(processing) else repr(processing)
     cache = d.__dict__.setdefault("_welch_cache", {})
@@ -466,15 +594,54 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None, n
     Comparison
         See the module docstring for the cells and the overall metric.
     """
-    import time
     t0 = time.perf_counter()
-    bands = _bands(band_hz)
     cells, chans, skipped = [], [], []
+    _evaluate(mset, model, processing, band_hz, progress, noise_floor, cells, chans, skipped, None)
+    return Comparison(vehicle=mset.vehicle, model=repr(model), cells=cells, channels=chans,
+                      skipped=skipped, band_hz=tuple(band_hz), timing_s=time.perf_counter() - t0)
+
+
+def residual_vector(mset, model, processing=None, band_hz=SEED_BAND_HZ, noise_floor=True):
+    """``compare(mset, model, ...).residuals()`` without building the cells (the fitter's fast path).
+
+    Same numbers as :meth:`Comparison.residuals` (tested): the cell errors of every run in the same
+    order, times ``sqrt(M / (R·n_r))``.
+
+    Returns
+    -------
+    (M,) ndarray
+        Weighted cell errors ρ (dB).
+    """
+    cells, lite = [], []
+    _evaluate(mset, model, processing, band_hz, None, noise_floor, cells, [], [], lite)
+    if not lite:
+        raise ValueError("compare: no cell could be evaluated (empty set?)")
+    runs = [r for r, _ in lite]
+    e = np.concatenate([np.atleast_1d(x) for _, x in lite])
+    sizes = np.array([np.atleast_1d(x).size for _, x in lite])
+    order = list(dict.fromkeys(runs))
+    n_r = {r: 0 for r in order}
+    for r, k in zip(runs, sizes):
+        n_r[r] += int(k)
+    M, R = int(sizes.sum()), len(order)
+    w = np.concatenate([np.full(k, math.sqrt(M / (R * n_r[r]))) for r, k in zip(runs, sizes)])
+    return e * w
+
+
+def _evaluate(mset, model, processing, band_hz, progress, noise_floor, cells, chans, skipped, lite):
+    """The loop of :func:`compare`; with ``lite`` (a list), collect ``(run id, errors)`` instead of cells."""
+    bands = _bands(band_hz)
     for run in mset.runs:
         if progress is not None:
             progress(f"compare: run {run.id} ({run.kind})")
         if run.kind == "ride":
             f, meas, _ = measured_ride_psd(run, processing)
+            # nothing above 0.75·f_max enters a cell or the noise floor: predict only below it
+            f_top = float(f[-1])
+            keep = f < 0.75 * f_top
+            if keep.sum() >= 16 and f[keep][-1] > bands[-1, 2]:
+                f = f[keep]
+                meas = {c: p[keep] for c, p in meas.items()}
             surf = mset.surfaces[run.surface]
             if _accepts_run_kind(model):
                 # the model leaves out measurement-chain effects that a ride record does not pass through
@@ -484,7 +651,7 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None, n
                 pred = model.predict_psd(surf, run.speed_mph, f, processing=processing)
             n0 = len(cells)
             _spectral_cells(run, f, meas, {c: np.asarray(pred[c], float) for c in meas}, bands, band_hz,
-                            cells, chans, skipped, noise_floor)
+                            cells, chans, skipped, noise_floor, lite, f_top)
             T = run.data.duration_s
             for c in cells[n0:]:
                 # sampling scatter of a band power estimated from T seconds: ≈ 4.34/sqrt(B·T) dB
@@ -495,9 +662,18 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None, n
             f = d.f_hz[m]
             meas = {c: p[m] for c, p in d.channels.items()}
             pred = model.predict_psd(mset.surfaces[run.surface], run.speed_mph, f, processing=processing)
+            n0 = len(cells)
             _spectral_cells(run, f, meas, {c: np.asarray(pred[c], float) for c in meas}, bands, band_hz,
-                            cells, chans, skipped, noise_floor)
+                            cells, chans, skipped, noise_floor, lite)
+            steps = np.diff(f)
+            if steps.size and steps.min() > 0 and steps.max() / steps.min() < 1.01:
+                # a Welch grid (uniform), but a psd file does not state its record length: take the shortest
+                # record an estimate of this resolution comes from (two segments of 1/Δf)
+                for c in cells[n0:]:
+                    c["scatter_db"] = 10 / math.log(10) / math.sqrt((c["band_hi_hz"] - c["band_lo_hz"]) * 2.0
+                                                                    / float(np.median(steps)))
         elif run.kind == "rms":
+            n0 = len(cells)
             groups = {}
             for s, v, c, x in run.data.rows:
                 groups.setdefault((s, v), []).append((c, x))
@@ -507,7 +683,10 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None, n
                 for c, x in items:
                     e = _db_power(x ** 2, pred[c] ** 2, f"run {run.id} {s} {v:g} mph channel {c}")
                     cells.append(_cell(run.id, "rms", c, None, None, None, float(x), float(pred[c]), e, s, v))
+            if lite is not None:
+                lite.append((run.id, np.array([c["error_db"] for c in cells[n0:]])))
         else:
+            n0 = len(cells)
             res = run.data
             g_pred = np.asarray(model.shake_gains(res), float)
             e_row = _db_power(res.gain ** 2, g_pred ** 2, f"run {run.id} (shake gains)")
@@ -523,5 +702,5 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None, n
                 cells.append(_cell(run.id, "shake", ch, b[0], b[1], b[2],
                                    float(np.mean(res.gain[idx])), float(np.mean(g_pred[idx])),
                                    float(np.mean(e_row[idx])), level=lev, inp=inp, n_rows=len(idx)))
-    return Comparison(vehicle=mset.vehicle, model=repr(model), cells=cells, channels=chans,
-                      skipped=skipped, band_hz=tuple(band_hz), timing_s=time.perf_counter() - t0)
+            if lite is not None:
+                lite.append((run.id, np.array([c["error_db"] for c in cells[n0:]])))

@@ -1,68 +1,52 @@
-"""Diagnosis: which physical effect is the model missing? (workbench issue, item 4)
+"""Diagnosis: which physical effect — or which wrong parameter — is the model missing?
 
-:func:`diagnose` compares a measurement set with the seed's model
-(:func:`linveh.workbench.comparison.compare`, overall discrepancy D in dB), then, for every
-candidate effect of :mod:`linveh.effects` that applies to the vehicle and can be
-seen in the set's kinds of data:
+:func:`diagnose` compares a measurement set with the base model
+(:func:`linveh.workbench.comparison.compare`, overall discrepancy D in dB) and tries every
+*hypothesis* that applies to the vehicle and can be seen in the set's kinds of data: the
+effects of the catalog (:mod:`linveh.workbench.effects`, a user's registered ones included) and
+the parameter hypotheses ``parameter:<name>`` (:mod:`linveh.workbench.parameters`: a stiffness,
+damping, mass, inertia or geometry of the base model is wrong, bounded ×0.5 … ×2).
 
-1. **fit**: bounded least squares (:func:`scipy.optimize.least_squares`, trust
-   region reflective) of the effect's parameters on the comparison's residuals
-   (``Comparison.residuals()``, whose mean square is D²). Parameters are scaled
-   to their bounds, u ∈ [0, 1] (logarithmically for the effect's ``log_params``);
-   the start is the best point of a coarse grid over u (16 points for one
-   parameter, 5 × 5 for two), which guards against local minima (the
-   envelopment's sinc has zeros: the band errors are multimodal in the footprint
-   length) at the cost of 16–25 evaluations. Finite-difference
-   steps are 1 % of the range (the equivalent-linear fixed points are solved to
-   1e-6, so smaller steps would differentiate their tolerance).
-2. **held-out score**: leave one fold out, refit on the rest (warm start), and
-   predict the left-out cells. Folds are the runs when the set has two or more;
-   in a single rms run the (surface, speed) conditions; in a single shake run the
-   levels. With one fold (one ride or psd run) there is nothing to hold out: the
-   score is the in-sample error and the report says so. The held-out error
-   D_ho = sqrt(mean over all cells of ρ²), each cell predicted by the fit that did
-   not see its fold, with the comparison's weights ρ (so D_ho is comparable with
-   D).
-3. **penalty for added parameters**: the ranking score is
-   ``D_ho·sqrt(1 + 2k/n)`` (k fitted parameters, n cells): the square root of
-   Akaike's final prediction error factor (1 + 2k/n for mean squares). It matters
-   for small sets (9 RMS values) and is negligible for spectra (hundreds of cells).
-4. **improvement** = 1 − score/D (the fraction of the baseline discrepancy the
-   effect removes, on the held-out basis where the set allows, else in-sample;
-   the JSON says which in ``improvement_basis``).
-5. **rank** by score; then **greedy forward selection**: starting from the
-   best-ranked effect, add the effect (refitting the parameters of all selected
-   effects jointly) that lowers the score most, while both hold:
-   * the score falls by ≥ 10 % of its current value (``margin``), and
-   * the explained part sqrt(D_cur² − D_new²) exceeds the noise floor σ_n: the
-     measurement scatter estimated from the data themselves as the robust spread
-     of the band-to-band differences of the cell errors within each (run,
-     channel) [and (run, level, input, channel) for shake data]:
-     σ = 1.4826·median|Δe|/√2 (independent scatter doubles the variance of a
-     difference; a smooth model error hardly changes from one 1/3-octave band to
-     the next), combined with the comparison's weights. RMS cells carry no such
-     estimate (σ_n = 0 for an rms-only set: then only the 10 % rule applies, and
-     the report warns about fitting few numbers). Systematic model error only
-     inflates this estimate, so σ_n is the smallest estimate over the baseline
-     and every fitted candidate's comparison.
-   At each further step only the (at most three) best-ranked remaining
-   candidates that improved the score on their own are tried (time); for small
-   sets (< 50 cells) the list is filled up to three with the next best-ranked.
-6. **identifiability** of each fitted parameter: "at its bound" (u within 0.5 %
-   of 0 or 1) — the data push it to the end of its physical range; or "no
-   sensitivity": the Jacobian column ∂ρ/∂u is < 1 % of the largest column, or the
-   standard error from s²·(JᵀJ)⁻¹ (s² = Σρ²/(n − k)) exceeds the whole bound range
-   (u units). Then the data cannot reveal the parameter, and the effect is
-   flagged ``identifiable: false``.
+1. **fit** (:mod:`linveh.workbench.fitting`): bounded least squares of the hypothesis's
+   parameters on the comparison's residuals (mean square = D²), from the best point of a start
+   grid.
+2. **held-out score**: each fold (a run when the set has two or more; in a single rms run the
+   (surface, speed) conditions; in a single shake run the levels) is predicted by a fit that did
+   not see it. D_ho = √(mean over all cells of ρ²) with the comparison's weights ρ (so D_ho is
+   comparable with D). Trials are ranked by the linearized refit (one Gauss–Newton step per
+   fold, no model evaluation); the winner of each selection step is confirmed by exact refits.
+   One fold only (one ride or psd run): the score is in-sample and the report says so.
+3. **penalty for added parameters**: score = D_ho·√(1 + 2k/n) (k fitted parameters, n cells),
+   the square root of Akaike's final prediction error factor.
+4. **improvement** = 1 − score/D.
+5. **selection** (:mod:`linveh.workbench.selection`): forward, every remaining hypothesis refitted
+   on top of the current selection at every step, accepted while the score falls by ≥ 10 %
+   (``margin``) *and* the explained part √(S_cur² − S_new²) exceeds the noise floor σ_n; a
+   backward check after each addition. Nothing is selected when the baseline already passes the
+   residual test (verdict "nothing to explain").
+6. **noise and verdict** (:mod:`linveh.workbench.verdict`): per-cell noise σ_i from the data
+   (band-to-band scatter, the sampling scatter of a band power, a stated RMS uncertainty); a
+   χ² test per (run, channel) group at a family-wise 1 %; the verdict "explained", "partly
+   explained", "not explained" or "nothing to explain".
+7. **ambiguity** (:mod:`linveh.workbench.ambiguity`): hypotheses the selection rule cannot tell
+   from the selected one are reported as ``alternatives``, each with the measurement that would
+   separate the two fitted models best.
+8. **uncertainty** (:mod:`linveh.workbench.uncertainty`): a 95 % interval per fitted parameter
+   (Jacobian, or a profile where a bound makes it one-sided); parameters the data cannot
+   determine are flagged ``identifiable: false``.
+9. **time-domain check** (:mod:`linveh.workbench.timecheck`): a selection with an
+   amplitude-dependent effect is simulated with :mod:`linveh.nonlinear` on the set's road
+   conditions; the gap between the linearized and the simulated band powers is reported.
 
-Speed: the measured band powers are computed by ``compare`` on each call; the
-model side is the frequency-domain path of :class:`linveh.workbench.VehicleModel`
-(modal decomposition cached per structure by :mod:`linveh.frequency`,
-equivalent-linear fixed points warm-started).
+Speed: band integration is one cached matrix product (:func:`~linveh.workbench.comparison.band_matrix`),
+the measured Welch PSDs are cached per run, the model side is the frequency-domain engine of
+:class:`~linveh.workbench.model.VehicleModel` (modal decomposition cached per structure,
+equivalent-linear fixed points warm-started), held-out ranking costs no evaluation.
 """
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import sys
@@ -71,15 +55,35 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
 
-__all__ = ["diagnose", "Diagnosis", "METRIC", "MARGIN"]
+from linveh.io import load_measurements
+from linveh.workbench.ambiguity import about_as_well, describe_measurement, separating_measurement
+from linveh.workbench.comparison import compare, measured_ride_psd
+from linveh.workbench.fitting import (Fitter, heldout_exact, heldout_linearized, specs_of, to_unit,
+                                      to_values)
+from linveh.workbench.hypothesis import catalog
+from linveh.workbench.model import VehicleModel
+from linveh.workbench.parameters import ParameterHypothesis, is_parameter, parameter_names
+from linveh.workbench.selection import acceptance, stepwise
+from linveh.workbench.timecheck import is_amplitude_dependent, time_domain_check
+from linveh.workbench.uncertainty import parameter_uncertainty
+from linveh.workbench.verdict import (ALPHA, RMS_UNCERTAINTY_DB, cell_sigma, decide, describe_failures,
+                                      noise_floor_db, residual_tests)
 
-#: Relative fall of the held-out score required to add an effect.
+__all__ = ["diagnose", "Diagnosis", "CandidateResult", "METRIC", "MARGIN", "noise_floor", "LEGEND"]
+
+#: Relative fall of the held-out score required to add a hypothesis.
 MARGIN = 0.10
 #: Description of the metric, as in the JSON.
-METRIC = ("overall discrepancy D (dB) of linveh.workbench.comparison: root of the mean over runs of each run's mean-square "
-          "1/3-octave band / shake-band / RMS error in dB; ranking score = held-out D x sqrt(1 + 2k/n)")
-_BAD_RESIDUAL_DB = 60.0
+METRIC = ("overall discrepancy D (dB) of linveh.workbench.comparison: root of the mean over runs of each run's "
+          "mean-square 1/3-octave band / shake-band / RMS error in dB; ranking score = held-out D x sqrt(1 + 2k/n)")
+#: Legend of the ranking table's columns.
+LEGEND = ("D fit: the discrepancy D (dB) of the hypothesis fitted to all data (in-sample); "
+          "D held: D of held-out predictions (each run, condition or level predicted by a fit that did not "
+          "see it); score: D held x sqrt(1 + 2k/n), k fitted parameters, n cells (lower is better); "
+          "improv: 1 - score / baseline D, the share of the baseline discrepancy removed; "
+          "ident: whether every fitted parameter is determined by the data (NO: at a bound or no sensitivity)")
 
 
 # ----------------------------------------------------------------------------- helpers
@@ -98,99 +102,50 @@ class _Progress:
             print(f"[diagnose {time.perf_counter() - self.t0:6.1f} s] {msg}", file=sys.stderr, flush=True)
 
 
-def _specs(model, names):
-    """(full name, Parameter, log) for the parameters of the named effects in ``model``."""
-    ps = model.parameters
-    out = []
-    logs = {e.name: set(e.log_params) for e, _ in model.effects}
-    for full in ps:
-        eff, _, par = full.partition(".")
-        if eff in names:
-            p = ps[full]
-            lg = par in logs.get(eff, ()) and p.min > 0 and math.isfinite(p.max)
-            out.append((full, p, lg))
-    return out
-
-
-def _to_x(u, specs):
-    vals = {}
-    for ui, (full, p, lg) in zip(np.clip(u, 0.0, 1.0), specs):
-        if lg:
-            vals[full] = float(p.min * (p.max / p.min) ** ui)
-        else:
-            vals[full] = float(p.min + ui * (p.max - p.min))
-        vals[full] = min(max(vals[full], p.min), p.max)
-    return vals
-
-
-def _to_u(vals, specs):
-    u = []
-    for full, p, lg in specs:
-        x = vals[full]
-        if lg:
-            u.append(math.log(max(x, p.min) / p.min) / math.log(p.max / p.min))
-        else:
-            u.append((x - p.min) / (p.max - p.min))
-    return np.clip(np.array(u, float), 0.0, 1.0)
-
-
-def _fold_keys(mset, cells):
-    """(fold key per cell, scheme description)."""
-    runs = list(dict.fromkeys(c["run"] for c in cells))
-    if len(runs) >= 2:
-        return [c["run"] for c in cells], "leave-one-run-out"
-    kinds = {c["kind"] for c in cells}
-    if kinds == {"rms"}:
-        keys = [(c["surface"], c["speed_mph"]) for c in cells]
-        if len(set(keys)) >= 2:
-            return [f"{s} {v:g} mph" for s, v in keys], "leave-one-condition-out (surface, speed) of the rms run"
-    if kinds == {"shake"}:
-        keys = [c["level"] for c in cells]
-        if len(set(keys)) >= 2:
-            return keys, "leave-one-shake-level-out"
-    return None, "in-sample (one run: nothing to hold out)"
-
-
-def noise_floor(comparison):
-    """Measurement scatter σ_n (dB, in the units of D) estimated from the data (see module docstring).
-
-    Parameters
-    ----------
-    comparison : linveh.workbench.comparison.Comparison
-
-    Returns
-    -------
-    float or None
-        None when no cell group has ≥ 3 bands (e.g. an rms-only set).
-    """
-    groups = {}
-    for i, c in enumerate(comparison.cells):
-        if c["kind"] in ("ride", "psd"):
-            key = (c["run"], c["channel"])
-        elif c["kind"] == "shake":
-            key = (c["run"], c["level"], c["input"], c["channel"])
-        else:
-            continue
-        groups.setdefault(key, []).append(i)
-    sig2, wts = [], []
-    for idx in groups.values():
-        if len(idx) < 3:
-            continue
-        idx = sorted(idx, key=lambda i: comparison.cells[i]["band_hz"])
-        e = np.array([comparison.cells[i]["error_db"] for i in idx])
-        s = 1.4826 * np.median(np.abs(np.diff(e))) / math.sqrt(2.0)
-        for i in idx:
-            sig2.append(s ** 2)
-            wts.append(comparison.cells[i]["weight"] ** 2)
-    if not sig2:
+def _round(x, nd=6):
+    if x is None:
         return None
-    n_all = len(comparison.cells)
-    return float(math.sqrt(np.sum(np.array(sig2) * np.array(wts)) / n_all))
+    if isinstance(x, (float, np.floating)):
+        x = float(x)
+        if not math.isfinite(x):
+            return None
+        return float(f"{x:.{nd}g}")
+    return x
+
+
+def _clean(x):
+    """JSON-safe copy: numpy scalars to Python numbers, non-finite floats to None (no silent NaN in a file)."""
+    if isinstance(x, dict):
+        return {str(k): _clean(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_clean(v) for v in x]
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        return float(x) if math.isfinite(float(x)) else None
+    if isinstance(x, np.ndarray):
+        return _clean(x.tolist())
+    return x
+
+
+def _display_name(full, single):
+    """``parameter:k_tire.value`` -> ``parameter:k_tire``; ``eff.par`` -> ``par`` (single) or ``eff.par``."""
+    eff, _, par = full.rpartition(".")
+    if is_parameter(eff):
+        return eff
+    return par if single else full
+
+
+def noise_floor(comparison, rms_uncertainty_db=RMS_UNCERTAINTY_DB):
+    """Noise floor σ_n (dB, in the units of D) of one comparison (:mod:`linveh.workbench.verdict`)."""
+    return noise_floor_db(comparison, cell_sigma([comparison], rms_uncertainty_db))
 
 
 @dataclass
 class CandidateResult:
-    """One candidate effect (or combination) fitted to the set."""
+    """One hypothesis (or a set of them) fitted to the measurement set."""
 
     effect: str
     params: dict
@@ -208,117 +163,42 @@ class CandidateResult:
     heldout_residuals: np.ndarray = None
     time_s: float = 0.0
     error_msg: str = ""
+    new: str = None
+    heldout_method: str = "linearized"
+    model: object = None
+    u: np.ndarray = None
+    jac: np.ndarray = None
+
+    @property
+    def _model(self):
+        return self.model
 
     def row(self, basis):
         return {"effect": self.effect, "params": {k: _round(v) for k, v in self.params.items()},
                 "error": _round(self.error), "heldout_error": _round(self.heldout_error),
                 "improvement": _round(self.improvement), "identifiable": bool(self.identifiable),
                 "score": _round(self.score), "n_params": self.k, "improvement_basis": basis,
-                "identifiability": self.identifiability, "fold_params": self.fold_params,
-                "nfev": self.nfev, "time_s": _round(self.time_s, 3)}
+                "heldout_method": self.heldout_method,
+                "identifiability": {k: {kk: _round(vv) if not isinstance(vv, list) else [_round(x) for x in vv]
+                                        for kk, vv in v.items()} for k, v in self.identifiability.items()},
+                "fold_params": self.fold_params, "nfev": self.nfev, "time_s": _round(self.time_s, 3)}
 
 
-def _round(x, nd=6):
-    if x is None:
-        return None
-    if isinstance(x, float):
-        if not math.isfinite(x):
-            return None
-        return float(f"{x:.{nd}g}")
-    return x
-
-
-# ----------------------------------------------------------------------------- the fitter
-class _Fitter:
-    def __init__(self, mset, processing, n_cells):
-        from linveh.workbench.comparison import compare
-        self._compare = compare
-        self.mset = mset
-        self.processing = processing
-        self.n = n_cells
-        self.nfev = 0
-
-    def residuals(self, model):
-        self.nfev += 1
-        try:
-            r = self._compare(self.mset, model, processing=self.processing).residuals()
-        except (ValueError, np.linalg.LinAlgError, FloatingPointError):
-            return np.full(self.n, _BAD_RESIDUAL_DB)
-        if r.size != self.n or not np.all(np.isfinite(r)):
-            return np.full(self.n, _BAD_RESIDUAL_DB)
-        return r
-
-    def fit(self, model, specs, mask=None, u0=None, grid=True, max_nfev=None, grid_idx=None):
-        """Least squares over u; returns (u, values, full residuals, jacobian on mask).
-
-        ``u0``: start (scaled); ``grid``: also try a coarse grid over the parameters
-        ``grid_idx`` (default all), the others held at ``u0``.
-        """
-        from scipy.optimize import least_squares
-        k = len(specs)
-        sel = slice(None) if mask is None else mask
-
-        def fun(u):
-            return self.residuals(model.with_values(_to_x(u, specs)))[sel]
-
-        starts = []
-        if u0 is not None:
-            starts.append(np.asarray(u0, float))
-        if grid:
-            gi = list(range(k)) if grid_idx is None else list(grid_idx)
-            kg = len(gi)
-            pts = list(np.linspace(0.02, 0.98, 16)) if kg == 1 else [0.05, 0.28, 0.5, 0.72, 0.95]
-            mesh = np.array(np.meshgrid(*[pts] * kg, indexing="ij")).reshape(kg, -1).T if kg <= 2 else \
-                np.array([[0.5] * kg])
-            base_u = np.asarray(u0, float) if u0 is not None else np.full(k, 0.5)
-            for m in mesh:
-                uu = base_u.copy()
-                uu[gi] = m
-                starts.append(uu)
-        if not starts:
-            starts.append(np.full(k, 0.5))
-        best, best_c = None, np.inf
-        for s in starts:
-            c = float(np.sum(fun(s) ** 2))
-            if c < best_c:
-                best, best_c = s, c
-        res = least_squares(fun, best, bounds=(np.zeros(k), np.ones(k)), diff_step=1e-2,
-                            xtol=1e-4, ftol=1e-6, gtol=1e-8, max_nfev=max_nfev or 30 * k + 20)
-        u = res.x
-        if float(np.sum(res.fun ** 2)) > best_c:
-            u = best
-        vals = _to_x(u, specs)
-        full = self.residuals(model.with_values(vals))
-        return u, vals, full, res.jac
-
-
-def _identifiability(u, jac, resid, specs):
-    out = {}
-    k = len(specs)
-    n = resid.size
-    J = np.asarray(jac, float)
-    norms = np.linalg.norm(J, axis=0) if J.size else np.zeros(k)
-    s2 = float(np.sum(resid ** 2)) / max(n - k, 1)
-    try:
-        cov = s2 * np.linalg.pinv(J.T @ J)
-        se = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    except np.linalg.LinAlgError:
-        se = np.full(k, np.inf)
-    top = max(norms.max() if norms.size else 0.0, 1e-300)
-    for i, (full, p, lg) in enumerate(specs):
-        par = full.partition(".")[2]
-        reason = ""
-        if u[i] <= 0.005 or u[i] >= 0.995:
-            bound = p.min if u[i] <= 0.005 else p.max
-            reason = f"at its bound ({par} = {bound:g} {p.unit}".rstrip() + ")"
-        elif norms[i] < 0.01 * top or norms[i] == 0:
-            reason = "no sensitivity (Jacobian column < 1 % of the largest)"
-        elif not np.isfinite(se[i]) or se[i] > 1.0:
-            reason = "standard error larger than the whole bound range"
-        out[par] = {"identifiable": reason == "", "reason": reason or "determined by the data",
-                    "se_fraction_of_range": _round(float(se[i]) if np.isfinite(se[i]) else None, 4),
-                    "sensitivity_db": _round(float(norms[i]), 4)}
-    return out
+def _value_words(model, full, value, info=None):
+    """A fitted value in words, with its interval: "tire stiffness 1,190 lb/in instead of 915 (+30 %)"."""
+    eff, _, par = full.rpartition(".")
+    e = next((x for x, _ in model.effects if x.name == eff), None)
+    if isinstance(e, ParameterHypothesis):
+        text = e.describe(value)
+    else:
+        unit = info.get("unit", "") if info else ""
+        text = f"{eff}.{par} = {value:.4g} {unit}".rstrip()
+    if info and info.get("ci95") and None not in info["ci95"]:
+        lo, hi = info["ci95"]
+        text += f", 95 % interval {lo:.4g} to {hi:.4g}" + (" (profile)" if info.get("ci_method") == "profile" else "")
+    if info and not info.get("identifiable", True):
+        text += f" — NOT determined by the data ({info['reason']})"
+    return text
 
 
 # ----------------------------------------------------------------------------- Diagnosis
@@ -349,27 +229,74 @@ class Diagnosis:
     mset: object = None
     step_comparisons: list = field(default_factory=list)
     processing: object = None
+    verdict: str = "not explained"
+    excess_removed: float = None
+    baseline_tests: list = field(default_factory=list)
+    final_tests: list = field(default_factory=list)
+    sigma: np.ndarray = None
+    alternatives: list = field(default_factory=list)
+    uncertainty: dict = field(default_factory=dict)
+    time_check: dict = None
+    closest: list = field(default_factory=list)
+    rms_uncertainty_db: float = RMS_UNCERTAINTY_DB
+    n_evaluations: int = 0
+
+    # ------------------------------------------------------------------ numbers
+    def final_params(self) -> dict:
+        """Fitted values of the selection: ``"<effect>.<param>"`` and ``"parameter:<name>"`` keys."""
+        if self.final_model is None:
+            return {}
+        return {_display_name(k, False): _round(v) for k, v in self.final_model.parameters.values().items()}
+
+    def _tests_json(self, tests):
+        return [{"run": t["run"], "kind": t["kind"], "channel": t["channel"], "input": t["input"],
+                 "level": t["level"], "n": t["n"], "chi2": _round(t["chi2"], 5), "p_value": _round(t["p_value"], 4),
+                 "fails": t["fails"], "mean_db": _round(t["mean_db"], 4), "rms_db": _round(t["rms_db"], 4),
+                 "sigma_db": _round(t["sigma_db"], 4)} for t in tests]
 
     def to_dict(self):
         basis = self.improvement_basis
+        steps = []
+        for s in self.steps:
+            s2 = {k: (_round(v) if isinstance(v, float) else v) for k, v in s.items() if k != "trials"}
+            s2["trials"] = [{k: (_round(v) if isinstance(v, float) else v) for k, v in t.items()}
+                            for t in s.get("trials", [])]
+            steps.append(s2)
         return {"vehicle": self.vehicle, "metric": METRIC,
+                "verdict": self.verdict,
                 "baseline_error": _round(self.baseline_error),
                 "ranking": [r.row(basis) for r in self.ranking],
                 "selected": list(self.selected),
                 "final_error": _round(self.final_error),
                 "final_heldout_error": _round(self.final_heldout_error),
-                "final_params": ({k: _round(v) for k, v in self.final_model.parameters.values().items()}
-                                 if self.final_model is not None else {}),
+                "final_params": self.final_params(),
+                "uncertainty": {_display_name(k, False): {kk: (_round(vv) if not isinstance(vv, list)
+                                                               else [_round(x) for x in vv])
+                                                          for kk, vv in v.items()}
+                                for k, v in self.uncertainty.items()},
+                "alternatives": [{k: (_round(v) if isinstance(v, float) else v) for k, v in a.items()}
+                                 for a in self.alternatives],
+                "excess_removed": _round(self.excess_removed),
+                "residual_test": {"rule": (f"chi-square of each (run, channel) group's band errors against the "
+                                           f"per-cell noise, family-wise alpha = {ALPHA:g} (Bonferroni); the "
+                                           "selection's groups also on its held-out predictions"),
+                                  "baseline": self._tests_json(self.baseline_tests),
+                                  "final": self._tests_json(self.final_tests)},
+                "time_check": self.time_check,
+                "closest": self.closest,
                 "heldout_scheme": self.heldout_scheme, "improvement_basis": basis,
-                "selection_rule": (f"add while the score falls by >= {MARGIN:.0%} and the explained part "
-                                   "sqrt(D_cur^2 - D_new^2) exceeds the noise floor"),
+                "selection_rule": (f"forward, every remaining hypothesis refitted on top of the selection; add while "
+                                   f"the score falls by >= {MARGIN:.0%} and the explained part sqrt(S_cur^2 - S_new^2) "
+                                   "exceeds the noise floor; backward check after each addition"),
                 "noise_floor_db": _round(self.noise_floor_db), "n_cells": self.n_cells,
-                "steps": self.steps, "candidates_skipped": self.candidates_skipped,
-                "notes": self.notes, "time_s": _round(self.time_s, 3), "set": self.set_path}
+                "rms_uncertainty_db": self.rms_uncertainty_db,
+                "steps": steps, "candidates_skipped": self.candidates_skipped,
+                "notes": self.notes, "time_s": _round(self.time_s, 3), "n_evaluations": self.n_evaluations,
+                "set": self.set_path}
 
     def to_json(self, path=None, force=False):
         """The issue's JSON (plus extras). With ``path``, also write it (refuses to overwrite unless ``force``)."""
-        text = json.dumps(self.to_dict(), indent=2) + "\n"
+        text = json.dumps(_clean(self.to_dict()), indent=2, allow_nan=False) + "\n"
         if path is not None:
             path = Path(path)
             if path.exists() and not force:
@@ -377,30 +304,102 @@ class Diagnosis:
             path.write_text(text)
         return text
 
+    # ------------------------------------------------------------------ words
+    def summary_sentences(self) -> list:
+        """The words-first part of :meth:`report`: verdict, where the base model fails, what explains it,
+        what remains, how sure, what to measure next (list of paragraphs)."""
+        P = []
+        nf = self.noise_floor_db
+        head = {"nothing to explain": "NOTHING TO EXPLAIN: the base model agrees with these data within their noise.",
+                "explained": "EXPLAINED: the selected hypotheses leave only noise.",
+                "partly explained": "PARTLY EXPLAINED: the selected hypotheses remove much of the discrepancy, "
+                                    "but what remains is still above the noise.",
+                "not explained": "NOT EXPLAINED: no hypothesis tried accounts for the discrepancy; what "
+                                 "remains is above the noise (the cause may be outside the catalog)."}[self.verdict]
+        P.append(f"Verdict — {head} Baseline D = {self.baseline_error:.2f} dB, final D = {self.final_error:.2f} dB "
+                 f"in-sample / {self.final_heldout_error:.2f} dB held-out, noise floor {nf:.2f} dB.")
+        base_fail = describe_failures(self.baseline_comparison, self.baseline_tests, self.sigma, self.mset)
+        if base_fail:
+            P.append("Where the base model fails: " + "; ".join(base_fail) + ".")
+        else:
+            P.append(f"Where the base model fails: nowhere beyond the noise (every run and channel passes the "
+                     f"χ² test at {ALPHA:.0%}).")
+        if self.selected:
+            vals = self.final_model.parameters.values()
+            words = [_value_words(self.final_model, k, v, self.uncertainty.get(k)) for k, v in vals.items()]
+            frac = "" if self.excess_removed is None else \
+                f"; they remove {self.excess_removed:.0%} of the excess over the noise"
+            P.append(f"What explains it: {', '.join(self.selected)} ({'; '.join(words)}){frac}.")
+        elif self.verdict != "nothing to explain":
+            P.append("What explains it: nothing that passes the selection rule (score falls >= "
+                     f"{MARGIN:.0%} and explains more than the noise floor).")
+        if self.verdict in ("partly explained", "not explained"):
+            rem = describe_failures(self.final_comparison, self.final_tests, self.sigma, self.mset)
+            P.append("What remains: " + ("; ".join(rem) if rem else "no single group fails, but the excess remains")
+                     + ".")
+            if self.closest:
+                P.append("Closest hypotheses (not accepted): " + "; ".join(
+                    f"{c['hypothesis']} (score {c['score']:.2f} dB)" for c in self.closest[:3]) + ".")
+        sure = []
+        if self.improvement_basis == "in-sample":
+            sure.append("the set has one run, so the scores are in-sample (nothing could be held out)")
+        bad = [(k, v) for k, v in self.uncertainty.items() if not v["identifiable"]]
+        if bad:
+            sure.append("not determined by the data: " + ", ".join(f"{_display_name(k, False)} ({v['reason']})"
+                                                                    for k, v in bad))
+        if self.time_check:
+            sure.append(self.time_check.get("summary", ""))
+        if self.alternatives:
+            sure.append("AMBIGUOUS: " + "; ".join(
+                f"{a['hypothesis']} explains the data about as well (held-out {a['heldout_error']:.2f} dB against "
+                f"{a['selected_heldout_error']:.2f} dB for {a['instead_of']})" for a in self.alternatives))
+        if sure:
+            P.append("How sure: " + "; ".join(s for s in sure if s) + ".")
+        elif self.selected:
+            P.append("How sure: the held-out score separates the selection from every other hypothesis.")
+        if self.alternatives:
+            P.append("What to measure next: " + "; ".join(
+                f"to tell {a['instead_of']} from {a['hypothesis']}: {describe_measurement(a['separating_measurement'])}"
+                for a in self.alternatives) + ".")
+        return P
+
     def report(self) -> str:
-        """Plain-text report: baseline, ranking table, selection, identifiability, caveats."""
-        L = [f"Diagnosis of {self.set_path or 'a measurement set'} ({self.vehicle}, {self.n_cells} cells)",
-             f"baseline discrepancy D = {self.baseline_error:.3f} dB; held-out scheme: {self.heldout_scheme}",
-             "noise floor (data scatter): " + (f"{self.noise_floor_db:.3f} dB" if self.noise_floor_db
-                                                 is not None else "not estimable (no spectra)"),
-             "", f"{'rank':<5}{'effect':<24}{'D fit':>8}{'D held':>8}{'score':>8}{'improv':>8}  ident  params"]
+        """Plain-text report, words first: verdict, where the model fails, what explains it, what remains,
+        how sure, what to measure next; then the ranking table (with its legend), the steps and notes.
+        Never raises on a finished diagnosis (a failing part is replaced by a note)."""
+        try:
+            words = self.summary_sentences()
+        except Exception as err:           # the report must never crash: say what failed instead
+            words = [f"(the summary could not be written: {type(err).__name__}: {err})"]
+        L = [f"Diagnosis of {self.set_path or 'a measurement set'} ({self.vehicle}, {self.n_cells} cells, "
+             f"{len(self.mset.runs) if self.mset is not None else '?'} runs; held-out scheme: {self.heldout_scheme})",
+             ""]
+        L += words
+        L += ["", "Ranking of single hypotheses (step 1)",
+              f"{'rank':<5}{'hypothesis':<26}{'D fit':>8}{'D held':>8}{'score':>8}{'improv':>8}  ident  params"]
         for i, r in enumerate(self.ranking, 1):
-            ps = ", ".join(f"{k}={v:.4g}" for k, v in r.params.items())
-            L.append(f"{i:<5}{r.effect:<24}{r.error:8.3f}{r.heldout_error:8.3f}{r.score:8.3f}"
-                     f"{r.improvement:8.1%}  {'yes' if r.identifiable else 'NO ':<5}  {ps}")
+            ps = ", ".join(f"{k}={_fmt(v)}" for k, v in r.params.items())
+            L.append(f"{i:<5}{r.effect:<26}{_fmt(r.error, 8, 3)}{_fmt(r.heldout_error, 8, 3)}{_fmt(r.score, 8, 3)}"
+                     f"{_pct(r.improvement):>8}  {'yes' if r.identifiable else 'NO ':<5}  {ps}")
+        L.append("Legend: " + LEGEND + ".")
         L.append("")
         for r in self.ranking:
             for par, d in r.identifiability.items():
                 if not d["identifiable"]:
-                    L.append(f"  {r.effect}.{par}: this data cannot reveal it ({d['reason']})")
+                    L.append(f"  {r.effect} ({_display_name(par, True)}): this data cannot reveal it ({d['reason']})")
         if self.candidates_skipped:
             L.append("not tried: " + "; ".join(f"{k} ({v})" for k, v in self.candidates_skipped.items()))
         L.append("")
-        L.append("selected: " + (", ".join(self.selected) if self.selected else "nothing (no effect lowers the "
-                                 "held-out score by a significant margin)"))
+        L.append("Selection steps (each: the best trial; accepted or not, why):")
         for s in self.steps:
-            L.append(f"  step {s['step']}: {s['candidate']}: score {s['score_before']:.3f} -> "
-                     f"{s['score_after']:.3f} dB ({'accepted' if s['accepted'] else 'rejected'}: {s['why']})")
+            tried = ", ".join(f"{t['hypothesis']} {_fmt(t['score'], 0, 3)}" for t in s.get("trials", [])[:6])
+            more = len(s.get("trials", [])) - 6
+            L.append(f"  step {s['step']} {s['action']} {s['candidate']}: score {_fmt(s['score_before'], 0, 3)} -> "
+                     f"{_fmt(s['score_after'], 0, 3)} dB ({'accepted' if s['accepted'] else 'rejected'}: {s['why']})")
+            if tried:
+                L.append(f"      tried (score dB): {tried}" + (f", ... {more} more" if more > 0 else ""))
+        L.append("selected: " + (", ".join(self.selected) if self.selected else "nothing")
+                 + f" — verdict: {self.verdict}")
         L.append(f"final discrepancy {self.final_error:.3f} dB in-sample, {self.final_heldout_error:.3f} dB held-out "
                  f"(baseline {self.baseline_error:.3f} dB); {self.time_s:.1f} s")
         for n in self.notes:
@@ -408,7 +407,7 @@ class Diagnosis:
         return "\n".join(L)
 
     def plots(self, outdir=None):
-        """Figures: error maps before/after each selected effect, PSD and shake-gain overlays.
+        """Figures: error maps before/after each selected hypothesis, PSD and shake-gain overlays.
 
         Returns
         -------
@@ -424,6 +423,18 @@ class Diagnosis:
         return figs
 
 
+def _fmt(x, width=0, nd=4):
+    if x is None or not isinstance(x, (int, float, np.floating)) or not math.isfinite(float(x)):
+        return f"{'n/a':>{width}}"
+    return f"{float(x):{width}.{nd}f}" if width else f"{float(x):.{nd}g}"
+
+
+def _pct(x):
+    if x is None or not math.isfinite(float(x)):
+        return "n/a"
+    return f"{float(x):.1%}"
+
+
 # ----------------------------------------------------------------------------- figures
 def diagnosis_figures(d: Diagnosis, max_runs=4) -> dict:
     """Figures of a diagnosis (matplotlib ``Figure`` objects, Agg-safe).
@@ -435,15 +446,17 @@ def diagnosis_figures(d: Diagnosis, max_runs=4) -> dict:
     * ``shake_<run>``: measured and predicted shake gains per level and channel;
     * ``rms``: measured, baseline and final RMS values of rms runs.
     """
-    from matplotlib.figure import Figure
-    from linveh.workbench.comparison import measured_ride_psd
     figs = {}
     vmax = None
     if d.step_comparisons:
         vmax = max(max(abs(c["error_db"]) for c in comp.cells) for _, comp in d.step_comparisons)
     for i, (label, comp) in enumerate(d.step_comparisons):
         figs[f"error_map_{i}"] = comp.plot_map(vmax_db=max(vmax, 1.0),
-                                               title=f"{d.vehicle}: {label}, D = {comp.overall:.2f} dB")
+                                               title=f"{d.vehicle}: {label}, D = {comp.overall:.2f} dB",
+                                               caption=(f"Band errors of the {label} model: rows are runs / "
+                                                        "channels, columns 1/3-octave bands (Hz) and RMS "
+                                                        "conditions; colour = 10·log10(measured/predicted) dB, "
+                                                        "red = model too low; grey = no cell (not measured)."))
     if d.mset is None:
         return figs
     models = [("baseline", d.base_model)]
@@ -522,46 +535,49 @@ def diagnosis_figures(d: Diagnosis, max_runs=4) -> dict:
 
 
 # ----------------------------------------------------------------------------- main entry
-def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, processing=None,
-             max_selected=3, margin=MARGIN) -> Diagnosis:
-    """Rank candidate effects by how much of the discrepancy each removes, and select.
+def _fold_keys(mset, cells):
+    """(fold key per cell, scheme description)."""
+    runs = list(dict.fromkeys(c["run"] for c in cells))
+    if len(runs) >= 2:
+        return [c["run"] for c in cells], "leave-one-run-out"
+    kinds = {c["kind"] for c in cells}
+    if kinds == {"rms"}:
+        keys = [(c["surface"], c["speed_mph"]) for c in cells]
+        if len(set(keys)) >= 2:
+            return [f"{s} {v:g} mph" for s, v in keys], "leave-one-condition-out (surface, speed) of the rms run"
+    if kinds == {"shake"}:
+        keys = [c["level"] for c in cells]
+        if len(set(keys)) >= 2:
+            return keys, "leave-one-shake-level-out"
+    return None, "in-sample (one run: nothing to hold out)"
 
-    Parameters
-    ----------
-    mset_or_path : MeasurementSet or path
-        A measurement set or its folder (``manifest.json``).
-    candidates : iterable of str, optional
-        Effect names (default: every catalog effect applying to the vehicle and
-        the set's data kinds).
-    progress : bool or callable
-        Progress messages on stderr (or to the callable).
-    base_model : VehicleModel, optional
-        The model to diagnose (default: the seed's vehicle, no effects).
-    processing : None or dict or callable
-        Passed to :func:`linveh.workbench.comparison.compare`.
-    max_selected : int
-        At most this many effects are selected.
-    margin : float
-        Required relative fall of the score (default 0.10).
 
-    Returns
-    -------
-    Diagnosis
-    """
-    from linveh.workbench.comparison import compare
-    from linveh.workbench import VehicleModel, catalog
-    t0 = time.perf_counter()
-    say = _Progress(progress)
-    if isinstance(mset_or_path, (str, Path)):
-        from linveh.io import load_measurements
-        mset = load_measurements(mset_or_path)
-    else:
-        mset = mset_or_path
+class _HeldOut:
+    """The final comparison's cells with their held-out errors (ρ_ho / w): the residual test of predictions."""
+
+    def __init__(self, comp, rho_ho):
+        self.cells = [dict(c, error_db=float(r / c["weight"])) for c, r in zip(comp.cells, rho_ho)]
+
+
+def _final_tests(final_comp, current, sigma, selected, base_tests):
+    """Residual tests of the selection: in-sample, and — where the set has folds — of the held-out predictions
+    too (a group fails when either fails: a model explains the data only if it also predicts the runs it did
+    not see within their noise; an in-sample fit alone can absorb structure it does not explain)."""
+    if not selected:
+        return base_tests
+    tests = residual_tests(final_comp, sigma)
+    if current is not None and current.heldout_method == "exact" and current.heldout_residuals is not None:
+        ho = residual_tests(_HeldOut(final_comp, current.heldout_residuals), sigma)
+        for t, h in zip(tests, ho):
+            if h["fails"] and not t["fails"]:
+                t.update(fails=True, heldout_chi2=h["chi2"], heldout_p_value=h["p_value"], failed_on="held-out")
+    return tests
+
+
+def _candidate_names(mset, base, candidates, parameters, skipped):
     vehicle = mset.vehicle
-    base = base_model if base_model is not None else VehicleModel(vehicle)
     kinds = {r.kind for r in mset.runs}
     cat = catalog()
-    skipped = {}
     if candidates is None:
         names = []
         for n, cls in cat.items():
@@ -574,77 +590,181 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
                 skipped[n] = f"cannot be seen in {sorted(kinds)} data (reveals {list(e.reveals)})"
             else:
                 names.append(n)
-    else:
-        names = []
-        for n in candidates:
-            if n not in cat:
-                raise ValueError(f"candidates: unknown effect {n!r}; known: {', '.join(sorted(cat))}")
-            if vehicle not in cat[n]().vehicles:
-                raise ValueError(f"candidates: effect {n!r} does not apply to the {vehicle}")
+        if parameters:
+            names += [f"parameter:{p}" for p in parameter_names(vehicle, base.base_params())
+                      if f"parameter:{p}" not in base.effect_names]
+        return names
+    names = []
+    for n in candidates:
+        if is_parameter(n):
+            known = parameter_names(vehicle, base.base_params())
+            if n.partition(":")[2] not in known:
+                raise ValueError(f"candidates: unknown parameter hypothesis {n!r}; known: "
+                                 + ", ".join(f"parameter:{k}" for k in known))
             names.append(n)
-    say(f"{vehicle}: {len(mset.runs)} runs ({', '.join(sorted(kinds))}); candidates: {', '.join(names)}")
+            continue
+        if n not in cat:
+            raise ValueError(f"candidates: unknown effect {n!r}; known: {', '.join(sorted(cat))} "
+                             "and parameter:<name>")
+        if vehicle not in cat[n]().vehicles:
+            raise ValueError(f"candidates: effect {n!r} does not apply to the {vehicle}")
+        names.append(n)
+    return names
+
+
+def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, processing=None,
+             max_selected=3, margin=MARGIN, parameters=True, rms_uncertainty_db=RMS_UNCERTAINTY_DB,
+             time_check=True) -> Diagnosis:
+    """Rank hypotheses (effects and wrong parameters) by how much of the discrepancy each removes; select;
+    test what remains against the noise.
+
+    Parameters
+    ----------
+    mset_or_path : MeasurementSet or path
+        A measurement set or its folder (``manifest.json``).
+    candidates : iterable of str, optional
+        Hypothesis names: effects of the catalog and ``parameter:<name>`` (default: every applicable
+        effect and, with ``parameters``, every parameter hypothesis of the vehicle).
+    progress : bool or callable
+        Progress messages on stderr (or to the callable).
+    base_model : VehicleModel, optional
+        The model to diagnose (default: the seed's vehicle, no effects).
+    processing : None or dict or callable
+        Passed to :func:`linveh.workbench.comparison.compare`.
+    max_selected : int
+        At most this many hypotheses are selected.
+    margin : float
+        Required relative fall of the score (default 0.10).
+    parameters : bool
+        Include the parameter hypotheses in the default candidates.
+    rms_uncertainty_db : float
+        Measurement uncertainty of an RMS value (dB of power) for the residual test.
+    time_check : bool
+        Check a selection with an amplitude-dependent effect in the time domain.
+
+    Returns
+    -------
+    Diagnosis
+    """
+    t0 = time.perf_counter()
+    say = _Progress(progress)
+    mset = load_measurements(mset_or_path) if isinstance(mset_or_path, (str, Path)) else mset_or_path
+    vehicle = mset.vehicle
+    base = base_model if base_model is not None else VehicleModel(vehicle)
+    kinds = {r.kind for r in mset.runs}
+    skipped = {}
+    names = _candidate_names(mset, base, candidates, parameters, skipped)
+    say(f"{vehicle}: {len(mset.runs)} runs ({', '.join(sorted(kinds))}); {len(names)} hypotheses")
     comp0 = compare(mset, base, processing=processing)
     D0 = comp0.overall
+    if not math.isfinite(D0):
+        raise ValueError("diagnose: the baseline discrepancy is not finite (a measured value the model cannot "
+                         "be compared with)")
     n = len(comp0.cells)
     folds, scheme = _fold_keys(mset, comp0.cells)
     fold_ids = list(dict.fromkeys(folds)) if folds is not None else []
-    basis = "held-out" if folds is not None else "in-sample"
-    nf = noise_floor(comp0)
-    say(f"baseline D = {D0:.3f} dB over {n} cells; {scheme}; noise floor "
-        + (f"{nf:.3f} dB" if nf is not None else "n/a"))
-    fitter = _Fitter(mset, processing, n)
     folds_arr = np.array(folds, dtype=object) if folds is not None else None
+    basis = "held-out" if folds is not None else "in-sample"
+    fitter = Fitter(mset, processing, n)
+    cache = {}
 
-    def evaluate(model, fit_names, label, start_values=None):
-        """Fit ``fit_names``' parameters of ``model``; held-out; identifiability.
-
-        ``start_values``: ``{"<effect>.<param>": value}`` of already fitted effects (the
-        grid then covers only the new effect's parameters)."""
-        te = time.perf_counter()
-        nfev0 = fitter.nfev
-        specs = _specs(model, fit_names)
+    def result(model, names_, specs, u, full, jac, new, exact, te, nfev0):
         k = len(specs)
-        u0, gidx = None, None
-        if start_values:
-            cur = model.parameters.values()
-            cur.update(start_values)
-            u0 = _to_u(cur, specs)
-            gidx = [i for i, (full, _, _) in enumerate(specs) if full not in start_values]
-        u, vals, full, jac = fitter.fit(model, specs, u0=u0, grid=True, grid_idx=gidx)
         D_fit = float(np.sqrt(np.mean(full ** 2)))
         fold_params = {}
         if folds_arr is not None:
-            ho = np.empty(n)
-            for fid in fold_ids:
-                test = folds_arr == fid
-                _, v_f, full_f, _ = fitter.fit(model, specs, mask=~test, u0=u, grid=False,
-                                               max_nfev=15 * k + 10)
-                ho[test] = full_f[test]
-                fold_params[str(fid)] = {kk.partition(".")[2] if len(fit_names) == 1 else kk: _round(x)
-                                         for kk, x in v_f.items()}
+            if exact:
+                ho, fold_u = heldout_exact(fitter, model, specs, u, folds_arr, fold_ids)
+            else:
+                ho, fold_u = heldout_linearized(u, full, jac, folds_arr, fold_ids)
+            for fid, uf in fold_u.items():
+                fold_params[str(fid)] = {_display_name(kk, len(names_) == 1): _round(x)
+                                         for kk, x in to_values(uf, specs).items()}
             D_ho = float(np.sqrt(np.mean(ho ** 2)))
         else:
-            ho = full
-            D_ho = D_fit
+            ho, D_ho = full, D_fit
         score = D_ho * math.sqrt(1.0 + 2.0 * k / n)
-        ident = _identifiability(u, jac, full, specs)
-        ok = all(d["identifiable"] for d in ident.values())
-        params = {(kk.partition(".")[2] if len(fit_names) == 1 else kk): x for kk, x in vals.items()}
-        res = CandidateResult(effect=label, params=params, error=D_fit, heldout_error=D_ho, score=score,
-                              improvement=1.0 - score / D0 if D0 > 0 else 0.0, identifiable=ok,
-                              identifiability=ident, k=k, nfev=fitter.nfev - nfev0,
-                              effects=tuple(fit_names), fold_params=fold_params, residuals=full,
-                              heldout_residuals=ho, time_s=time.perf_counter() - te)
-        res._values = vals
-        res._model = model.with_values(vals)
-        return res
+        objective = (lambda uu: fitter.residuals(model.with_values(to_values(uu, specs)))) if exact else None
+        ident = parameter_uncertainty(u, jac, full, specs, objective=objective)
+        vals = to_values(u, specs)
+        params = {_display_name(kk, len(names_) == 1): x for kk, x in vals.items()}
+        return CandidateResult(
+            effect="+".join(names_), params=params, error=D_fit, heldout_error=D_ho, score=score,
+            improvement=1.0 - score / D0 if D0 > 0 else 0.0,
+            identifiable=all(d["identifiable"] for d in ident.values()),
+            identifiability={(_display_name(kk, len(names_) == 1) if len(names_) > 1 else kk.rpartition(".")[2]): v
+                             for kk, v in ident.items()},
+            k=k, nfev=fitter.nfev - nfev0, effects=tuple(names_), fold_params=fold_params, residuals=full,
+            heldout_residuals=ho, time_s=time.perf_counter() - te, new=new,
+            heldout_method=("exact" if exact else "linearized") if folds_arr is not None else "in-sample",
+            model=model.with_values(vals), u=u, jac=jac), ident
+
+    def fit_set(names_, current=None, new=None):
+        key = tuple(sorted(names_))
+        if key in cache:                   # a copy: the cached result keeps its own ``new``
+            r = copy.copy(cache[key])
+            r.new = new
+            return r
+        te, nfev0 = time.perf_counter(), fitter.nfev
+        model = base
+        for nm in names_:
+            model = model.with_effect(nm)
+        specs = specs_of(model, names_)
+        start = model.parameters.values()
+        if current is not None:
+            start.update({k: v for k, v in current.model.parameters.values().items() if k in start})
+        u0 = to_unit(start, specs)
+        newest = new if new is not None else (names_[-1] if names_ else None)
+        starts, max_nfev, gidx = None, None, None
+        if current is not None:
+            # on top of a selection: the selected start where they were fitted; the new hypothesis from
+            # its own single fit, its default and two points across its range (no full grid)
+            gidx = []
+            if new is not None:
+                idx = [i for i, (full, _, _) in enumerate(specs) if full.rpartition(".")[0] == new]
+                single = cache.get((new,))
+                starts = []
+                for cand in ([to_unit(single.model.parameters.values(), [specs[i] for i in idx])]
+                             if single is not None else []) + [np.full(len(idx), x) for x in (0.15, 0.85)]:
+                    uu = u0.copy()
+                    uu[idx] = cand
+                    starts.append(uu)
+            # two trust-region iterations (scipy's max_nfev counts the steps, not the k finite-difference
+            # evaluations of each Jacobian): enough to rank the trials; the winner is refined by confirm()
+            max_nfev = 2
+        gp = next((int(getattr(e, "fit_grid", 16)) for e, _ in model.effects if e.name == newest), 16)
+        u, vals, full, jac = fitter.fit(model, specs, u0=u0, grid_idx=gidx, grid_points=gp, starts=starts,
+                                        max_nfev=max_nfev)
+        r, ident = result(model, list(names_), specs, u, full, jac, new, False, te, nfev0)
+        r._specs, r._base_model, r._ident_full = specs, model, ident
+        cache[key] = r
+        return r
+
+    confirmed = {}
+
+    def confirm(r):
+        key = tuple(sorted(r.effects))
+        if key in confirmed:
+            c = copy.copy(confirmed[key])
+            c.new = r.new
+            return c
+        te, nfev0 = time.perf_counter(), fitter.nfev
+        u, jac, full = r.u, r.jac, r.residuals
+        if len(r.effects) > 1:        # a trial on top of a selection was ranked after ~2 iterations: converge it
+            u, _, full, jac = fitter.fit(r._base_model, r._specs, u0=r.u, grid_idx=[])
+        c, ident = result(r._base_model, list(r.effects), r._specs, u, full, jac, r.new,
+                          folds_arr is not None, te, nfev0)
+        c._specs, c._base_model, c._ident_full = r._specs, r._base_model, ident
+        c.nfev += r.nfev
+        confirmed[key] = c
+        return c
 
     ranking = []
     for name in names:
         say(f"fitting {name} ...")
         try:
-            r = evaluate(base.with_effect(name), [name], name)
-        except Exception as err:                 # a failing candidate must not hide the others
+            r = fit_set([name], None, name)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError, NotImplementedError) as err:
             skipped[name] = f"fit failed: {type(err).__name__}: {err}"
             say(f"  {name}: failed ({err})")
             continue
@@ -655,86 +775,123 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
     comps = {"baseline": comp0}
     for r in ranking:
         try:
-            comps[r.effect] = compare(mset, r._model, processing=processing)
+            comps[r.effect] = compare(mset, r.model, processing=processing)
         except ValueError:
             pass
-    # systematic model error only inflates the band-to-band scatter: the smallest estimate over
+    # systematic model error only inflates the band-to-band scatter: the smallest estimate per group over
     # the baseline and every fitted candidate is the data's own scatter (an upper bound)
-    floors = [x for x in (noise_floor(c) for c in comps.values()) if x is not None]
-    nf = min(floors) if floors else None
-    say("noise floor (min over baseline and fitted candidates): " + (f"{nf:.3f} dB" if nf is not None else "n/a"))
+    sigma = cell_sigma(list(comps.values()), rms_uncertainty_db)
+    nf = noise_floor_db(comp0, sigma)
+    base_tests = residual_tests(comp0, sigma)
+    say(f"baseline D = {D0:.3f} dB over {n} cells; {scheme}; noise floor {nf:.3f} dB; "
+        f"{sum(t['fails'] for t in base_tests)} of {len(base_tests)} groups above the noise")
 
-    # greedy forward selection
-    selected, steps = [], []
-    step_models = [("baseline", base)]
-    cur_model, cur_score, cur_D = base, D0, D0
-    pool = list(ranking)
-    step = 0
-    while pool and len(selected) < max_selected:
-        step += 1
-        if step == 1:
-            trials = [pool[0]]
-        else:
-            trials = []
-            tryset = [r for r in pool if r.improvement > 0][:3]
-            if n < 50:                   # small sets are cheap: fill up to three candidates
-                tryset += [r for r in pool if r not in tryset][:3 - len(tryset)]
-            for r in tryset:
-                say(f"step {step}: fitting {'+'.join(selected + [r.effect])} ...")
-                m = cur_model.with_effect(r.effect)
-                try:
-                    t = evaluate(m, selected + [r.effect], "+".join(selected + [r.effect]),
-                                 start_values=cur_model.parameters.values())
-                except Exception as err:
-                    say(f"  failed: {err}")
-                    continue
-                t._new = r.effect
-                trials.append(t)
-            if not trials:
+    if any(t["fails"] for t in base_tests):
+        selected, current, steps, history = stepwise(
+            ranking, lambda nm, cur: fit_set(nm, cur, nm[-1] if cur is not None and nm and nm[-1] not in
+                                             cur.effects else None),
+            confirm, D0, nf, margin, max_selected, say)
+    else:
+        selected, current, history = [], None, []
+        steps = [{"step": 1, "action": "add", "candidate": ranking[0].new if ranking else None,
+                  "score_before": D0, "score_after": ranking[0].score if ranking else None, "accepted": False,
+                  "why": "the baseline already passes the residual test against the noise: nothing to explain",
+                  "trials": [{"hypothesis": r.new, "set": list(r.effects), "heldout_error": r.heldout_error,
+                              "score": r.score, "error": r.error} for r in ranking]}]
+    cur_model = current.model if current is not None else base
+    final_comp = compare(mset, cur_model, processing=processing) if selected else comp0
+    final_tests = _final_tests(final_comp, current, sigma, selected, base_tests)
+    Df = final_comp.overall
+    D_ho_final = current.heldout_error if current is not None else D0
+    verdict, frac = decide(base_tests, final_tests, selected, D0, Df, nf)
+
+    # time-domain check of amplitude-dependent selections
+    tcheck = None
+    if selected and time_check and is_amplitude_dependent(cur_model):
+        say("time-domain check of the selection ...")
+
+        def refit(names_):
+            if not names_:
+                return base, comp0
+            m = confirm(fit_set(list(names_))).model
+            return m, compare(mset, m, processing=processing)
+
+        try:
+            tcheck = time_domain_check(mset, cur_model, final_comp, sigma, processing=processing, refit=refit,
+                                       selected=selected, margin=margin, sigma_n=nf)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
+            tcheck = {"summary": f"the time-domain check failed ({type(err).__name__}: {err})", "keep": selected}
+        say(tcheck.get("summary", ""))
+        if tcheck.get("keep") is not None and list(tcheck["keep"]) != list(selected):
+            selected = list(tcheck["keep"])
+            current = confirm(fit_set(selected)) if selected else None
+            cur_model = current.model if current is not None else base
+            final_comp = compare(mset, cur_model, processing=processing) if selected else comp0
+            final_tests = _final_tests(final_comp, current, sigma, selected, base_tests)
+            Df = final_comp.overall
+            D_ho_final = current.heldout_error if current is not None else D0
+            verdict, frac = decide(base_tests, final_tests, selected, D0, Df, nf)
+
+    # ambiguity: trials of an accepted step that the rule cannot tell from the winner
+    alternatives = []
+    for step_no, winner, others in history:
+        before = next(s["score_before"] for s in steps if s["step"] == step_no and s["action"] == "add")
+        for t in others[:4]:
+            ok, _ = acceptance(before, t.score, nf, margin)
+            if not ok or not about_as_well(t.score, winner.score, nf, margin):
+                continue
+            if winner.new not in selected:
+                continue
+            alt = confirm(t)
+            ok, _ = acceptance(before, alt.score, nf, margin)
+            if not ok or not about_as_well(alt.score, winner.score, nf, margin):
+                continue
+            sep = separating_measurement(winner.model, alt.model, mset, comp0, sigma, rms_uncertainty_db)
+            alternatives.append({"hypothesis": alt.new, "instead_of": winner.new, "step": step_no,
+                                 "heldout_error": alt.heldout_error, "score": alt.score,
+                                 "selected_heldout_error": winner.heldout_error, "selected_score": winner.score,
+                                 "params": {k: _round(v) for k, v in alt.params.items()},
+                                 "separating_measurement": sep})
+            if len(alternatives) >= 3:
                 break
-        best = min(trials, key=lambda t: t.score)
-        new_name = getattr(best, "_new", best.effect)
-        drop = cur_score - best.score
-        explained = math.sqrt(max(cur_score ** 2 - best.score ** 2, 0.0))
-        nf_ok = nf is None or explained > nf
-        rel_ok = drop >= margin * cur_score
-        accepted = rel_ok and nf_ok
-        why = []
-        why.append(f"score falls {drop / cur_score:.1%} ({'>=' if rel_ok else '<'} {margin:.0%})" if cur_score > 0
-                   else "zero baseline")
-        if nf is not None:
-            why.append(f"explained {explained:.3f} dB {'>' if nf_ok else '<='} noise floor {nf:.3f} dB")
-        steps.append({"step": step, "candidate": new_name, "score_before": _round(cur_score),
-                      "score_after": _round(best.score), "accepted": bool(accepted), "why": "; ".join(why)})
-        if not accepted:
-            break
-        selected.append(new_name)
-        cur_model = best._model
-        step_models.append((f"+ {new_name}", cur_model))
-        cur_score, cur_D = best.score, best.heldout_error
-        pool = [r for r in pool if r.effect != new_name]
-        say(f"selected {new_name}: score {cur_score:.3f} dB")
-    final_comp = (comps.get(selected[0]) if len(selected) == 1 else compare(mset, cur_model, processing=processing)) \
-        if selected else comp0
+    last_add = [s for s in steps if s["action"] == "add"]
+    closest = []
+    if last_add and verdict in ("partly explained", "not explained"):
+        closest = [{"hypothesis": t["hypothesis"], "score": t["score"], "heldout_error": t["heldout_error"]}
+                   for t in last_add[-1]["trials"][:3]]
+    uncertainty = {}
+    if current is not None:
+        uncertainty = dict(current._ident_full)
+
+    step_models = [("baseline", base)]
+    acc = [s for s in steps if s["action"] == "add" and s["accepted"] and s["candidate"] in selected]
+    for i, s in enumerate(acc):
+        step_models.append((" ".join(f"+ {x['candidate']}" for x in acc[:i + 1]),
+                            cur_model if i == len(acc) - 1 else
+                            confirmed.get(tuple(sorted(x["candidate"] for x in acc[:i + 1])),
+                                          current).model))
     step_comps = [("baseline", comp0)]
     for i, (lab, m) in enumerate(step_models[1:], 1):
-        step_comps.append((" ".join(l for l, _ in step_models[1:i + 1]),
-                           final_comp if i == len(step_models) - 1 else compare(mset, m, processing=processing)))
+        step_comps.append((lab, final_comp if i == len(step_models) - 1 else compare(mset, m, processing=processing)))
     notes = []
     if basis == "in-sample":
         notes.append("the set has one run: improvements are in-sample (nothing could be held out)")
     if n < 30:
-        notes.append(f"only {n} numbers are fitted: a 1-2 parameter effect can absorb a large share of so few "
+        notes.append(f"only {n} numbers are fitted: a 1-2 parameter hypothesis can absorb a large share of so few "
                      "errors; treat the ranking as suggestive, not as identification")
     if kinds == {"rms"}:
-        notes.append("RMS values carry no spectral shape: effects that change the spectrum's shape "
-                     "(envelopment, processing) are confounded with level changes")
+        notes.append("RMS values carry no spectral shape: hypotheses that change the spectrum's shape "
+                     "(envelopment, processing) are confounded with level changes; the residual test uses the "
+                     f"stated RMS uncertainty {rms_uncertainty_db:g} dB")
     el = time.perf_counter() - t0
-    say(f"done in {el:.1f} s ({fitter.nfev} model comparisons); selected: {selected or 'nothing'}")
+    say(f"done in {el:.1f} s ({fitter.nfev} model comparisons); selected: {selected or 'nothing'}; verdict {verdict}")
     return Diagnosis(vehicle=vehicle, baseline_error=D0, ranking=ranking, selected=selected,
-                     final_error=float(final_comp.overall), final_heldout_error=float(cur_D),
+                     final_error=float(Df), final_heldout_error=float(D_ho_final),
                      heldout_scheme=scheme, improvement_basis=basis, noise_floor_db=nf, n_cells=n,
                      steps=steps, time_s=el, set_path=str(getattr(mset, "path", "") or ""),
                      candidates_skipped=skipped, notes=notes, baseline_comparison=comp0,
                      final_comparison=final_comp, comparisons=comps, final_model=cur_model,
-                     base_model=base, mset=mset, step_comparisons=step_comps, processing=processing)
+                     base_model=base, mset=mset, step_comparisons=step_comps, processing=processing,
+                     verdict=verdict, excess_removed=frac, baseline_tests=base_tests, final_tests=final_tests,
+                     sigma=sigma, alternatives=alternatives, uncertainty=uncertainty, time_check=tcheck,
+                     closest=closest, rms_uncertainty_db=rms_uncertainty_db, n_evaluations=fitter.nfev)

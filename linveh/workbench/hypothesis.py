@@ -10,13 +10,18 @@ physics touches:
 ===========================  ===================================================
 hook                         meaning
 ===========================  ===================================================
+``modify_params``            a change of the base model's parameters (a wrong stiffness, damping,
+                             mass: the parameter hypotheses of :mod:`linveh.workbench.parameters`)
 ``modify_structure``         a linear change of the :class:`~linveh.models.VehicleStructure`
 ``input_gain``               gain F(Ω) on every tire's elevation (Ω in cycles/ft)
 ``coherence``                left/right coherency γ (truck); ``None`` = no opinion
 ``soil``                     the linearized soil under the tires of a surface
 ``equivalent_linear``        amplitude-dependent suspension stiffness/damping increments
 ``extra_psd``                an additional input path added to the output PSDs
-``process_psd``              the measurement chain's processing of a PSD
+``process_psd``              the measurement chain's processing of a PSD (psd files only: an analyser)
+``channel_response``         the measurement chain of one output channel: amplitude response |H(f)|
+                             of its sensor / filter / calibration; acts on every prediction of that
+                             channel (PSD × |H|², RMS of that PSD, shake gain × |H|), never on the road
 ``nonlinear_options``        keyword arguments for ``linveh.nonlinear.core.run`` / shake simulation
 ===========================  ===================================================
 
@@ -42,7 +47,8 @@ INTERNAL_PREFIX = "tire_"
 CHANNELS = {"trailer": ("bounce", "pitch", "wheel"), "truck": ("bounce", "pitch", "roll")}
 #: Modules of the built-in catalog under :mod:`linveh.workbench.effects` (one effect each).
 BUILTIN_EFFECTS = ("suspension_friction", "tire_envelopment", "lane_coherence", "input_scale",
-                   "bump_stop", "soil_compliance", "hitch_coupling", "constant_q_processing")
+                   "bump_stop", "soil_compliance", "hitch_coupling", "constant_q_processing",
+                   "sensor_lowpass", "channel_gain")
 
 _REGISTRY: dict = {}
 
@@ -105,6 +111,9 @@ class Effect:
     log_params: tuple = ()
     #: One line on what the effect is, for tables.
     summary: str = ""
+    #: Start-grid points of a one-parameter fit (the diagnosis): 16 guards against local minima (the
+    #: envelopment's sinc has zeros); 7 suffice for a response monotone or unimodal in the parameter.
+    fit_grid: int = 16
 
     # parameters ---------------------------------------------------------------
     def params(self) -> ParameterSet:
@@ -151,6 +160,15 @@ class Effect:
         return kinds is None or bool(set(kinds) & set(self.reveals))
 
     # hooks (identity defaults) ------------------------------------------------
+    def modify_params(self, params, p):
+        """Change of the base vehicle's :class:`~linveh.params.ParameterSet` (default: unchanged).
+
+        Applied before :func:`linveh.models.structure` builds the structure, so that every
+        derived quantity (static loads, the soil's linearization, the nonlinear simulator's
+        matrices) follows the changed parameter. Returns a ParameterSet.
+        """
+        return params
+
     def modify_structure(self, struct, p):
         """Linear change of the structure (default: unchanged). Returns a VehicleStructure."""
         return struct
@@ -207,6 +225,29 @@ class Effect:
         if f_out is None:
             return psd
         return np.exp(np.interp(np.log(f_out), np.log(f_hz), np.log(np.maximum(psd, 1e-300))))
+
+    def channel_response(self, struct, p, channel, f_hz):
+        """Amplitude response of the measurement chain of one output channel; default ``None`` (= 1).
+
+        Parameters
+        ----------
+        struct : VehicleStructure
+        p : dict
+            Effect parameter values.
+        channel : str
+            Output channel (``"bounce"``, ``"pitch"``, ``"wheel"`` | ``"roll"``).
+        f_hz : ndarray
+            Frequencies (Hz), > 0.
+
+        Returns
+        -------
+        None or ndarray
+            |H(f)| (real ≥ 0; a complex response is reduced to its modulus), broadcastable to
+            ``f_hz``; ``None`` leaves the channel unchanged. The composed model multiplies the
+            channel's PSD by |H|² (every run kind: the sensor is in every record), its shake gains
+            by |H(f_row)| and integrates its RMS from that PSD.
+        """
+        return None
 
     def nonlinear_options(self, struct, p) -> dict:
         """Keyword arguments for ``linveh.nonlinear.core.run`` / ``linveh.shake.shake_test``."""

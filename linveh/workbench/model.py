@@ -52,6 +52,7 @@ from linveh.units import G_IN_S2
 from linveh.workbench.effects.constant_q_processing import constant_q_smooth
 from linveh.workbench.hypothesis import (CHANNELS, INTERNAL_PREFIX, SEED_BAND_HZ, Effect, catalog, get,
                                          register)
+from linveh.workbench.parameters import is_parameter, parameter_hypothesis
 
 __all__ = ["VehicleModel", "SEED_BAND_HZ", "with_series_soil", "seed_soil", "INTERNAL_PREFIX",
            "Effect", "catalog", "get", "register"]
@@ -314,7 +315,9 @@ class VehicleModel:
         self._struct = None
 
     def _resolve(self, e, values):
-        if isinstance(e, str):
+        if isinstance(e, str) and is_parameter(e):
+            e = parameter_hypothesis(self.vehicle, e, self.vehicle_params)
+        elif isinstance(e, str):
             e = get(e)()
         elif isinstance(e, type) and issubclass(e, Effect):
             e = e()
@@ -372,10 +375,32 @@ class VehicleModel:
         parts = [f"{e.name}({', '.join(f'{k}={v:g}' for k, v in vals.items())})" for e, vals in self._effects]
         return f"VehicleModel({self.vehicle!r}{', ' if parts else ''}{', '.join(parts)})"
 
+    # save / load (linveh.workbench.model_json) ------------------------------------
+    def to_json(self, path, overwrite=False):
+        """Write the model (vehicle, parameters, effects with their values) as versioned JSON."""
+        from linveh.workbench.model_json import save_model
+        return save_model(self, path, overwrite=overwrite)
+
+    @classmethod
+    def from_json(cls, path) -> "VehicleModel":
+        """Read a model written by :meth:`to_json` (``ModelFileError`` naming file and location)."""
+        from linveh.workbench.model_json import load_model
+        return load_model(path)
+
     # structure ------------------------------------------------------------------
+    def base_params(self) -> ParameterSet:
+        """The vehicle parameters after the effects' ``modify_params`` hooks (parameter hypotheses)."""
+        ps = self.vehicle_params if self.vehicle_params is not None else models.default_params(self.vehicle)
+        for e, v in self._effects:
+            ps = e.modify_params(ps, v)
+        return ps
+
     def base_structure(self):
-        """The seed vehicle's structure (:func:`linveh.models.structure`), no effects."""
-        return models.structure(self.vehicle, self.vehicle_params)
+        """The vehicle's structure (:func:`linveh.models.structure`) with the parameter changes, before
+        the other effects' ``modify_structure``."""
+        if all(type(e).modify_params is Effect.modify_params for e, _ in self._effects):
+            return models.structure(self.vehicle, self.vehicle_params)
+        return models.structure(self.vehicle, self.base_params())
 
     def structure(self):
         """Structure after the effects' linear ``modify_structure`` changes (cached)."""
@@ -551,6 +576,7 @@ class VehicleModel:
         psd = {ch: np.array(r.psd[ch]) for ch in CHANNELS[self.vehicle] if ch in r.psd}
         for e, v in self._effects:
             psd = e.extra_psd(self, v, surface, speed, fg, psd)
+        psd = self._channel_chain(psd, fg)
         for i, step in enumerate(steps):
             last = i == len(steps) - 1
             psd = {ch: step(fg, p, f if last else None) for ch, p in psd.items()}
@@ -609,8 +635,49 @@ class VehicleModel:
         return {ch: float(r[ch]) for ch in CHANNELS[self.vehicle] if ch in r}
 
     def _rms_fast_path_ok(self) -> bool:
-        """Whether :meth:`predict_rms` can use :func:`linveh.frequency.predict_rms` (no ``extra_psd`` hook)."""
-        return all(type(e).extra_psd is Effect.extra_psd for e, _ in self._effects)
+        """Whether :meth:`predict_rms` can use :func:`linveh.frequency.predict_rms` (no ``extra_psd`` or
+        ``channel_response`` hook)."""
+        return all(type(e).extra_psd is Effect.extra_psd and type(e).channel_response is Effect.channel_response
+                   for e, _ in self._effects)
+
+    def _chain_effects(self):
+        return [(e, v) for e, v in self._effects if type(e).channel_response is not Effect.channel_response]
+
+    def channel_gain(self, channel, f_hz):
+        """Amplitude response |H(f)| of the measurement chain of ``channel`` (product over the effects'
+        ``channel_response`` hooks; ones where no effect has an opinion).
+
+        Parameters
+        ----------
+        channel : str
+        f_hz : array_like
+            Frequencies (Hz).
+
+        Returns
+        -------
+        ndarray
+            Same shape as ``f_hz``; finite and ≥ 0 (``ValueError`` naming the effect otherwise).
+        """
+        f = np.asarray(f_hz, float)
+        H = np.ones(f.shape)
+        chain = self._chain_effects()
+        if not chain:
+            return H
+        s = self.structure()
+        for e, v in chain:
+            h = e.channel_response(s, v, channel, f)
+            if h is None:
+                continue
+            h = np.abs(np.broadcast_to(np.asarray(h), f.shape)).astype(float)
+            if not np.all(np.isfinite(h)):
+                raise ValueError(f"effect {e.name!r}: channel_response of {channel!r} is not finite")
+            H = H * h
+        return H
+
+    def _channel_chain(self, psd, f):
+        if not self._chain_effects():
+            return psd
+        return {ch: p * self.channel_gain(ch, f) ** 2 for ch, p in psd.items()}
 
     def _predict_rms_psd_path(self, surface, speed_mph, band_hz=SEED_BAND_HZ):
         """RMS (g, rad/s²) through :meth:`predict_psd`: √∫ PSD df, trapezoid on a log grid of 200 points/decade.
@@ -664,6 +731,10 @@ class VehicleModel:
             row, unit, scale = s.outputs[c]
             acc = -w[i] ** 2 * scale * (np.asarray(row, float) @ H[i])
             out[i] = abs(acc) * G_IN_S2 / w[i] ** 2
+        if self._chain_effects():
+            for c in set(chans):
+                m = np.array([x == c for x in chans])
+                out[m] = out[m] * self.channel_gain(c, f[m])
         return out
 
 

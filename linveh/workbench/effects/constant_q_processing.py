@@ -35,6 +35,7 @@ conserves power to first order) or shake gains.
 import numpy as np
 
 from linveh.params import Parameter, ParameterSet
+from linveh.stats import _bp_gain2, constant_q_smooth as _shared_constant_q_smooth
 from linveh.workbench.hypothesis import Effect, register
 
 
@@ -44,10 +45,6 @@ _KERNELS: dict = {}
 def _kernel(f, fc, q):
     """The matrix W with (W @ psd) = stats.constant_q_smooth(f, psd, fc, q).psd, cached (same formula:
     trapezoid over f of |H(f; fc)|²·psd divided by the noise bandwidth π·fc/(2Q))."""
-    try:
-        from linveh.stats import _bp_gain2
-    except ImportError:
-        return None
     if np.any(fc <= 0) or np.any(f < 0) or f.size < 2:
         return None
     key = (f.size, float(f[0]), float(f[-1]), fc.size, float(fc[0]), float(fc[-1]), float(fc.sum()), q)
@@ -83,7 +80,6 @@ def constant_q_smooth(f_hz, psd, q, f_centers=None):
     ndarray
         Smoothed PSD at the centres (same unit).
     """
-    from linveh.stats import constant_q_smooth as shared
     f = np.asarray(f_hz, float)
     p = np.asarray(psd, float)
     if f_centers is not None and p.ndim == 1 and p.size == f.size:
@@ -93,9 +89,9 @@ def constant_q_smooth(f_hz, psd, q, f_centers=None):
     if f_centers is None and np.any(f <= 0):
         out = p.copy()
         pos = f > 0
-        out[pos] = shared(f, p, f_centers=f[pos], q=float(q)).psd
+        out[pos] = _shared_constant_q_smooth(f, p, f_centers=f[pos], q=float(q)).psd
         return out
-    return np.asarray(shared(f, p, f_centers=f_centers, q=float(q)).psd, float)
+    return np.asarray(_shared_constant_q_smooth(f, p, f_centers=f_centers, q=float(q)).psd, float)
 
 
 @register

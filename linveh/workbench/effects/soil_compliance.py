@@ -26,6 +26,7 @@ data on the yielding surface (wheel channel most; shake tests on a rigid shaker
 cannot reveal it).
 """
 
+from linveh.nonlinear.soil import SoilParams
 from linveh.params import Parameter, ParameterSet
 from linveh.workbench.hypothesis import Effect, register
 from linveh.workbench.model import seed_soil
@@ -58,6 +59,5 @@ class SoilCompliance(Effect):
 
     def nonlinear_options(self, struct, p):
         """``soil=SoilParams`` for core.run: the seed's soil with P = k and C_s = c (R ≥ P kept)."""
-        from linveh.nonlinear.soil import SoilParams
         base = SoilParams.from_seed(struct.vehicle)
         return {"soil": base.replace(P=p["k_lb_in"], c_s=p["c_lb_s_in"], R=max(base.R, p["k_lb_in"]))}

@@ -36,6 +36,7 @@ import math
 
 import numpy as np
 
+from linveh.nonlinear.core import STICK_STIFFNESS_FACTOR
 from linveh.params import Parameter, ParameterSet
 from linveh.workbench.hypothesis import INTERNAL_PREFIX, Effect, register
 
@@ -46,7 +47,6 @@ def _mask(struct):
 
 def stick_stiffness(struct):
     """Stick spring (lb/in) of the friction element per suspension corner, as the time domain uses."""
-    from linveh.nonlinear.core import STICK_STIFFNESS_FACTOR
     return STICK_STIFFNESS_FACTOR * np.asarray(struct.k_susp, float)
 
 

@@ -1,0 +1,252 @@
+"""Fitting hypotheses to a measurement set: bounded least squares on the comparison's residuals.
+
+The unknowns of a composed model (effects and parameter hypotheses) are scaled to their
+bounds, u ∈ [0, 1] (logarithmically for an effect's ``log_params``: every parameter
+hypothesis, and the effects' wide positive ranges). The objective is the comparison's
+weighted residual vector ρ (``Comparison.residuals()``, whose mean square is D²), minimised
+by :func:`scipy.optimize.least_squares` (trust region reflective) from the best point of a
+coarse start grid over the *new* hypothesis's parameters (the others start where they were
+fitted): 16 points for one parameter of an effect, 7 for a parameter hypothesis (its response
+is monotone or unimodal over ×0.5 … ×2), 5 × 5 for two parameters. The grid guards against
+local minima (the envelopment's sinc has zeros). Finite-difference steps are 1 % of the range
+(the equivalent-linear fixed points are solved to 1e-6).
+
+Held-out errors (:func:`heldout_exact`, :func:`heldout_linearized`). Each fold (a run, a
+condition of an rms run or a shake level) is predicted by a fit that did not see it. *Exact*:
+refit without the fold, warm-started at the full fit. *Linearized* (one Gauss–Newton step,
+the "approximate leave-one-out" of M-estimation, cf. Rad & Maleki 2020, JRSS-B 82, 965): with
+the Jacobian J at the full optimum, the fold's refit is Δu = −(J_trᵀJ_tr + λI)⁻¹ J_trᵀ ρ_tr,
+clipped to the bounds, and the fold's held-out residuals are ρ_te + J_te Δu; it costs no model
+evaluation, is exact for a model linear in u and, for mildly nonlinear responses (envelopment
+length on three psd runs), agrees with the exact refit to a few hundredths of a dB (tested). For a
+strongly nonlinear fit it can be far off (strong bump stops: 3.4 dB linearized against 1.6 dB
+exact), which is why the selection only ranks with it: the step's best and every trial whose
+in-sample error could still beat it are confirmed by exact refits (:mod:`linveh.workbench.selection`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from linveh.workbench.comparison import residual_vector
+
+__all__ = ["Fitter", "specs_of", "to_values", "to_unit", "heldout_linearized", "heldout_exact",
+           "BAD_RESIDUAL_DB"]
+
+#: Residual (dB) given to every cell when a model cannot be evaluated at a trial point.
+BAD_RESIDUAL_DB = 60.0
+
+
+def specs_of(model, names):
+    """``(full name, Parameter, log)`` for the parameters of the named hypotheses of ``model``."""
+    ps = model.parameters
+    logs = {e.name: set(e.log_params) for e, _ in model.effects}
+    out = []
+    for full in ps:
+        eff, _, par = full.rpartition(".")
+        if eff in names:
+            p = ps[full]
+            lg = par in logs.get(eff, ()) and p.min > 0 and math.isfinite(p.max)
+            out.append((full, p, lg))
+    return out
+
+
+def to_values(u, specs):
+    """Scaled u ∈ [0, 1] -> ``{full name: value}`` (clipped to the bounds)."""
+    vals = {}
+    for ui, (full, p, lg) in zip(np.clip(u, 0.0, 1.0), specs):
+        x = float(p.min * (p.max / p.min) ** ui) if lg else float(p.min + ui * (p.max - p.min))
+        vals[full] = min(max(x, p.min), p.max)
+    return vals
+
+
+def to_unit(vals, specs):
+    """``{full name: value}`` -> scaled u ∈ [0, 1]."""
+    u = []
+    for full, p, lg in specs:
+        x = vals[full]
+        if lg:
+            u.append(math.log(max(x, p.min) / p.min) / math.log(p.max / p.min))
+        else:
+            u.append((x - p.min) / (p.max - p.min))
+    return np.clip(np.array(u, float), 0.0, 1.0)
+
+
+class Fitter:
+    """Least squares of hypothesis parameters on one measurement set (counts model evaluations).
+
+    Parameters
+    ----------
+    mset : MeasurementSet
+    processing : None, dict or callable
+        Passed to :func:`~linveh.workbench.comparison.compare`.
+    n_cells : int
+        Number of cells of the set's comparison.
+    """
+
+    def __init__(self, mset, processing, n_cells):
+        self.mset = mset
+        self.processing = processing
+        self.n = n_cells
+        self.nfev = 0
+
+    def residuals(self, model):
+        """Weighted residuals ρ (dB) of ``model``; :data:`BAD_RESIDUAL_DB` everywhere if it cannot be
+        evaluated (the optimizer then steps away)."""
+        self.nfev += 1
+        try:
+            r = residual_vector(self.mset, model, processing=self.processing)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+            return np.full(self.n, BAD_RESIDUAL_DB)
+        if r.size != self.n or not np.all(np.isfinite(r)):
+            return np.full(self.n, BAD_RESIDUAL_DB)
+        return r
+
+    def fit(self, model, specs, mask=None, u0=None, grid_idx=None, grid_points=16, max_nfev=None, want_jac=True,
+            starts=None):
+        """Least squares over u.
+
+        Parameters
+        ----------
+        model : VehicleModel
+            Holds the hypotheses (their values are replaced).
+        specs : list
+            From :func:`specs_of`.
+        mask : bool ndarray, optional
+            Cells fitted (default all).
+        u0 : ndarray, optional
+            Start (scaled); default 0.5.
+        grid_idx : list of int, optional
+            Parameters covered by the start grid (default all; ``[]``: no grid).
+        grid_points : int
+            Grid points for one parameter (two parameters: 5 × 5; more: no grid).
+        want_jac : bool
+            Return the Jacobian on all cells (False: ``None``, no extra evaluations).
+        starts : list of ndarray, optional
+            Explicit start points (scaled) instead of the grid; the best one starts the least squares.
+
+        Returns
+        -------
+        u, values, residuals (all cells), jacobian (all cells, at u)
+
+        Notes
+        -----
+        ``max_nfev`` is scipy's: it counts the trust-region steps' evaluations, not the k
+        finite-difference evaluations of each Jacobian (an iteration costs about k + 1).
+        """
+        k = len(specs)
+        base_u = np.asarray(u0, float) if u0 is not None else np.full(k, 0.5)
+        gi = list(range(k)) if grid_idx is None else list(grid_idx)
+        starts = [base_u] + ([] if starts is None else [np.asarray(x, float) for x in starts])
+        if gi and len(gi) <= 2 and len(starts) == 1:
+            pts = list(np.linspace(0.02, 0.98, grid_points)) if len(gi) == 1 else [0.05, 0.28, 0.5, 0.72, 0.95]
+            mesh = np.array(np.meshgrid(*[pts] * len(gi), indexing="ij")).reshape(len(gi), -1).T
+            for m in mesh:
+                uu = base_u.copy()
+                uu[gi] = m
+                starts.append(uu)
+        sel = slice(None) if mask is None else mask
+
+        memo = {}                           # full residuals of the points evaluated (least_squares re-evaluates
+                                            # its start; the result's residuals are then not recomputed)
+
+        def full_at(u):
+            key = np.clip(np.asarray(u, float), 0.0, 1.0).tobytes()
+            if key not in memo:
+                memo[key] = self.residuals(model.with_values(to_values(u, specs)))
+            return memo[key]
+
+        def fun(u):
+            return full_at(u)[sel]
+
+        best, best_c = starts[0], np.inf
+        for s in starts:
+            c = float(np.sum(fun(s) ** 2))
+            if c < best_c:
+                best, best_c = s, c
+        res = least_squares(fun, best, bounds=(np.zeros(k), np.ones(k)), diff_step=1e-2,
+                            xtol=1e-3, ftol=1e-5, gtol=1e-8, max_nfev=max_nfev or 30 * k + 20)
+        u = res.x
+        if float(np.sum(res.fun ** 2)) > best_c:
+            u = best
+        vals = to_values(u, specs)
+        full = full_at(u)
+        if not want_jac:
+            jac = None
+        elif mask is None and u is res.x:
+            jac = np.asarray(res.jac, float)
+        else:
+            jac = self.jacobian(model, specs, u, full)
+        return u, vals, full, jac
+
+    def jacobian(self, model, specs, u, r0):
+        """Forward-difference Jacobian ∂ρ/∂u on all cells (steps 1 % of the range, inward at a bound)."""
+        J = np.empty((self.n, len(specs)))
+        for i in range(len(specs)):
+            h = 1e-2 if u[i] + 1e-2 <= 1.0 else -1e-2
+            uu = np.array(u, float)
+            uu[i] += h
+            J[:, i] = (self.residuals(model.with_values(to_values(uu, specs))) - r0) / h
+        return J
+
+
+def heldout_linearized(u, full, jac, folds, fold_ids, ridge=1e-6):
+    """Held-out residuals by one bounded Gauss–Newton step per fold (module docstring).
+
+    Parameters
+    ----------
+    u : (k,) ndarray
+        Full-data optimum (scaled).
+    full : (n,) ndarray
+        Residuals at ``u``.
+    jac : (n, k) ndarray
+        Jacobian at ``u``.
+    folds : (n,) object ndarray
+        Fold key per cell.
+    fold_ids : list
+
+    Returns
+    -------
+    ho : (n,) ndarray
+        Each cell's residual predicted by the linearized refit without its fold.
+    fold_u : dict
+        fold id -> scaled parameters of that refit.
+    """
+    J = np.asarray(jac, float)
+    k = J.shape[1]
+    ho = np.array(full, float)
+    fold_u = {}
+    for fid in fold_ids:
+        test = folds == fid
+        Jt, rt = J[~test], full[~test]
+        A = Jt.T @ Jt
+        A = A + ridge * max(np.trace(A) / max(k, 1), 1e-12) * np.eye(k)
+        du = -np.linalg.solve(A, Jt.T @ rt)
+        uf = np.clip(u + du, 0.0, 1.0)
+        ho[test] = full[test] + J[test] @ (uf - u)
+        fold_u[fid] = uf
+    return ho, fold_u
+
+
+def heldout_exact(fitter, model, specs, u, folds, fold_ids):
+    """Held-out residuals by refitting without each fold (warm start at ``u``, no grid).
+
+    Returns
+    -------
+    ho : (n,) ndarray
+    fold_u : dict
+        fold id -> scaled parameters of that refit.
+    """
+    ho = np.empty(fitter.n)
+    fold_u = {}
+    k = len(specs)
+    for fid in fold_ids:
+        test = folds == fid
+        uf, _, full_f, _ = fitter.fit(model, specs, mask=~test, u0=u, grid_idx=[], max_nfev=4,
+                                       want_jac=False)
+        ho[test] = full_f[test]
+        fold_u[fid] = uf
+    return ho, fold_u
