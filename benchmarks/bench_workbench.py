@@ -73,7 +73,6 @@ def _timed(fn, *args, **kw):
 
 def bench_six_run_ride_set():
     """Issue 10: all hypotheses on a 6-run ride set; evaluations, time, and the time-domain check's cost."""
-    import numpy as np
     from linveh.stats import third_octave_bands
     from linveh.workbench import VehicleModel
     from linveh.workbench.comparison import SEED_BAND_HZ, compare, residual_vector

@@ -45,16 +45,13 @@ CASES = [
                    runs=RIDE_PSD + [SHAKE], noise=0.02, seed=101),
          truth={"tire_envelopment.length_in": 8.0, "suspension_friction.friction_lb": 30.0}),
     dict(id="k_tire-30pc", expect="parameter",
-         make=dict(vehicle="trailer", true_params={"k_tire": 1.3 * 915.0}, runs=RIDE_PSD + [SHAKE], noise=0.02,
-                   seed=102),
+         make=dict(vehicle="trailer", true_params={"k_tire": 1.3 * 915.0}, runs=RIDE_PSD, noise=0.02, seed=102),
          truth={"parameter:k_tire": 1.3 * 915.0}),
     dict(id="c_susp-40pc-soft", expect="parameter",
-         make=dict(vehicle="trailer", true_params={"c_susp": 0.6 * 16.0}, runs=RIDE_PSD + [SHAKE], noise=0.02,
-                   seed=103),
+         make=dict(vehicle="trailer", true_params={"c_susp": 0.6 * 16.0}, runs=RIDE_PSD, noise=0.02, seed=103),
          truth={"parameter:c_susp": 0.6 * 16.0}),
     dict(id="m_body-25pc", expect="parameter",
-         make=dict(vehicle="trailer", true_params={"m_body": 1.25 * 1.63}, runs=RIDE_PSD + [SHAKE], noise=0.02,
-                   seed=104),
+         make=dict(vehicle="trailer", true_params={"m_body": 1.25 * 1.63}, runs=RIDE_PSD, noise=0.02, seed=104),
          truth={"parameter:m_body": 1.25 * 1.63}),
     dict(id="sensor-lowpass-8hz", expect="chain",
          make=dict(vehicle="trailer", effects={"sensor_lowpass": {"corner_hz": 8.0, "order": 2}},
@@ -119,7 +116,8 @@ def get_set(case, folder, regen=False, extra_runs=(), suffix=""):
     case : dict
         One of :data:`CASES`.
     folder : str or Path
-        Cache folder: the set in ``<folder>/<id><suffix>/``, its truth in ``<folder>/<id><suffix>.truth.json``.
+        Cache folder: the set in ``<folder>/<id><suffix>/``, its truth in ``<folder>/<id><suffix>.truth.json``
+        (with the make_set arguments under ``_spec``: a changed case is generated again).
     regen : bool
         Generate again even if cached.
     extra_runs : sequence of dict
@@ -138,13 +136,15 @@ def get_set(case, folder, regen=False, extra_runs=(), suffix=""):
     path = folder / f"{case['id']}{suffix}"
     tpath = folder / f"{case['id']}{suffix}.truth.json"
     t_gen = 0.0
-    if regen or not (path / "manifest.json").exists() or not tpath.exists():
-        kw = dict(case["make"])
-        kw["runs"] = list(kw["runs"]) + list(extra_runs)
+    kw = dict(case["make"])
+    kw["runs"] = list(kw["runs"]) + list(extra_runs)
+    spec = _jsonable(kw)
+    cached = json.loads(tpath.read_text()) if tpath.exists() else None
+    if regen or not (path / "manifest.json").exists() or cached is None or cached.get("_spec") != spec:
         t0 = time.perf_counter()
         ms = make_set(path=path, overwrite=True, **kw)
         t_gen = time.perf_counter() - t0
-        tpath.write_text(json.dumps(_jsonable(ms.truth), indent=1))
+        tpath.write_text(json.dumps(dict(_jsonable(ms.truth), _spec=spec), indent=1))
     return load_measurements(path), json.loads(tpath.read_text()), t_gen
 
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from linveh._validate import finite_1d as as_finite_1d, positive
+from linveh._validate import MAX_SAMPLES, finite_1d as as_finite_1d, fmt, positive
 
 __all__ = ["Spectrum", "APD", "welch_psd", "apd", "band_rms", "third_octave_bands",
            "as_finite_1d"]
@@ -276,8 +276,8 @@ def apd(x, bins=40, units="units", label=""):
             nb = int(bins)
         except (TypeError, ValueError):
             raise ValueError(f"bins: expected an integer or bin edges, got {bins!r}") from None
-        if nb < 1:
-            raise ValueError(f"bins: expected at least 1 bin, got {bins!r}")
+        if not 1 <= nb <= MAX_SAMPLES:
+            raise ValueError(f"bins: expected 1 to {MAX_SAMPLES} bins, got {fmt(bins)}")
         lo, hi = x.min(), x.max()
         if hi == lo:
             lo, hi = lo - 0.5, hi + 0.5

@@ -184,6 +184,13 @@ def test_dt_int_dividing_dt_out_runs():
     assert all(math.isfinite(v) for v in r.rms().values())
 
 
+@pytest.mark.parametrize("dt_out", [1e-300, 0.0, 0.2, math.nan])
+def test_dt_out_outside_its_limits_is_named(dt_out):
+    with pytest.raises(ArgumentError) as ei:
+        simulate("trailer", 10.0, C, dt_out=dt_out, **SIM)
+    named(ei, "dt_out")
+
+
 @pytest.mark.parametrize("duration", [1e9, 1e300])
 def test_memory_sized_durations_are_refused_before_allocating(duration):
     with pytest.raises(ArgumentError) as ei:

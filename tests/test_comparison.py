@@ -210,3 +210,14 @@ def test_error_map_is_plain_data_and_map_has_caption():
     fig = c.plot_map()
     texts = " ".join(x.get_text() for x in fig.texts)
     assert "Grey" in texts and "empty cells" in texts and "Hz" in texts
+
+
+def test_compare_names_the_run_that_cannot_be_compared():
+    """A psd run with one frequency above 0 Hz, built in memory (the loader refuses such a file), gives a named
+    ComparisonError naming the run instead of numpy's IndexError (issue 11, found by fuzzing)."""
+    from linveh.workbench.comparison import ComparisonError
+    ms = MeasurementSet("trailer", None, {"hard": Surface("hard", C_ft=1.4e-5)},
+                        [Run("p1", "psd", "hard", 3.0, PsdData(np.array([0.0, 10.0]),
+                                                               {"bounce": np.array([1e-4, 1e-4])}))])
+    with pytest.raises(ComparisonError, match=r"run 'p1' \(psd, surface 'hard', 3 mph\).*2 frequencies"):
+        compare(ms, VehicleModel("trailer"))

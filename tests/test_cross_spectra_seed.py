@@ -18,7 +18,6 @@ What is checked:
 """
 from __future__ import annotations
 
-import csv
 import importlib.util
 import math
 import subprocess

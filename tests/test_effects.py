@@ -332,3 +332,10 @@ def test_predict_rms_bad_input():
         m.predict_rms(HARD, 3.0, band_hz=(10.0, 1.0))
     with pytest.raises(ValueError, match="C_ft"):
         m.predict_rms({"name": "x", "C_ft": -1.0}, 3.0)
+
+
+def test_surface_soil_with_an_unknown_key_is_refused_not_replaced_by_the_seed_soil():
+    """``{"k_lb_inch": 5}`` (a typo) used to fall back silently on the seed soil (issue 11)."""
+    from linveh.io import Surface
+    with pytest.raises(ValueError, match=r"unknown keys \['k_lb_inch'\]"):
+        VehicleModel("trailer").predict_rms(Surface("s", C_ft=2.32e-4, soil={"k_lb_inch": 5}), 3.0)

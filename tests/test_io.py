@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from linveh.io import (MeasurementError, MeasurementSet, PsdData, RideData, RmsData, Run, Surface,
+from linveh.io import (MeasurementError, MeasurementSet, RideData, Run, Surface,
                        load_measurements, seed_measurements)
 from linveh.data.seed_values import TABLE_C1, C_LINEAR
 

@@ -71,7 +71,7 @@ def resolve_soil(vehicle, soil):
 def _internal_step(dto, dt_int):
     """Internal step (s): ``dt_int`` if it divides ``dt_out`` into whole steps, else <= 1 ms dividing it."""
     if dt_int is None:
-        return dto / math.ceil(dto / _DT_INT_S - 1e-9)
+        return dto / max(1, math.ceil(dto / _DT_INT_S - 1e-9))
     h = check.number(dt_int, "dt_int", "s", lo=0.0, lo_open=True, what="an internal step")
     if h > dto:
         raise check.ArgumentError(f"dt_int: expected at most dt_out = {check.fmt(dto)} s (a whole fraction of "
@@ -107,7 +107,7 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     discard_s : float
         Start-up time dropped from the result, s (>= 0).
     dt_out : float
-        Output sample interval, s (0 < dt_out <= 0.1).
+        Output sample interval, s (1e-5 <= dt_out <= 0.1).
     seed : None, int, sequence of int, SeedSequence or Generator
         Random seed (random road), as ``numpy.random.default_rng`` accepts (not a
         bool, float or string).
@@ -154,7 +154,7 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     if dur <= disc:
         raise check.ArgumentError(f"duration_s: expected duration_s > discard_s ({check.fmt(disc)} s), "
                                   f"got {check.fmt(dur)}")
-    dto = check.number(dt_out, "dt_out", "s", lo=0.0, hi=0.1, lo_open=True, what="a sample interval")
+    dto = check.number(dt_out, "dt_out", "s", lo=1e-5, hi=0.1, what="a sample interval")
     h = _internal_step(dto, dt_int)
     check.sample_count(dur / h + 1, "duration_s", f"internal steps of {check.fmt(h)} s")
     nsamp = int(round(dur / h)) + 1

@@ -125,6 +125,7 @@ def build(ctx) -> Section:
         d = diagnose(seed_measurements(veh), progress=ctx.progress)
         el = time.perf_counter() - t0
         t_total += el
+        ctx.timing(f"diagnosis_seed_{veh}", el)
         caveat = (f"the verdict tests {d.n_cells} RMS values against a stated RMS uncertainty of "
                   f"{d.rms_uncertainty_db:g} dB (nine numbers cannot estimate their own scatter); with so few "
                   "numbers any selection is suggestive, and a wrong parameter and a missing effect that move the "
@@ -139,7 +140,7 @@ def build(ctx) -> Section:
             sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values), with parameter hypotheses: "
                         f"verdict **{d.verdict}**; no hypothesis lowers the held-out discrepancy "
                         f"({d.baseline_error:.2f} dB) by the required margin. Caveat: {caveat}.")
-        sec.text(f"### Seed Table C-1, {veh}\n\n" + _selection_text(d) + f" ({el:.1f} s)")
+        sec.text(f"### Seed Table C-1, {veh}\n\n" + _selection_text(d))
         lc = next((r for r in d.ranking if r.effect == "lane_coherence"), None)
         if "lane_coherence" in d.selected and lc is not None:    # a second conclusion on lane correlation
             from .frequency import lane_consistency_note
@@ -177,7 +178,7 @@ def build(ctx) -> Section:
     cases = SYNTHETIC_CASES[:1] if ctx.quick else SYNTHETIC_CASES
     hid = Table("diagnosis_hidden", "Synthetic sets with a hidden effect (truth: linveh.workbench.synthetic, time domain)",
                 ["vehicle", "hidden_effect", "true_params", "runs", "noise", "ranked_first", "fitted_params",
-                 "improvement", "selected", "baseline_dB", "final_dB", "time_s"],
+                 "improvement", "selected", "baseline_dB", "final_dB"],
                 notes=("improvement = 1 − score/D (held-out, with the parameter penalty). The truth generator "
                        "simulates the nonlinear vehicle in the time domain on random profiles; the diagnosis "
                        "uses the frequency-domain / equivalent-linear path, so a perfect fit is not expected."))
@@ -195,14 +196,15 @@ def build(ctx) -> Section:
                 ", ".join(r.kind for r in ms.runs), case["noise"], top.effect if case["effect"] else None,
                 ", ".join(f"{k}={v:.4g}" for k, v in mine.params.items()) if mine else None,
                 mine.improvement if mine else None, ", ".join(d.selected) or "nothing",
-                d.baseline_error, d.final_error, el)
+                d.baseline_error, d.final_error)
+        ctx.timing(f"diagnosis_synthetic_{i}", el)
         sec.text(f"### Synthetic set: {case['vehicle']}, hidden {label}\n\n" + _selection_text(d))
         sec.table(_ranking_table(f"diagnosis_synthetic_{i}", f"Synthetic {case['vehicle']} set, hidden {label}: "
                                  "ranking", d))
         for f in _figures(ctx, d, f"diagnosis_synthetic_{i}", f"synthetic {label}"):
             sec.figure(f)
     sec.table(hid)
-    sec.text(f"Diagnosis time of the seed's Table C-1 sets (both vehicles, every hypothesis): {t_total:.0f} s.")
+    ctx.timing("diagnosis_seed_total", t_total)   # in the run log (.linveh-run.json), not in the committed report
     hr = hid.records()
     known = [r for r in hr if r["hidden_effect"] != "none (null set)"]
     found = [r for r in known if r["ranked_first"] == r["hidden_effect"]

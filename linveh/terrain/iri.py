@@ -34,12 +34,13 @@ program does. The seed's traces: 5 in (0.127 m, k = 2, base 0.254 m) and 15 in
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
 import scipy.signal
+
+from linveh._validate import positive
 
 __all__ = ["iri", "Iri", "golden_car", "GOLDEN_CAR", "IRI_SPEED_M_S", "BASE_LENGTH_M", "IN_MI_PER_M_KM"]
 
@@ -161,9 +162,7 @@ def iri(profile, segment_ft=None, speed_m_s=IRI_SPEED_M_S):
         ``m_km``, ``in_mi``, ``segments``, the interval, the averaging length and notes.
     """
     y, dx = _heights_m(profile)
-    v = float(speed_m_s)
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"speed_m_s: expected a speed > 0 m/s, got {speed_m_s!r}")
+    v = positive(speed_m_s, "speed_m_s", "m/s")
     length = dx * (y.size - 1)
     if length <= INIT_LENGTH_M + BASE_LENGTH_M:
         raise ValueError(f"profile: {length / _M_PER_FT:.2f} ft long; the IRI needs more than "
@@ -179,9 +178,7 @@ def iri(profile, segment_ft=None, speed_m_s=IRI_SPEED_M_S):
         notes.append(f"speed {v:.3f} m/s, not the standard's 80 km/h: not an IRI")
     segs = []
     if segment_ft is not None:
-        seg = float(segment_ft)
-        if not (math.isfinite(seg) and seg > 0):
-            raise ValueError(f"segment_ft: expected a length > 0 ft, got {segment_ft!r}")
+        seg = positive(segment_ft, "segment_ft", "ft")
         # slope i spans samples i..i+k; assign it to the segment of its start position
         x_ft = float(getattr(profile, "x0_ft", 0.0)) + np.arange(rs.size) * float(profile.spacing_ft)
         per = max(1, int(round(seg / float(profile.spacing_ft))))

@@ -70,6 +70,7 @@ import hashlib
 import inspect
 import math
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -77,7 +78,7 @@ import numpy as np
 from linveh.stats import third_octave_bands, welch_psd
 from linveh.workbench.effects.constant_q_processing import constant_q_smooth
 
-__all__ = ["compare", "residual_vector", "Comparison", "ErrorMap", "ride_segment_length", "band_powers", "band_matrix",
+__all__ = ["compare", "ComparisonError", "residual_vector", "Comparison", "ErrorMap", "ride_segment_length", "band_powers", "band_matrix",
            "SEED_BAND_HZ"]
 
 #: The seed's analysis band, ω = 2 to 200 rad/s (Appendix C), Hz.
@@ -628,79 +629,99 @@ def residual_vector(mset, model, processing=None, band_hz=SEED_BAND_HZ, noise_fl
     return e * w
 
 
+class ComparisonError(ValueError):
+    """A run that cannot be compared with the model: the message names the run (and what failed)."""
+
+
+@contextmanager
+def _named_run(run):
+    """Re-raise a ``ValueError`` met while comparing ``run`` as a :class:`ComparisonError` naming the run."""
+    try:
+        yield
+    except ComparisonError:
+        raise
+    except ValueError as err:
+        where = f"run {run.id!r} ({run.kind}, surface {run.surface!r}" + (
+            f", {run.speed_mph:g} mph)" if getattr(run, "speed_mph", None) is not None else ")")
+        raise ComparisonError(f"{where}: {err}") from err
+
+
 def _evaluate(mset, model, processing, band_hz, progress, noise_floor, cells, chans, skipped, lite):
     """The loop of :func:`compare`; with ``lite`` (a list), collect ``(run id, errors)`` instead of cells."""
     bands = _bands(band_hz)
     for run in mset.runs:
-        if progress is not None:
-            progress(f"compare: run {run.id} ({run.kind})")
-        if run.kind == "ride":
-            f, meas, _ = measured_ride_psd(run, processing)
-            # nothing above 0.75·f_max enters a cell or the noise floor: predict only below it
-            f_top = float(f[-1])
-            keep = f < 0.75 * f_top
-            if keep.sum() >= 16 and f[keep][-1] > bands[-1, 2]:
-                f = f[keep]
-                meas = {c: p[keep] for c, p in meas.items()}
-            surf = mset.surfaces[run.surface]
-            if _accepts_run_kind(model):
-                # the model leaves out measurement-chain effects that a ride record does not pass through
-                pred = model.predict_psd(surf, run.speed_mph, f, processing=processing, run_kind="ride")
-            else:
-                meas = _chain_processing(model, f, meas)
-                pred = model.predict_psd(surf, run.speed_mph, f, processing=processing)
-            n0 = len(cells)
-            _spectral_cells(run, f, meas, {c: np.asarray(pred[c], float) for c in meas}, bands, band_hz,
-                            cells, chans, skipped, noise_floor, lite, f_top)
-            T = run.data.duration_s
-            for c in cells[n0:]:
-                # sampling scatter of a band power estimated from T seconds: ≈ 4.34/sqrt(B·T) dB
-                c["scatter_db"] = 10 / math.log(10) / math.sqrt((c["band_hi_hz"] - c["band_lo_hz"]) * T)
-        elif run.kind == "psd":
-            d = run.data
-            m = d.f_hz > 0
-            f = d.f_hz[m]
-            meas = {c: p[m] for c, p in d.channels.items()}
-            pred = model.predict_psd(mset.surfaces[run.surface], run.speed_mph, f, processing=processing)
-            n0 = len(cells)
-            _spectral_cells(run, f, meas, {c: np.asarray(pred[c], float) for c in meas}, bands, band_hz,
-                            cells, chans, skipped, noise_floor, lite)
-            steps = np.diff(f)
-            if steps.size and steps.min() > 0 and steps.max() / steps.min() < 1.01:
-                # a Welch grid (uniform), but a psd file does not state its record length: take the shortest
-                # record an estimate of this resolution comes from (two segments of 1/Δf)
+        with _named_run(run):
+            if progress is not None:
+                progress(f"compare: run {run.id} ({run.kind})")
+            if run.kind == "ride":
+                f, meas, _ = measured_ride_psd(run, processing)
+                # nothing above 0.75·f_max enters a cell or the noise floor: predict only below it
+                f_top = float(f[-1])
+                keep = f < 0.75 * f_top
+                if keep.sum() >= 16 and f[keep][-1] > bands[-1, 2]:
+                    f = f[keep]
+                    meas = {c: p[keep] for c, p in meas.items()}
+                surf = mset.surfaces[run.surface]
+                if _accepts_run_kind(model):
+                    # the model leaves out measurement-chain effects that a ride record does not pass through
+                    pred = model.predict_psd(surf, run.speed_mph, f, processing=processing, run_kind="ride")
+                else:
+                    meas = _chain_processing(model, f, meas)
+                    pred = model.predict_psd(surf, run.speed_mph, f, processing=processing)
+                n0 = len(cells)
+                _spectral_cells(run, f, meas, {c: np.asarray(pred[c], float) for c in meas}, bands, band_hz,
+                                cells, chans, skipped, noise_floor, lite, f_top)
+                T = run.data.duration_s
                 for c in cells[n0:]:
-                    c["scatter_db"] = 10 / math.log(10) / math.sqrt((c["band_hi_hz"] - c["band_lo_hz"]) * 2.0
-                                                                    / float(np.median(steps)))
-        elif run.kind == "rms":
-            n0 = len(cells)
-            groups = {}
-            for s, v, c, x in run.data.rows:
-                groups.setdefault((s, v), []).append((c, x))
-            for (s, v), items in groups.items():
-                kw = {} if processing is None else {"processing": processing}
-                pred = model.predict_rms(mset.surfaces[s], v, band_hz=band_hz, **kw)
-                for c, x in items:
-                    e = _db_power(x ** 2, pred[c] ** 2, f"run {run.id} {s} {v:g} mph channel {c}")
-                    cells.append(_cell(run.id, "rms", c, None, None, None, float(x), float(pred[c]), e, s, v))
-            if lite is not None:
-                lite.append((run.id, np.array([c["error_db"] for c in cells[n0:]])))
-        else:
-            n0 = len(cells)
-            res = run.data
-            g_pred = np.asarray(model.shake_gains(res), float)
-            e_row = _db_power(res.gain ** 2, g_pred ** 2, f"run {run.id} (shake gains)")
-            fr = np.asarray(res.freq_hz, float)
-            # the base-10 1/3-octave band of each row: centre 10**(k/10), k = round(10·log10 f)
-            k = np.rint(10.0 * np.log10(fr)).astype(int)
-            keys = {}
-            for i in range(len(fr)):
-                keys.setdefault((res.level[i], res.input[i], res.channel[i], int(k[i])), []).append(i)
-            for (lev, inp, ch, kb), idx in keys.items():
-                fc = 10.0 ** (kb / 10.0)
-                b = (fc * 10 ** -0.05, fc, fc * 10 ** 0.05)
-                cells.append(_cell(run.id, "shake", ch, b[0], b[1], b[2],
-                                   float(np.mean(res.gain[idx])), float(np.mean(g_pred[idx])),
-                                   float(np.mean(e_row[idx])), level=lev, inp=inp, n_rows=len(idx)))
-            if lite is not None:
-                lite.append((run.id, np.array([c["error_db"] for c in cells[n0:]])))
+                    # sampling scatter of a band power estimated from T seconds: ≈ 4.34/sqrt(B·T) dB
+                    c["scatter_db"] = 10 / math.log(10) / math.sqrt((c["band_hi_hz"] - c["band_lo_hz"]) * T)
+            elif run.kind == "psd":
+                d = run.data
+                m = d.f_hz > 0
+                f = d.f_hz[m]
+                if f.size < 2:
+                    raise ValueError(f"psd: needs at least 2 frequencies above 0 Hz, got {int(f.size)}")
+                meas = {c: p[m] for c, p in d.channels.items()}
+                pred = model.predict_psd(mset.surfaces[run.surface], run.speed_mph, f, processing=processing)
+                n0 = len(cells)
+                _spectral_cells(run, f, meas, {c: np.asarray(pred[c], float) for c in meas}, bands, band_hz,
+                                cells, chans, skipped, noise_floor, lite)
+                steps = np.diff(f)
+                if steps.size and steps.min() > 0 and steps.max() / steps.min() < 1.01:
+                    # a Welch grid (uniform), but a psd file does not state its record length: take the shortest
+                    # record an estimate of this resolution comes from (two segments of 1/Δf)
+                    for c in cells[n0:]:
+                        c["scatter_db"] = 10 / math.log(10) / math.sqrt((c["band_hi_hz"] - c["band_lo_hz"]) * 2.0
+                                                                        / float(np.median(steps)))
+            elif run.kind == "rms":
+                n0 = len(cells)
+                groups = {}
+                for s, v, c, x in run.data.rows:
+                    groups.setdefault((s, v), []).append((c, x))
+                for (s, v), items in groups.items():
+                    kw = {} if processing is None else {"processing": processing}
+                    pred = model.predict_rms(mset.surfaces[s], v, band_hz=band_hz, **kw)
+                    for c, x in items:
+                        e = _db_power(x ** 2, pred[c] ** 2, f"run {run.id} {s} {v:g} mph channel {c}")
+                        cells.append(_cell(run.id, "rms", c, None, None, None, float(x), float(pred[c]), e, s, v))
+                if lite is not None:
+                    lite.append((run.id, np.array([c["error_db"] for c in cells[n0:]])))
+            else:
+                n0 = len(cells)
+                res = run.data
+                g_pred = np.asarray(model.shake_gains(res), float)
+                e_row = _db_power(res.gain ** 2, g_pred ** 2, f"run {run.id} (shake gains)")
+                fr = np.asarray(res.freq_hz, float)
+                # the base-10 1/3-octave band of each row: centre 10**(k/10), k = round(10·log10 f)
+                k = np.rint(10.0 * np.log10(fr)).astype(int)
+                keys = {}
+                for i in range(len(fr)):
+                    keys.setdefault((res.level[i], res.input[i], res.channel[i], int(k[i])), []).append(i)
+                for (lev, inp, ch, kb), idx in keys.items():
+                    fc = 10.0 ** (kb / 10.0)
+                    b = (fc * 10 ** -0.05, fc, fc * 10 ** 0.05)
+                    cells.append(_cell(run.id, "shake", ch, b[0], b[1], b[2],
+                                       float(np.mean(res.gain[idx])), float(np.mean(g_pred[idx])),
+                                       float(np.mean(e_row[idx])), level=lev, inp=inp, n_rows=len(idx)))
+                if lite is not None:
+                    lite.append((run.id, np.array([c["error_db"] for c in cells[n0:]])))

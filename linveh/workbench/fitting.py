@@ -13,7 +13,8 @@ local minima (the envelopment's sinc has zeros). Finite-difference steps are 1 %
 
 Held-out errors (:func:`heldout_exact`, :func:`heldout_linearized`). Each fold (a run, a
 condition of an rms run or a shake level) is predicted by a fit that did not see it. *Exact*:
-refit without the fold, warm-started at the full fit. *Linearized* (one Gauss–Newton step,
+refit without the fold, warm-started at the full fit (two trust-region steps: from the full optimum
+a fold's optimum is one or two Gauss–Newton steps away). *Linearized* (one Gauss–Newton step,
 the "approximate leave-one-out" of M-estimation, cf. Rad & Maleki 2020, JRSS-B 82, 965): with
 the Jacobian J at the full optimum, the fold's refit is Δu = −(J_trᵀJ_tr + λI)⁻¹ J_trᵀ ρ_tr,
 clipped to the bounds, and the fold's held-out residuals are ρ_te + J_te Δu; it costs no model
@@ -242,10 +243,9 @@ def heldout_exact(fitter, model, specs, u, folds, fold_ids):
     """
     ho = np.empty(fitter.n)
     fold_u = {}
-    k = len(specs)
     for fid in fold_ids:
         test = folds == fid
-        uf, _, full_f, _ = fitter.fit(model, specs, mask=~test, u0=u, grid_idx=[], max_nfev=4,
+        uf, _, full_f, _ = fitter.fit(model, specs, mask=~test, u0=u, grid_idx=[], max_nfev=2,
                                        want_jac=False)
         ho[test] = full_f[test]
         fold_u[fid] = uf

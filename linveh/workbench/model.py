@@ -43,6 +43,7 @@ import numpy as np
 from linveh import models
 from linveh._validate import positive
 from linveh.frequency import predict_psd, predict_rms
+from linveh.io.manifest import SOIL_KEYS
 from linveh.params import ParameterSet
 from linveh.data.seed_values import TABLE_2
 from linveh.nonlinear.soil import SoilParams
@@ -89,11 +90,6 @@ def seed_soil(vehicle) -> dict:
             "m_e_lb_s2_in": float(t["effective_mass_lb_s2_in"])}
 
 
-_SOIL_ALIASES = {"k_lb_in": ("k_lb_in", "consolidation_lb_in", "P_lb_in", "P"),
-                 "c_lb_s_in": ("c_lb_s_in", "damping_lb_s_in", "C_s_lb_s_in", "C_s"),
-                 "m_e_lb_s2_in": ("m_e_lb_s2_in", "effective_mass_lb_s2_in", "m_e")}
-
-
 def _surface_soil(soil, vehicle):
     """Normalize a surface's ``soil`` (None | "seed" | dict) to the linear soil dict or None."""
     if soil is None or soil is False:
@@ -104,8 +100,12 @@ def _surface_soil(soil, vehicle):
         return seed_soil(vehicle)
     if isinstance(soil, dict):
         base = seed_soil(vehicle) if vehicle in ("trailer", "truck") else {}
+        known = [n for names in SOIL_KEYS.values() for n in names]
+        unknown = sorted(str(k) for k in soil if k not in known)
+        if unknown:
+            raise ValueError(f"surface soil: unknown keys {unknown}; known: {known}")
         out = {}
-        for key, names in _SOIL_ALIASES.items():
+        for key, names in SOIL_KEYS.items():
             for n in names:
                 if n in soil:
                     out[key] = float(soil[n])

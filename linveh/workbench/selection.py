@@ -6,7 +6,8 @@ jointly (a hypothesis masked by the first one — friction under envelopment —
 alone it may not improve anything). The trials of a step are ranked by their held-out score
 (the linearized held-out of :mod:`linveh.workbench.fitting`); the best is refitted with exact
 held-out folds — and so is every other trial whose in-sample error (with the penalty) is below that
-exact score, since it could still win on exact folds (at most :data:`MAX_CONFIRM` of them) — and the
+exact score and could pass the acceptance rule, since it could still win on exact folds (at most
+:data:`MAX_CONFIRM` of them) — and the
 best exact score is accepted when the acceptance rule holds (:func:`acceptance`):
 
 * its score falls by at least the margin (10 %) of the current score, and
@@ -94,7 +95,8 @@ def stepwise(singles, fit_on_top, confirm, base_score, sigma_n, margin, max_sele
             if len(confirmed) > MAX_CONFIRM:
                 break
             pen = t.score / t.heldout_error if t.heldout_error > 0 else 1.0
-            if t.error * pen < best.score:
+            # only a trial whose lower bound could also pass the acceptance rule can change the step's outcome
+            if t.error * pen < best.score and acceptance(cur_score, t.error * pen, sigma_n, margin)[0]:
                 c = confirm(t)
                 confirmed[i] = c
                 if c.score < best.score:

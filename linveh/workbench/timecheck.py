@@ -111,9 +111,11 @@ def linearization_gap(model, surface, speed_mph, bands, seed=0):
     C = _surface_C(surface)
     s_lin, filt, coh = vm._linear_parts(surface)
     s_lin, _ = vm._equivalent_random(s_lin, C, speed_mph, filt, coh)
-    soil = getattr(surface, "soil", None)
     kw = dict(duration_s=SIM_S + 5.0, discard_s=5.0, dt_out=0.01, seed=seed, generator="spectral")
-    nl = simulate(vm.structure(), speed_mph, C, soil=soil, **kw, **vm.nonlinear_options())
+    opts = dict(vm.nonlinear_options())
+    # an effect's own soil (soil_compliance) stands for the ground under the tires; else the surface's
+    opts.setdefault("soil", getattr(surface, "soil", None))
+    nl = simulate(vm.structure(), speed_mph, C, **kw, **opts)
     li = simulate(s_lin, speed_mph, C, soil=None, lift_off=False, **kw)
     chans = [c for c in nl.output_labels if c in ("bounce", "pitch", "wheel", "roll")]
     yn = np.atleast_2d(nl.outputs)

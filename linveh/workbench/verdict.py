@@ -191,10 +191,12 @@ def describe_failures(comp, tests, sigma, mset=None, max_items=3):
     for t in fails[:max_items]:
         c = comp.cells[t["worst"]]
         direction = "too low" if t["mean_db"] > 0 else "too high"
-        band = f" at {c['band_lo_hz']:.3g}–{c['band_hi_hz']:.3g} Hz" if c["kind"] != "rms" else ""
+        band = (f" at {c['band_lo_hz']:.3g}–{c['band_hi_hz']:.3g} Hz" if c["kind"] != "rms"
+                else f" ({c['channel']}, {c['surface']} {c['speed_mph']:g} mph)")
         lines.append(f"{_where(c)}: model {abs(t['mean_db']):.2f} dB {direction} on average, worst "
                      f"{c['error_db']:+.1f} dB{band} (rms {t['rms_db']:.2f} dB against a noise of "
-                     f"{t['sigma_db']:.2f} dB)")
+                     f"{t['sigma_db']:.2f} dB" + ("; within it in-sample, but not on the held-out predictions)"
+                                                  if t.get("failed_on") == "held-out" else ")"))
     if len(fails) > max_items:
         lines.append(f"... and {len(fails) - max_items} more groups above the noise")
     for trend in (_level_trend(comp, mset), _shake_trend(comp, mset)):

@@ -2,7 +2,9 @@
 subclass registered under its ``name``.
 
 Modules: ``suspension_friction``, ``tire_envelopment``, ``lane_coherence``, ``input_scale``,
-``bump_stop``, ``soil_compliance``, ``hitch_coupling``, ``constant_q_processing``.
+``bump_stop``, ``soil_compliance``, ``hitch_coupling`` (vehicle physics); ``constant_q_processing``,
+``sensor_lowpass``, ``channel_gain`` (the measurement chain: the last two act through the
+``channel_response`` hook on one recorded channel, never on the road input).
 A new effect is one more module here, listed in :data:`linveh.workbench.hypothesis.BUILTIN_EFFECTS`
 (a user's own effect lives in the user's code and calls :func:`~linveh.workbench.hypothesis.register`).
 """

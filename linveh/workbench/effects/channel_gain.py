@@ -36,6 +36,8 @@ class ChannelGain(Effect):
     channel = ""
     reveals = ("ride", "psd", "rms", "shake")
     log_params = ("gain",)
+    #: A pure gain is monotone in its parameter: a coarse start grid suffices.
+    fit_grid = 7
 
     def params(self):
         return ParameterSet([Parameter("gain", 1.0, "", "choice: start of fit", min=0.5, max=2.0, vary=True,
