@@ -256,5 +256,5 @@ def time_domain_check(mset, model, comp, sigma, processing=None, refit=None, sel
     else:
         words += ", within the noise: the linearized scores stand"
     out["time_s"] = time.perf_counter() - t0
-    out["summary"] = words + f" [{out['time_s']:.0f} s]"
+    out["summary"] = words   # its cost is out["time_s"] (the JSON), not in the words: reports stay reproducible
     return out
