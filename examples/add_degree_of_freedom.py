@@ -11,9 +11,13 @@ any new body or force element:
 4. give it a ParameterSet (the truck's plus the new parameters) and build the
    VehicleStructure, state-space model and modal table with linveh.
 
-To make such a variant permanent, add a module beside ``symbolic/truck.py``,
-list it in ``symbolic.generate.module_source`` and in ``linveh.models``, and run
-``python -m symbolic.generate``.
+To use such a vehicle in every analysis, do not edit the package: write it as a
+vehicle description (a .toml or .json file, or a ``linveh.vehicles.VehicleBuilder``)
+and pass it as the vehicle, ``get_vehicle("my_truck.toml")`` in Python or
+``--vehicle my_truck.toml`` on the command line; linveh derives and caches its
+code. ``examples/any_vehicle.py`` does it end to end, and the shipped
+``three_axle_truck`` (``linveh/vehicles/data/three_axle_truck.toml``) is a truck
+with a driver's seat written that way.
 
 Run from the repository root::
 

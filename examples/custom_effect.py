@@ -1,7 +1,9 @@
 """Write your own effect in one file: a seat/cab mount that stiffens the truck's suspension.
 
 Subclass :class:`linveh.workbench.Effect`, give it a ``name``, the kinds of data
-that can reveal it, the vehicles it applies to and bounded parameters, override
+that can reveal it, what it needs of a vehicle (``requires``: features such as
+``"two_tracks"``; nothing here, so it applies to every vehicle, a user's description
+included) and bounded parameters, override
 the hooks its physics needs, and register it. It then composes with the
 catalog's effects and takes part in :func:`linveh.workbench.diagnosis.diagnose`.
 
@@ -25,7 +27,7 @@ class StiffSuspension(Effect):
 
     name = "stiff_suspension"
     reveals = ("psd", "ride", "rms", "shake")
-    vehicles = ("trailer", "truck")
+    requires = ()                       # any vehicle; e.g. ("two_tracks",) for a left/right effect
     log_params = ("factor",)
 
     def params(self):

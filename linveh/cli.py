@@ -34,12 +34,11 @@ from decimal import Decimal
 
 from linveh import __version__
 
-_VEHICLES = ("trailer", "truck")
 #: The default ``--vehicle`` of every command: the trailer, as in the Python API
 #: (``linveh.predict_rms(C, speed)`` predicts for the trailer), so that a command line and
-#: the call it stands for give the same answer.
+#: the call it stands for give the same answer. ``--vehicle`` takes any shipped name or a
+#: ``.toml``/``.json`` vehicle description file (:func:`linveh.vehicles.get_vehicle`).
 DEFAULT_VEHICLE = "trailer"
-_UNITS = {"bounce": "g", "wheel": "g", "pitch": "rad/s^2", "roll": "rad/s^2"}
 _SOILS = {"rigid": None, "seed": "seed"}
 _SIG = 4   # significant digits of printed results
 
@@ -156,39 +155,58 @@ def _seed_profiles(arg, option="--profile"):
     return out[0] if len(out) == 1 else tuple(out)
 
 
-def _print_rms(rms, indent="  "):
+def _print_rms(rms, units, indent="  "):
+    width = max([7] + [len(k) for k in rms])
     for k, v in rms.items():
-        print(f"{indent}{k:<7} {plain(v)} {_UNITS.get(k, '')} RMS")
+        print(f"{indent}{k:<{width}} {plain(v)} {units.get(k, '')} RMS")
+
+
+def _get_vehicle(args):
+    """The :class:`linveh.vehicles.Vehicle` of ``--vehicle`` (a shipped name or a description file)."""
+    from linveh.vehicles import get_vehicle
+    try:
+        return get_vehicle(args.vehicle)
+    except (ValueError, OSError) as err:
+        msg = _one_line(err)
+        if msg.startswith("vehicle:"):
+            raise
+        raise UsageError(f"--vehicle: {msg}") from None
 
 
 def _cmd_predict(args):
     from linveh.frequency import predict_rms
     if (args.C is None) == (args.profile is None):
         raise UsageError("give exactly one of --C (roughness, ft) or --profile SURFACE:LANE")
-    if args.coherence != 0.0 and args.vehicle == "trailer":
-        raise UsageError("--coherence: the trailer runs on one track; left/right coherence applies to the truck "
-                         "(--vehicle truck)")
+    veh = _get_vehicle(args)
+    if args.coherence != 0.0 and veh.n_tracks == 1:
+        raise UsageError(f"--coherence: the {veh.name} runs on one track; coherence between tracks applies to a "
+                         f"vehicle with several (e.g. --vehicle truck)")
     if args.profile is not None and args.coherence != 0.0:
         raise UsageError("--coherence does not apply to --profile (a left,right pair carries its own)")
     road = args.C if args.C is not None else _seed_profiles(args.profile)
-    if args.vehicle == "trailer" and isinstance(road, tuple):
-        raise UsageError("--profile: the trailer runs on one track; give one SURFACE:LANE")
-    rms = predict_rms(road, args.speed, vehicle=args.vehicle, coherence=args.coherence)
+    if isinstance(road, tuple) and veh.n_tracks != 2:
+        raise UsageError(f"--profile: the {veh.name} runs on {_tracks_text(veh)}; give one SURFACE:LANE"
+                         + ("" if veh.n_tracks == 1 else " (its trace under every track)"))
+    rms = predict_rms(road, args.speed, vehicle=veh, coherence=args.coherence)
     if args.json:
         print(json.dumps({k: _round(v) for k, v in rms.items()}))
         return 0
     if args.profile is not None:
-        print(f"{args.vehicle}, measured profile {args.profile} (its own spectrum), {plain(args.speed)} mph")
+        print(f"{veh.name}, measured profile {args.profile} (its own spectrum), {plain(args.speed)} mph")
     else:
-        coh = f", coherence {plain(args.coherence)}" if args.vehicle == "truck" else ""
-        print(f"{args.vehicle}, C = {plain(args.C)} ft, {plain(args.speed)} mph{coh}")
-    _print_rms(rms)
+        coh = f", coherence {plain(args.coherence)}" if veh.n_tracks > 1 else ""
+        print(f"{veh.name}, C = {plain(args.C)} ft, {plain(args.speed)} mph{coh}")
+    _print_rms(rms, veh.channel_units)
     return 0
+
+
+def _tracks_text(veh):
+    return "one track" if veh.n_tracks == 1 else f"{veh.n_tracks} tracks ({', '.join(veh.tracks)})"
 
 
 def _cmd_modes(args):
     from linveh.models import modal_table
-    print(modal_table(args.vehicle).table())
+    print(modal_table(_get_vehicle(args).structure()).table())
     return 0
 
 
@@ -208,6 +226,7 @@ def _check_simulate_outputs(args):
 def _cmd_simulate(args):
     if (args.C is None) == (args.profile is None):
         raise UsageError("give exactly one of --C (random profile) or --profile SURFACE:LANE")
+    veh = _get_vehicle(args)
     note = None
     if args.C is not None:
         if args.same_trace_both_tracks:
@@ -217,20 +236,24 @@ def _cmd_simulate(args):
         surface = _seed_profiles(args.profile)
         road = f"measured profile {args.profile}"
         if isinstance(surface, tuple):
-            if args.vehicle == "trailer":
-                raise UsageError("--profile: the trailer runs on one track; give one SURFACE:LANE")
+            if veh.n_tracks != 2:
+                raise UsageError(f"--profile: the {veh.name} runs on {_tracks_text(veh)}; give one SURFACE:LANE"
+                                 + ("" if veh.n_tracks == 1 else " and --same-trace-both-tracks"))
             surface = {"left": surface[0], "right": surface[1]}
-        elif args.vehicle == "truck":
+        elif veh.n_tracks > 1:
             if not args.same_trace_both_tracks:
-                raise UsageError(f"--profile {args.profile}: the truck has two tracks; give a left,right pair "
-                                 "(e.g. soft:left,soft:right) or pass --same-trace-both-tracks to run this one "
-                                 "trace under both (no roll input)")
-            note = "the same trace under both tracks: no roll input from the road"
+                pair = "a left,right pair (e.g. soft:left,soft:right) or " if veh.n_tracks == 2 else ""
+                raise UsageError(f"--profile {args.profile}: the {veh.name} has {_tracks_text(veh)}; give {pair}"
+                                 "pass --same-trace-both-tracks to run this one trace under every track "
+                                 "(no roll input)")
+            note = (f"the same trace under {'both tracks' if veh.n_tracks == 2 else 'every track'}: "
+                    "no roll input from the road")
         elif args.same_trace_both_tracks:
-            raise UsageError("--same-trace-both-tracks applies to the truck (the trailer has one track)")
+            raise UsageError(f"--same-trace-both-tracks applies to a vehicle with several tracks (the {veh.name} "
+                             "has one track)")
     _check_simulate_outputs(args)
     from linveh.nonlinear import simulate
-    resp = simulate(args.vehicle, args.speed, surface, soil=_SOILS[args.soil], duration_s=args.duration,
+    resp = simulate(veh, args.speed, surface, soil=_SOILS[args.soil], duration_s=args.duration,
                     discard_s=args.discard, seed=args.seed, generator=args.generator)
     rms = resp.rms()
     sep = {k: float(v) for k, v in resp.separation_fraction.items()}
@@ -243,20 +266,21 @@ def _cmd_simulate(args):
         written["run_id"] = save_run(resp, args.into, surface=args.surface, id=args.run_id)
         written["set_dir"] = str(args.into)
     if args.json:
-        out = {"vehicle": args.vehicle, "speed_mph": args.speed, "surface": road, "soil": args.soil,
+        units = veh.channel_units
+        out = {"vehicle": veh.name, "speed_mph": args.speed, "surface": road, "soil": args.soil,
                "duration_s": args.duration, "discard_s": args.discard,
-               "rms": {k: _round(v) for k, v in rms.items()}, "units": {k: _UNITS[k] for k in rms},
+               "rms": {k: _round(v) for k, v in rms.items()}, "units": {k: units.get(k, "") for k in rms},
                "separation_fraction": {k: _round(v) for k, v in sep.items()}}
         if note:
             out["note"] = note
         out.update(written)
         print(json.dumps(out, indent=2))
         return 0
-    print(f"{args.vehicle}, {road}, {plain(args.speed)} mph, {args.soil} ground, "
+    print(f"{veh.name}, {road}, {plain(args.speed)} mph, {args.soil} ground, "
           f"{plain(args.duration - args.discard)} s analysed")
     if note:
         print(f"  note: {note}")
-    _print_rms(rms)
+    _print_rms(rms, veh.channel_units)
     for k, v in sep.items():
         print(f"  {'tire' if k == 'tire' else 'tire ' + k} off the ground {plain(100 * v, 3)} % of the time")
     if "time_history_csv" in written:
@@ -268,7 +292,7 @@ def _cmd_simulate(args):
 
 def _cmd_diagnose(args):
     from linveh.workbench.diagnosis_files import run_cli
-    run_cli(args.dir, json_out=args.json, report_out=args.report, force=args.force)
+    run_cli(args.dir, json_out=args.json, report_out=args.report, force=args.force, n_jobs=args.jobs)
     return 0
 
 
@@ -337,7 +361,10 @@ def _command(sub, name, help, description=None):
 
 
 def _vehicle(c):
-    c.add_argument("--vehicle", choices=_VEHICLES, default=DEFAULT_VEHICLE, help="vehicle model")
+    from linveh.vehicles import shipped_vehicles
+    c.add_argument("--vehicle", default=DEFAULT_VEHICLE, metavar="NAME|FILE",
+                   help=f"a shipped name ({', '.join(shipped_vehicles())}) or a .toml/.json description "
+                        "file of the vehicle model")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -365,11 +392,12 @@ def build_parser() -> argparse.ArgumentParser:
     _vehicle(q)
     q.add_argument("--C", type=_positive("--C", "ft"), default=None, help="roughness coefficient C, ft")
     q.add_argument("--profile", default=None,
-                   help="surveyed seed profile SURFACE:LANE (its own spectrum), or LEFT,RIGHT for the truck, "
-                        "e.g. soft:left,soft:right")
+                   help="surveyed seed profile SURFACE:LANE (its own spectrum), or LEFT,RIGHT for a two-track "
+                        "vehicle, e.g. soft:left,soft:right")
     q.add_argument("--speed", type=_positive("--speed", "mph"), required=True, help="speed, mph")
     q.add_argument("--coherence", type=_number("--coherence", lo=-1.0, hi=1.0), default=0.0,
-                   help="left/right coherence of a random road, in [-1, 1] (truck only)")
+                   help="coherence between the tracks of a random road, in [-1, 1] (vehicles with several "
+                        "tracks)")
     q.add_argument("--json", action="store_true", help="print JSON")
     q.set_defaults(func=_cmd_predict)
 
@@ -382,9 +410,11 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--speed", type=_positive("--speed", "mph"), required=True, help="speed, mph")
     s.add_argument("--C", type=_positive("--C", "ft"), default=None, help="random profile of roughness C, ft")
     s.add_argument("--profile", default=None,
-                   help="surveyed seed profile SURFACE:LANE, e.g. soft:center, or LEFT,RIGHT for the truck's tracks")
+                   help="surveyed seed profile SURFACE:LANE, e.g. soft:center, or LEFT,RIGHT for a two-track "
+                        "vehicle's tracks")
     s.add_argument("--same-trace-both-tracks", action="store_true",
-                   help="truck with one SURFACE:LANE: run that trace under both tracks (no roll input)")
+                   help="a vehicle with several tracks and one SURFACE:LANE: run that trace under every track "
+                        "(no roll input)")
     s.add_argument("--soil", choices=tuple(_SOILS), default="rigid",
                    help="ground: rigid, or the seed's soft-course soil")
     s.add_argument("--generator", choices=("mimic", "spectral", "random_profile"), default="mimic",
@@ -407,6 +437,8 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--report", default=None, metavar="DIR", help="write a diagnosis report into this folder")
     d.add_argument("--force", action="store_true",
                    help="overwrite an existing --json file; write --report into a folder linveh did not write")
+    d.add_argument("--jobs", type=_whole("--jobs", lo=1), default=1, metavar="N",
+                   help="worker processes for the candidate fits (the result does not depend on it)")
     d.set_defaults(func=_cmd_diagnose)
 
     st = _command(sub, "study", help="run a study (sweep, Monte Carlo) described in a JSON file",

@@ -243,7 +243,8 @@ def point_psd(C, speed, vehicle="trailer", x_in=0.0, y_in=0.0, params=None, stru
     Parameters
     ----------
     C, speed, vehicle, params, structure, **kw
-        As :func:`linveh.predict_psd` (C in ft, speed in mph).
+        As :func:`linveh.predict_psd` (C in ft, speed in mph); ``vehicle`` : str, path or Vehicle
+        (``"trailer"``, ``"truck"``, a shipped name or a ``.toml``/``.json`` description file).
     x_in, y_in : float
         Point: x forward, y left of the body c.g. (in). The trailer (no roll) takes y_in = 0;
         it pitches about the hitch, 180 in ahead of the c.g. (x_in = 180 gives 0).
@@ -254,8 +255,11 @@ def point_psd(C, speed, vehicle="trailer", x_in=0.0, y_in=0.0, params=None, stru
         The vehicle's channels plus ``point`` (g²/Hz), e.g. ``.weighted_rms("point", "Wk")``.
     """
     from .frequency import predict_psd
-    from .models import structure as build
-    st = structure if structure is not None else build(vehicle, params)
+    from .models import VehicleStructure
+    from .vehicles import get_vehicle
+    if structure is None and isinstance(vehicle, VehicleStructure):
+        structure = vehicle
+    st = structure if structure is not None else get_vehicle(vehicle).structure(params)
     out = predict_psd(C, speed, structure=point_structure(st, x_in, y_in), **kw)
     out.vehicle = st.vehicle
     out.notes["point_in"] = (float(x_in), float(y_in))
@@ -283,9 +287,15 @@ def point_acceleration(result, x_in=0.0, y_in=0.0):
     vehicle = getattr(result, "vehicle", "vehicle")
     x, y = _check_point(x_in, y_in, "roll" in labels, vehicle)
     sign = 1.0
-    if vehicle in ("trailer", "truck"):
-        from .models import structure
-        sign = _pitch_sign(structure(vehicle).outputs)
+    st = getattr(result, "structure", None)
+    if st is None:
+        from .vehicles import get_vehicle
+        try:
+            st = get_vehicle(vehicle).structure()
+        except ValueError:
+            st = None              # a vehicle unknown to the registry: pitch taken nose up
+    if st is not None and "bounce" in st.outputs and "pitch" in st.outputs:
+        sign = _pitch_sign(st.outputs)
     Y = np.atleast_2d(np.asarray(result.outputs, float))
     a = Y[labels.index("bounce")] + sign * x * Y[labels.index("pitch")] / G_IN_S2
     if y != 0.0:

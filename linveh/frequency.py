@@ -67,16 +67,18 @@ from linveh._validate import (ArgumentError, ArgumentTypeError, FREQ_HZ_LIMITS, 
                               _check_speed)
 
 from .spectral_inputs import coherence_function, tire_tracks
+from .vehicles import get_vehicle
 
 __all__ = ["FrequencyModel", "frequency_model", "default_grid", "PredictedPSD",
            "predict_psd", "predict_rms", "SEED_BAND_HZ", "VEHICLES"]
 
 #: The seed's analysis band, ω = 2 to 200 rad/s (Appendix C), as given in the issue (Hz).
 SEED_BAND_HZ = (0.318, 31.8)
-#: Vehicles known to :mod:`linveh.models`.
+#: The seed's two vehicles (kept for compatibility; every analysis takes any vehicle of
+#: :func:`linveh.vehicles.get_vehicle`).
 VEHICLES = ("trailer", "truck")
 
-_PSD_UNIT = {"g": "g^2/Hz", "rad/s^2": "(rad/s^2)^2/Hz", "rad/s²": "(rad/s^2)^2/Hz"}
+_PSD_UNIT = {"g": "g^2/Hz", "rad/s^2": "(rad/s^2)^2/Hz", "rad/s²": "(rad/s^2)^2/Hz", "in/s^2": "(in/s^2)^2/Hz"}
 
 
 # ----------------------------------------------------------------------------- model
@@ -289,6 +291,7 @@ class FrequencyModel:
                 Y += (np.cos(arg) + 1j * np.sin(arg))[:, :, None, None] * Hpt[None, :, :, p, :]
         P = (Y.real ** 2 + Y.imag ** 2).sum(axis=-1)
         if self._n_tracks > 1:
+            _check_many_tracks(coherence, self._n_tracks)
             gfun = coherence_function(coherence)
             if gfun is not None:
                 g = np.asarray(gfun(omega), dtype=complex).reshape(omega.shape)[:, :, None]
@@ -409,6 +412,8 @@ class FrequencyModel:
         if sp.size == 0 or not np.all(np.isfinite(sp)) or np.any(sp <= 0):
             raise ArgumentError(f"speeds_mph: expected speeds > 0 mph, got {fmt(speeds_mph)}")
         v = mph_to_ft_s(sp)                                                # ft/s, (ns,)
+        if self._n_tracks > 2:
+            _check_many_tracks(coherence, self._n_tracks)
         gfun = coherence_function(coherence) if self._n_tracks > 1 else None
         if gfun is None:
             gamma = None
@@ -508,6 +513,15 @@ class FrequencyModel:
         return out[inv.ravel()]
 
 
+def _check_many_tracks(coherence, n_tracks):
+    """With n > 2 tracks one constant γ joins every pair: the input matrix is positive
+    semidefinite only for -1/(n-1) <= γ <= 1 (real γ; complex and callable γ are the caller's)."""
+    if n_tracks > 2 and isinstance(coherence, numbers.Real) and not isinstance(coherence, bool) \
+            and coherence < -1.0 / (n_tracks - 1):
+        raise ArgumentError(f"coherence: with {n_tracks} tracks one coherence joins every pair of tracks and "
+                            f"must be >= -1/{n_tracks - 1} = {fmt(-1.0 / (n_tracks - 1))}, got {fmt(coherence)}")
+
+
 def _filter_gain2(input_filter, omega):
     """|F(Ω)|² of an input filter on an array of wavenumbers (cycles/ft), validated."""
     F = np.broadcast_to(np.asarray(input_filter(omega)), np.shape(omega))
@@ -544,23 +558,19 @@ def _structure_key(st):
     return ("structure", h.hexdigest())
 
 
-def _check_vehicle(vehicle):
-    if not isinstance(vehicle, str) or vehicle not in VEHICLES:
-        raise ArgumentError(f"vehicle: expected one of {', '.join(VEHICLES)}, got {fmt(vehicle)} "
-                            "(pass structure= for another vehicle)")
-
-
 def frequency_model(vehicle="trailer", params=None, structure=None) -> FrequencyModel:
     """Cached :class:`FrequencyModel` for a vehicle and parameter set, or a structure.
 
     Parameters
     ----------
-    vehicle : {"trailer", "truck"}
-        Seed vehicle (ignored when ``structure`` is given).
+    vehicle : str, path or Vehicle
+        ``"trailer"``, ``"truck"``, a shipped name or a ``.toml``/``.json`` description file
+        (:func:`linveh.vehicles.get_vehicle`; a VehicleStructure is used as ``structure``).
+        Ignored when ``structure`` is given.
     params : ParameterSet or dict, optional
-        Parameters for :func:`linveh.models.structure`; a dict gives changes to
-        :func:`linveh.models.default_params` (``{"k_tire": 1000.0}``, values in the
-        parameters' units). Default: the seed's values.
+        Parameters of the vehicle's structure; a dict gives changes to its default
+        parameters (``{"k_tire": 1000.0}``, values in the parameters' units). Default: the
+        vehicle's default values (the seed's for the seed's vehicles).
     structure : VehicleStructure, optional
         Use this structure instead of ``vehicle``/``params``.
 
@@ -569,21 +579,25 @@ def frequency_model(vehicle="trailer", params=None, structure=None) -> Frequency
     FrequencyModel
         Built once per distinct parameter values (cache of 64 entries).
     """
+    from . import models
+    if structure is None and isinstance(vehicle, models.VehicleStructure):
+        if params is not None:
+            raise ArgumentError("params: must be None when vehicle is a VehicleStructure")
+        structure = vehicle
     if structure is not None:
         if not all(hasattr(structure, a) for a in ("M", "S", "T", "k_susp", "c_susp", "k_tire", "c_tire",
                                                    "tire_x_in", "tire_y_in", "outputs", "tires")):
             raise ArgumentTypeError(f"structure: expected a VehicleStructure (linveh.models.structure), "
                                     f"got {fmt(structure)}")
         return _cache_get(_structure_key(structure), lambda: FrequencyModel(structure))
-    _check_vehicle(vehicle)
-    from . import models
+    veh = get_vehicle(vehicle)
     if params is None:
-        return _cache_get((vehicle, None), lambda: FrequencyModel(models.structure(vehicle)))
+        return _cache_get((veh.key, None), lambda: FrequencyModel(veh.structure()))
     if not isinstance(params, (dict, models.ParameterSet)):
         raise ArgumentTypeError(f"params: expected a ParameterSet or a dict of changes, got {fmt(params)}")
-    params = models.resolve_params(vehicle, params)
-    key = (vehicle, tuple(params.values().items()))
-    return _cache_get(key, lambda: FrequencyModel(models.structure(vehicle, params)))
+    params = veh.resolve_params(params)
+    key = (veh.key, tuple(params.values().items()))
+    return _cache_get(key, lambda: FrequencyModel(veh.structure(params)))
 
 
 # ----------------------------------------------------------------------------- grid
@@ -842,15 +856,18 @@ def predict_psd(C, speed, vehicle="trailer", f_hz=None, coherence=0.0, params=No
         its default then).
     speed : float
         Speed (mph), 0.1 to 200 mph (``linveh._validate.SPEED_MPH_LIMITS``; not a bool).
-    vehicle : {"trailer", "truck"}
-        Seed vehicle (ignored when ``structure`` is given).
+    vehicle : str, path or Vehicle
+        ``"trailer"``, ``"truck"``, a shipped name or a ``.toml``/``.json`` description file
+        (:func:`linveh.vehicles.get_vehicle`); ignored when ``structure`` is given.
     f_hz : array_like, optional
         Frequencies (Hz), strictly increasing, 1e-3 to 1e4 Hz, at most 2,000,000 of them.
         Default :func:`default_grid` over ``band_hz``.
     coherence : float, callable or cross-spectrum result
-        Left/right track coherency γ: 0 (the seed's assumption), a constant in
+        Coherency γ between the tracks: 0 (the seed's assumption), a constant in
         [−1, 1], a callable of wavenumber Ω (cycles/ft), or a result of
-        :func:`linveh.terrain.cross_spectrum`. Irrelevant for one-track vehicles.
+        :func:`linveh.terrain.cross_spectrum`; with more than two tracks it applies to
+        every pair of tracks (γ from the left one of the pair to the right one).
+        Irrelevant for one-track vehicles (the command line refuses it there).
     params : ParameterSet or dict, optional
         Model parameters (see :func:`frequency_model`).
     structure : VehicleStructure, optional
@@ -881,7 +898,8 @@ def predict_psd(C, speed, vehicle="trailer", f_hz=None, coherence=0.0, params=No
     _check_finite(P, "params, structure or input_filter")
     psd = {ch: P[:, i] for i, ch in enumerate(fm.outputs)}
     units = {ch: _PSD_UNIT.get(u, f"({u})^2/Hz") for ch, u in fm.units.items()}
-    name = getattr(structure, "vehicle", "custom") if structure is not None else vehicle
+    named = structure if structure is not None else vehicle if hasattr(vehicle, "dofs") else fm.structure
+    name = getattr(named, "vehicle", "custom")
     return PredictedPSD(f_hz=f, psd=psd, units=units, rms_units=dict(fm.units), vehicle=name,
                         C_ft=C_ft, speed_mph=speed_mph, coherence=_coherence_label(coherence))
 
@@ -896,9 +914,10 @@ def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ
         Roughness coefficient (ft), 1e-9 to 1 ft; or measured trace(s) (see :func:`predict_psd`).
     speed : float or array_like
         Speed (mph), 0.1 to 200 mph; broadcast against ``C`` (at most 2,000,000 values).
-    vehicle : {"trailer", "truck"}
+    vehicle : str, path or Vehicle
+        ``"trailer"``, ``"truck"``, a shipped name or a ``.toml``/``.json`` description file.
     coherence : float, callable or cross-spectrum result
-        Left/right coherency (see :func:`predict_psd`).
+        Coherency between the tracks (see :func:`predict_psd`).
     band_hz : (float, float)
         Integration band (Hz), default the seed's 0.318–31.8 Hz (2–200 rad/s); within 1e-3 to 1e4 Hz.
     params : ParameterSet or dict, optional
@@ -909,7 +928,8 @@ def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ
     Returns
     -------
     dict
-        Channel (bounce, pitch, wheel | bounce, pitch, roll) -> RMS in g or rad/s²;
+        Channel (the vehicle's channels, e.g. bounce, pitch, wheel | bounce, pitch, roll) -> RMS
+        in its unit (g, rad/s² or in/s²);
         floats for scalar inputs, arrays of the broadcast shape otherwise.
 
     Raises
@@ -958,8 +978,8 @@ def predict_rms(C, speed, vehicle="trailer", coherence=0.0, band_hz=SEED_BAND_HZ
 
 def _unit_suffix(unit):
     """'g' -> 'g', 'rad/s^2' -> 'rad_s2', 'g^2/Hz' -> 'g2_hz', '(rad/s^2)^2/Hz' -> 'rad2_s4_hz'."""
-    return {"g": "g", "rad/s^2": "rad_s2", "rad/s²": "rad_s2", "g^2/Hz": "g2_hz",
-            "(rad/s^2)^2/Hz": "rad2_s4_hz"}.get(unit, "".join(c if c.isalnum() else "_" for c in unit))
+    return {"g": "g", "rad/s^2": "rad_s2", "rad/s²": "rad_s2", "in/s^2": "in_s2", "g^2/Hz": "g2_hz",
+            "(rad/s^2)^2/Hz": "rad2_s4_hz", "(in/s^2)^2/Hz": "in2_s4_hz"}.get(unit, "".join(c if c.isalnum() else "_" for c in unit))
 
 
 class RmsPrediction(dict):

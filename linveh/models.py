@@ -60,14 +60,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from . import _generated
-from ._validate import ArgumentError, ArgumentTypeError, fmt
-from .params import Parameter, ParameterSet
-from .units import G_IN_S2
+from ._validate import ArgumentError
+from .params import ParameterSet
+from .vehicles.registry import get_vehicle
 
 __all__ = ["VehicleStructure", "VEHICLES", "default_params", "check_params", "resolve_params", "structure",
            "structure_from_matrices",
@@ -77,88 +76,24 @@ __all__ = ["VehicleStructure", "VEHICLES", "default_params", "check_params", "re
 #: Vehicles with generated models.
 VEHICLES = tuple(_generated.VEHICLES)
 
-_INF = math.inf
-
-
-def _p(name, value, unit, source, description, lo=0.0):
-    return Parameter(name, value, unit, source, min=lo, max=_INF, description=description)
-
-
-def _truck_params():
-    d1 = "Table D-1"
-    return [
-        _p("m_body", 13.30, "lb*s^2/in", d1, "vehicle sprung mass"),
-        _p("I_pitch", 38000.0, "lb*s^2*in", d1, "pitch moment of inertia of the sprung mass"),
-        _p("I_roll", 5800.0, "lb*s^2*in", d1, "roll moment of inertia of the sprung mass"),
-        _p("m_axle_front", 1.825, "lb*s^2/in", d1, "front axle assembly mass"),
-        _p("m_axle_rear", 1.56, "lb*s^2/in", d1, "rear axle assembly mass"),
-        _p("I_axle_front", 1250.0, "lb*s^2*in", d1, "roll moment of inertia of the front axle"),
-        _p("I_axle_rear", 1070.0, "lb*s^2*in", d1, "roll moment of inertia of the rear axle"),
-        _p("k_susp_front", 370.0, "lb/in", d1, "front suspension spring rate, per corner"),
-        _p("k_susp_rear", 330.0, "lb/in", d1, "rear suspension spring rate, per corner"),
-        _p("c_susp_front", 7.0, "lb*s/in", d1, "front shock absorber damping, per corner"),
-        _p("c_susp_rear", 7.0, "lb*s/in", d1, "rear shock absorber damping, per corner"),
-        _p("k_tire", 1700.0, "lb/in", d1, "tire spring rate, per tire"),
-        _p("c_tire", 0.35, "lb*s/in", d1, "tire damping coefficient, per tire"),
-        _p("s_front", 23.10, "in", d1, "centre line to front suspension attachment"),
-        _p("s_rear", 27.40, "in", d1, "centre line to rear suspension attachment"),
-        _p("a", 63.30, "in", d1, "sprung mass c.g. to point above front axle"),
-        _p("b", 48.70, "in", d1, "sprung mass c.g. to point above rear axle"),
-        _p("tire_half_track", 31.0, "in",
-           "choice: not in Table D-1; M37 tread ~62 in; reproduces Table D-5 roll (REFERENCE.md)",
-           "centre line to tire contact"),
-    ]
-
-
-def _trailer_params(prefix=""):
-    d3 = "Table D-3"
-    return [
-        _p(prefix + "m_body", 1.63, "lb*s^2/in", d3 + " (taken as the effective mass at the c.g.)",
-           "sprung mass"),
-        _p(prefix + "m_wheel", 0.363, "lb*s^2/in", d3, "unsprung mass"),
-        _p(prefix + "I_body", 0.0, "lb*s^2*in",
-           "choice: Table D-3 gives none; Table E-2 EFFM = 1/(MB + IB/180^2); 0 makes m_body the effective mass",
-           "pitch inertia of the trailer body about its c.g."),
-        _p(prefix + "k_susp", 320.0, "lb/in", d3, "suspension spring rate"),
-        _p(prefix + "c_susp", 16.0, "lb*s/in", d3, "suspension damping coefficient"),
-        _p(prefix + "k_tire", 915.0, "lb/in", d3, "tire spring rate"),
-        _p(prefix + "c_tire", 0.9, "lb*s/in", d3, "tire damping coefficient"),
-        Parameter(prefix + "hitch_arm", 180.0, "in", "Appendix D / Table E-2 (180 in boom, c.g. to hitch)",
-                  min=1e-6, description="distance from the trailer body c.g. forward to the hitch"),
-    ]
-
-
-def _g_param():
-    return Parameter("g", G_IN_S2, "in/s^2", "linveh.units.G_IN_S2", min=1e-6,
-                     description="standard gravity")
-
-
 def default_params(vehicle) -> ParameterSet:
     """Default parameter set of a vehicle (Table D-1 / D-3 values and documented choices).
 
     Parameters
     ----------
-    vehicle : {"truck", "trailer", "truck_trailer"}
+    vehicle : str, path, VehicleDescription or Vehicle
+        A shipped name (``"truck"``, ``"trailer"``, ``"truck_trailer"``, ...) or a vehicle
+        description (:func:`linveh.vehicles.get_vehicle`).
 
     Returns
     -------
     ParameterSet
-        Values in in, lb, s, rad; each with its unit and source. Copy with
+        Values in in, lb, s, rad; each with its unit and source (from the vehicle's
+        description, ``linveh/vehicles/data/<name>.toml`` for the shipped ones). Copy with
         changes by ``ps.replace(name=value)``; save/load with ``to_json`` /
         ``ParameterSet.from_json``.
     """
-    if vehicle == "truck":
-        ps = _truck_params() + [_g_param()]
-    elif vehicle == "trailer":
-        ps = _trailer_params() + [_g_param()]
-    elif vehicle == "truck_trailer":
-        ps = _truck_params() + _trailer_params("trailer_") + [
-            _p("hitch_behind_rear_axle", 40.0, "in",
-               "choice: not in the seed; M37 pintle near the rear bumper", "rear axle to pintle hitch")
-        ] + [_g_param()]
-    else:
-        raise ArgumentError(f"vehicle: expected one of {', '.join(VEHICLES)}, got {fmt(vehicle)}")
-    return ParameterSet(ps, name=vehicle)
+    return get_vehicle(vehicle).default_params()
 
 
 @dataclass(frozen=True, eq=False)
@@ -253,23 +188,14 @@ def _ro(a):
     return a
 
 
-#: Lengths (and g) that must be > 0; with the masses, inertias and spring rates (``m_*``, ``I_*``,
-#: ``k_*``) they make M and K positive definite. Dampings (``c_*``) and the trailer's ``I_body``
-#: (Table D-3 gives none) may be 0; nothing may be negative.
-_POSITIVE_LENGTHS = frozenset({"s_front", "s_rear", "a", "b", "tire_half_track", "hitch_arm", "g"})
-
-
-def _must_be_positive(name):
-    base = name[len("trailer_"):] if name.startswith("trailer_") else name
-    return base != "I_body" and (base.startswith(("m_", "I_", "k_")) or base in _POSITIVE_LENGTHS)
-
-
 def check_params(vehicle, ps) -> ParameterSet:
-    """Check a seed vehicle's parameter set before any matrix is built.
+    """Check a vehicle's parameter set before any matrix is built.
 
-    Masses, inertias, spring rates, the geometry lengths and g must be > 0 (zero makes
-    the mass or stiffness matrix singular); every other parameter (dampings, the
-    trailer's ``I_body``, ``hitch_behind_rear_axle``) must be >= 0. Each value must also
+    The parameters the description marks ``positive`` (masses, inertias, spring rates, the
+    geometry lengths, and g) must be > 0 (zero makes the mass or stiffness matrix singular);
+    every parameter must be >= its description's ``min`` (the seed's: 0; dampings, the
+    trailer's ``I_body`` and ``hitch_behind_rear_axle`` may be 0); the bodies' masses and the
+    tires' rates must evaluate > 0, inertias and suspension rates >= 0. Each value must also
     lie within its own bounds (checked when the :class:`~linveh.params.Parameter` is made).
 
     Raises
@@ -277,21 +203,15 @@ def check_params(vehicle, ps) -> ParameterSet:
     ArgumentError
         Naming ``params``, the parameter, its unit and what was expected.
     """
-    for name, p in ps.items():
-        if _must_be_positive(name) and not p.value > 0:
-            raise ArgumentError(f"params: {name} must be > 0 {p.unit} (a mass, inertia, spring rate or "
-                                f"length; 0 makes the model singular), got {fmt(p.value)}")
-        if p.value < 0:
-            raise ArgumentError(f"params: {name} must be >= 0 {p.unit}, got {fmt(p.value)}")
-    return ps
+    return get_vehicle(vehicle).check_params(ps)
 
 
 def resolve_params(vehicle, params) -> ParameterSet:
-    """The checked :class:`ParameterSet` of a seed vehicle from a ``params`` argument.
+    """The checked :class:`ParameterSet` of a vehicle from a ``params`` argument.
 
     Parameters
     ----------
-    vehicle : {"truck", "trailer", "truck_trailer"}
+    vehicle : str, path, VehicleDescription or Vehicle
     params : None, ParameterSet, dict of overrides or JSON path
         As in :func:`structure`.
 
@@ -301,29 +221,7 @@ def resolve_params(vehicle, params) -> ParameterSet:
         Unknown parameter names (the known ones listed), non-finite, bool or string
         values, values outside their bounds or not positive (:func:`check_params`).
     """
-    if params is None:
-        return default_params(vehicle)
-    if isinstance(params, ParameterSet):
-        ps = params
-    elif isinstance(params, dict):
-        bad = [k for k in params if not isinstance(k, str)]
-        if bad:
-            raise ArgumentTypeError(f"params: parameter names must be strings, got {fmt(bad)}")
-        ps = default_params(vehicle)
-        unknown = [k for k in params if k not in ps]
-        if unknown:
-            raise ArgumentError(f"params: unknown parameter(s) {', '.join(map(repr, unknown))} for {vehicle!r}; "
-                                f"known: {', '.join(ps)}")
-        try:
-            ps = ps.replace(**params)
-        except ArgumentError as e:
-            raise type(e)(f"params: {e}") from None
-    elif isinstance(params, (str, Path)):
-        ps = ParameterSet.from_json(params)
-    else:
-        raise ArgumentTypeError(f"params: expected None, a ParameterSet, a dict of overrides or a JSON path; "
-                                f"got {fmt(params)}")
-    return check_params(vehicle, ps)
+    return get_vehicle(vehicle).resolve_params(params)
 
 
 def structure_from_matrices(vehicle, mats, params) -> VehicleStructure:
@@ -374,8 +272,11 @@ def structure(vehicle, params=None) -> VehicleStructure:
 
     Parameters
     ----------
-    vehicle : {"truck", "trailer", "truck_trailer"} or VehicleStructure
-        A structure is returned unchanged (``params`` must then be None).
+    vehicle : str, path, VehicleDescription, Vehicle or VehicleStructure
+        A shipped name (``"truck"``, ``"trailer"``, ``"truck_trailer"``, ...), a ``.toml`` /
+        ``.json`` vehicle description path, a description or a
+        :class:`~linveh.vehicles.Vehicle` (:func:`linveh.vehicles.get_vehicle`). A structure
+        is returned unchanged (``params`` must then be None).
     params : None, ParameterSet, dict or path, optional
         None: :func:`default_params`; a dict: overrides of the defaults
         (``{"k_tire": 1800.0}``); a str/Path: a ParameterSet JSON file.
@@ -389,17 +290,7 @@ def structure(vehicle, params=None) -> VehicleStructure:
         if params is not None:
             raise ArgumentError("params: must be None when vehicle is a VehicleStructure (structure())")
         return vehicle
-    if not isinstance(vehicle, str) or vehicle not in VEHICLES:
-        raise ArgumentError(f"vehicle: expected one of {', '.join(VEHICLES)} or a VehicleStructure, "
-                            f"got {fmt(vehicle)}")
-    ps = resolve_params(vehicle, params)
-    fn = _generated.VEHICLES[vehicle]
-    try:
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            mats = fn(ps.values())
-    except KeyError as e:
-        raise ArgumentError(f"params: missing parameter {e.args[0]!r} for {vehicle!r}") from None
-    return structure_from_matrices(vehicle, mats, ps)
+    return get_vehicle(vehicle).structure(params)
 
 
 def output_units(struct) -> dict:
@@ -513,24 +404,18 @@ def velocity_input_model(struct):
 
 
 # --------------------------------------------------------------------------- modal table
-_MODE_NAMES = {
-    "truck": {"z_b": "body_bounce", "theta_b": "body_pitch", "phi_b": "body_roll",
-              "z_f": "front_axle_bounce", "phi_f": "front_axle_roll",
-              "z_r": "rear_axle_bounce", "phi_r": "rear_axle_roll"},
-    "trailer": {"z_b": "sprung", "z_w": "unsprung"},
-}
-_MODE_NAMES["truck_trailer"] = dict(_MODE_NAMES["truck"], z_tb="trailer_sprung", z_tw="trailer_unsprung")
-
-
-def _seed_hz(vehicle, mode):
-    from .data import seed_values as sv
-    if vehicle in ("truck", "truck_trailer") and mode in sv.TABLE_D2:
-        return sv.TABLE_D2[mode]
-    if vehicle == "trailer" and mode in sv.TABLE_D4:
-        return sv.TABLE_D4[mode]
-    if vehicle == "truck_trailer" and mode.startswith("trailer_") and mode[8:] in sv.TABLE_D4:
-        return sv.TABLE_D4[mode[8:]]
-    return None
+def _mode_names(vehicle_or_struct, s):
+    """(dof -> mode name, mode name -> seed Hz) of a vehicle (its description's ``mode`` and ``seed_hz``)."""
+    v = get_vehicle(vehicle_or_struct if not isinstance(vehicle_or_struct, VehicleStructure) else s)
+    if v.mode_names:
+        return v.mode_names, v.seed_modes
+    # a user variant built from a structure (e.g. truck + seat): name the dofs it shares with a shipped model
+    from .vehicles.registry import shipped_vehicles
+    for name in shipped_vehicles():
+        nm = get_vehicle(name).mode_names
+        if nm and set(nm) <= set(s.dofs):
+            return nm, {}
+    return {}, {}
 
 
 @dataclass
@@ -630,9 +515,7 @@ def modal_table(vehicle_or_struct, params=None) -> ModalTable:
     lam, V = np.linalg.eig(A)
     osc = np.where(lam.imag > 1e-9)[0]
     Vq = V[:n, osc]
-    names = _MODE_NAMES.get(s.vehicle)
-    if names is None:   # a user variant (e.g. truck + seat): name the dofs it shares with a seed model
-        names = next((nm for nm in _MODE_NAMES.values() if set(nm) <= set(s.dofs)), {})
+    names, seeds = _mode_names(vehicle_or_struct, s)
     # uncoupled
     sprung = np.all(s.T == 0, axis=0)
     Ksp = K[np.ix_(sprung, sprung)] - K[np.ix_(sprung, ~sprung)] @ np.linalg.solve(
@@ -666,7 +549,7 @@ def modal_table(vehicle_or_struct, params=None) -> ModalTable:
         rows.append(ModalRow(mode=mode, dof=s.dofs[i], undamped_hz=float(np.sqrt(w2[j]) / (2 * np.pi)),
                              damped_hz=float(fd), damping_ratio=float(zeta), shape=_norm_shape(phi),
                              uncoupled_hz=float(f_unc[i]), uncoupled_clamped_hz=float(f_clamp[i]),
-                             seed_hz=_seed_hz(s.vehicle, mode)))
+                             seed_hz=seeds.get(mode)))
     return ModalTable(vehicle=s.vehicle, dofs=s.dofs, rows=rows)
 
 

@@ -21,6 +21,8 @@ where
   left/right *coherency*, i.e. the normalized cross-spectrum S_LR/√(S_LL·S_RR),
   a correlation coefficient in [−1, 1] when real) for a tire on the left track
   (larger y) and one on the right track; γ* the other way round, so S_u is Hermitian;
+  with more than two tracks (distinct ``tire_y_in``) the same γ joins every pair of
+  tracks, from the left one of the pair to the right one;
 * Ω = f / V (cycles/ft) is the wavenumber at which wavenumber-dependent
   quantities (γ, and the optional ``input_filter`` gain F, e.g. tire envelopment)
   are evaluated.

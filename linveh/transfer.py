@@ -29,19 +29,29 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validate import positive
+from .vehicles import get_vehicle
 
 __all__ = ["elevation_response", "road_tf", "road_tfs", "bode", "coupling_check", "CouplingRow", "BodeData", "symmetric_tire_groups", "as_system", "acceleration_output_names"]
 
 _CHUNK = 4096
 
 
+def _structure_of(vehicle):
+    """The VehicleStructure of a structure, a vehicle name, a description path or a Vehicle."""
+    from .models import VehicleStructure
+    if isinstance(vehicle, VehicleStructure):
+        return vehicle
+    return get_vehicle(vehicle).structure()
+
+
 def as_system(sys_or_struct):
-    """A named StateSpace from a StateSpace, a VehicleStructure or a vehicle name."""
+    """A named StateSpace from a StateSpace, a VehicleStructure, a vehicle name, a ``.toml``/``.json``
+    vehicle description path or a :class:`linveh.vehicles.Vehicle`."""
     import control
     if isinstance(sys_or_struct, control.StateSpace):
         return sys_or_struct
-    from .models import model
-    return model(sys_or_struct)
+    from .models import state_space
+    return state_space(_structure_of(sys_or_struct))
 
 
 def acceleration_output_names(sys) -> list:
@@ -80,7 +90,7 @@ def elevation_response(sys_or_struct, f_hz, outputs=None, tires=None):
 
     Parameters
     ----------
-    sys_or_struct : control.StateSpace, VehicleStructure or vehicle name
+    sys_or_struct : control.StateSpace, VehicleStructure, Vehicle, vehicle name or description path
     f_hz : array_like (n_f,)
         Frequencies, Hz (>= 0).
     outputs : list of str, optional
@@ -127,7 +137,7 @@ def road_tf(vehicle_or_sys, output, tire):
 
     Parameters
     ----------
-    vehicle_or_sys : control.StateSpace, VehicleStructure or vehicle name
+    vehicle_or_sys : control.StateSpace, VehicleStructure, Vehicle, vehicle name or description path
     output : str
         Output name, e.g. ``"bounce"`` (g), ``"pitch"`` (rad/s^2).
     tire : str
@@ -306,7 +316,7 @@ def bode(vehicle_or_struct, f_hz=None, outputs=None, tires=None):
 
     Parameters
     ----------
-    vehicle_or_struct : str, VehicleStructure or control.StateSpace
+    vehicle_or_struct : str, path, Vehicle, VehicleStructure or control.StateSpace
     f_hz : array_like, optional
         Frequencies, Hz (default 600 log-spaced points, 0.1 to 50 Hz).
     outputs, tires : list of str, optional
@@ -332,8 +342,8 @@ def _units(vehicle_or_struct, sys, outputs):
     import control
     from .models import output_units
     try:
-        u = output_units(vehicle_or_struct if not isinstance(vehicle_or_struct, control.StateSpace)
-                         else sys.name)
+        u = output_units(_structure_of(vehicle_or_struct if not isinstance(vehicle_or_struct, control.StateSpace)
+                                       else sys.name))
     except ValueError:
         u = {}
     return [u.get(o, "?") for o in outputs]

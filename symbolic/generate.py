@@ -1,4 +1,4 @@
-"""Write ``linveh/_generated.py`` from the sympy derivations.
+"""Write ``linveh/_generated.py`` from the sympy derivations of the shipped vehicle descriptions.
 
 Usage (from the repository root)::
 
@@ -12,7 +12,13 @@ constants ``k_susp, c_susp, k_tire, c_tire, tire_x_in, tire_y_in`` and the
 acceleration outputs ``{name: (row, unit, scale)}``, plus the names
 ``dofs, dof_units, susp, tires``. :func:`function_source` turns any derived
 :class:`symbolic.elements.Derived` into such a function (used by
-``examples/add_degree_of_freedom.py``).
+``examples/add_degree_of_freedom.py`` and by :mod:`linveh.vehicles.derive` for a user's
+description, cached at run time).
+
+The truck and the trailer are derived from their shipped descriptions
+(``linveh/vehicles/data/truck.toml``, ``trailer.toml``) through
+:func:`symbolic.description.build_system`; the coupled truck + trailer
+(``symbolic/coupled.py``) from the truck's.
 """
 
 from __future__ import annotations
@@ -98,12 +104,17 @@ def compile_function(d, func_name=None):
     return ns[func_name or d.name]
 
 
+#: Shipped descriptions compiled into ``linveh/_generated.py`` (the others are derived at run time).
+SHIPPED = ("truck", "trailer")
+
+
 def module_source() -> str:
     """Full text of ``linveh/_generated.py``."""
-    from . import truck, trailer, coupled
+    from linveh.vehicles.registry import shipped_description
+    from . import coupled
+    from .description import derive
     parts = [HEADER]
-    for mod in (truck, trailer, coupled):
-        d = mod.derive()
+    for d in [derive(shipped_description(name)) for name in SHIPPED] + [coupled.derive()]:
         parts.append(function_source(d))
         parts.append("\n")
     parts.append('VEHICLES = {"truck": truck, "trailer": trailer, "truck_trailer": truck_trailer}\n')

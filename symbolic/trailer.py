@@ -16,34 +16,30 @@ takes Table D-3's 1.63 as ``m_body`` with ``I_body`` = 0 by default, i.e. 1.63
 is the effective mass at the c.g.; a user can give I_body > 0 (then the
 effective mass grows by I_body/180^2).
 
+The model is the shipped description ``linveh/vehicles/data/trailer.toml``; this module
+builds its :class:`~symbolic.elements.System` with :func:`symbolic.description.build_system`.
+
 The c.g. is directly above the tire, so the suspension (trailing arm, modelled
 as a vertical spring-damper) and the tire act at the c.g. line; the hitch takes
 no static load.
 """
 
-import sympy as sp
+from linveh.vehicles.registry import shipped_description
 
-from .elements import System, G_SYMBOL
+from .description import build_system, parameter_symbols
 
-P = dict(zip("m_body m_wheel I_body k_susp c_susp k_tire c_tire hitch_arm".split(),
-             sp.symbols("m_body m_wheel I_body k_susp c_susp k_tire c_tire hitch_arm", positive=True)))
-P["g"] = G_SYMBOL
+#: The shipped description (``linveh/vehicles/data/trailer.toml``) this module builds from.
+DESCRIPTION = shipped_description("trailer")
+
+#: Parameter symbols by name (with ``g``), as the description declares them (positive).
+P = parameter_symbols(DESCRIPTION)
 
 
 def build_trailer(name="trailer"):
-    """The trailer as a :class:`symbolic.elements.System` (not yet derived)."""
-    p = P
-    s = System(name)
-    z_b = s.coord("z_b", "in")
-    z_w = s.coord("z_w", "in")
-    body = s.body("body", p["m_body"], z=z_b, pitch=-z_b / p["hitch_arm"], I_pitch=p["I_body"])
-    wheel = s.body("wheel", p["m_wheel"], z=z_w)
-    s.spring_damper("susp", p["k_susp"], p["c_susp"], wheel.point(), body.point())
-    s.tire("tire", p["k_tire"], p["c_tire"], wheel.point(), x=0, y=0)
-    s.output("bounce", z_b, "g", 1 / p["g"])
-    s.output("pitch", z_b, "rad/s^2", 1 / p["hitch_arm"])
-    s.output("wheel", z_w, "g", 1 / p["g"])
-    return s, {"body": body, "wheel": wheel}
+    """The trailer as a :class:`symbolic.elements.System` (not yet derived), built from its description."""
+    s, bodies = build_system(DESCRIPTION)
+    s.name = name
+    return s, {"body": bodies["body"], "wheel": bodies["wheel"]}
 
 
 def derive():

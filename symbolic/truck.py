@@ -13,31 +13,31 @@ Choice (not in Table D-1): ``tire_half_track`` = 31 in (a 62 in tread; see
 ``linveh.models.default_params``). Table D-1 gives one shock-absorber value for
 front and rear; linveh keeps separate symbols ``c_susp_front``/``c_susp_rear``.
 
-Parameter symbols (names as in ``linveh.models.default_params("truck")``):
+The model is the shipped description ``linveh/vehicles/data/truck.toml`` (bodies, suspensions,
+tires, outputs and parameters); this module builds its :class:`~symbolic.elements.System` with
+:func:`symbolic.description.build_system`. Parameter symbols (names as in
+``linveh.models.default_params("truck")``):
 ``m_body, I_pitch, I_roll, m_axle_front, m_axle_rear, I_axle_front, I_axle_rear,
 k_susp_front, k_susp_rear, c_susp_front, c_susp_rear, k_tire, c_tire,
 s_front, s_rear, a, b, tire_half_track, g``.
 """
 
-import sympy as sp
+from linveh.vehicles.registry import shipped_description
 
-from .elements import System, G_SYMBOL
+from .description import build_system, parameter_symbols
 
-P = dict(zip(
-    "m_body I_pitch I_roll m_axle_front m_axle_rear I_axle_front I_axle_rear "
-    "k_susp_front k_susp_rear c_susp_front c_susp_rear k_tire c_tire s_front s_rear a b "
-    "tire_half_track".split(),
-    sp.symbols("m_body I_pitch I_roll m_axle_front m_axle_rear I_axle_front I_axle_rear "
-               "k_susp_front k_susp_rear c_susp_front c_susp_rear k_tire c_tire s_front s_rear a b "
-               "tire_half_track", positive=True)))
-P["g"] = G_SYMBOL
+#: The shipped description (``linveh/vehicles/data/truck.toml``) this module builds from.
+DESCRIPTION = shipped_description("truck")
+
+#: Parameter symbols by name (with ``g``), as the description declares them (positive).
+P = parameter_symbols(DESCRIPTION)
 
 #: (name, axle, side sign) of the four corners, in linveh's order.
 CORNERS = (("fl", "front", +1), ("fr", "front", -1), ("rl", "rear", +1), ("rr", "rear", -1))
 
 
 def build_truck(name="truck"):
-    """The truck as a :class:`symbolic.elements.System` (not yet derived).
+    """The truck as a :class:`symbolic.elements.System` (not yet derived), built from its description.
 
     Returns
     -------
@@ -46,31 +46,9 @@ def build_truck(name="truck"):
         ``{"body": Body, "front": Body, "rear": Body}``, for users who add
         elements (see ``examples/add_degree_of_freedom.py``).
     """
-    p = P
-    s = System(name)
-    z_b = s.coord("z_b", "in")
-    th = s.coord("theta_b", "rad")
-    ph = s.coord("phi_b", "rad")
-    z_f = s.coord("z_f", "in")
-    ph_f = s.coord("phi_f", "rad")
-    z_r = s.coord("z_r", "in")
-    ph_r = s.coord("phi_r", "rad")
-    body = s.body("body", p["m_body"], z=z_b, pitch=th, roll=ph, I_pitch=p["I_pitch"], I_roll=p["I_roll"])
-    front = s.body("front_axle", p["m_axle_front"], z=z_f, roll=ph_f, I_roll=p["I_axle_front"])
-    rear = s.body("rear_axle", p["m_axle_rear"], z=z_r, roll=ph_r, I_roll=p["I_axle_rear"])
-    axle = {"front": (front, p["a"], p["s_front"], p["k_susp_front"], p["c_susp_front"], 0),
-            "rear": (rear, -p["b"], p["s_rear"], p["k_susp_rear"], p["c_susp_rear"], p["a"] + p["b"])}
-    for corner, which, side in CORNERS:
-        ax, x, sy, k, c, _ = axle[which]
-        s.spring_damper(corner, k, c, wheel_side=ax.point(0, side * sy), body_side=body.point(x, side * sy))
-    for corner, which, side in CORNERS:
-        ax, _, _, _, _, x_behind = axle[which]
-        yt = side * p["tire_half_track"]
-        s.tire(corner, p["k_tire"], p["c_tire"], ax.point(0, yt), x=x_behind, y=yt)
-    s.output("bounce", z_b, "g", 1 / p["g"])
-    s.output("pitch", th, "rad/s^2", 1)
-    s.output("roll", ph, "rad/s^2", 1)
-    return s, {"body": body, "front": front, "rear": rear}
+    s, bodies = build_system(DESCRIPTION)
+    s.name = name
+    return s, {"body": bodies["body"], "front": bodies["front_axle"], "rear": bodies["rear_axle"]}
 
 
 def derive():

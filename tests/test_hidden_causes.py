@@ -17,13 +17,14 @@ What each test asserts (the issue's must-show list):
 * outside the catalog (asymmetric damper, progressive spring) and tire lift-off on the soft
   course: no hypothesis selected with verdict ``explained``;
 * strong bump stops (engaged > 30 % of the time): ``bump_stop`` first, no spurious friction or
-  input scale after the time-domain check;
+  input scale after the time-domain check, gap and stiffness within 25 % after its time-domain refit;
 * nulls at 2 % and 5 % noise, ride and RMS-only: nothing selected, ``nothing to explain``;
 * an RMS-only set where two hypotheses tie (hitch motion or a pitch calibration gain): the ambiguity is stated with a separating
   measurement, and adding that measurement (made with the generator, same truth) resolves it.
 """
 
 import importlib.util
+import re
 import time
 from pathlib import Path
 
@@ -137,24 +138,32 @@ def test_strong_bump_stops_first_and_no_spurious_patches(diagnosed):
     assert d.verdict in ("explained", "partly explained"), d.report()
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "measured this version: gap 0.179 in vs 0.08 (+124 %), stiffness 4978 vs 1500 lb/in (an earlier engine build "
-    "gave 0.118 / 2235): with the stop engaged 47-65 % of the time the Gaussian equivalent linearization's fit "
-    "lands far from the truth, and the time-domain check only re-scores the frequency-domain values, it does "
-    "not refit them (issue 10 item 6, not done)"))
 def test_strong_bump_stop_values_within_25_percent(diagnosed):
+    """The time-domain refit (linveh.workbench.timecheck) moves the Gaussian linearization's values to the truth."""
     d, _ = diagnosed("bump-stops-strong")
+    assert d.time_check and d.time_check.get("refit"), d.report()
     _within(d, "bump_stop.gap_in", 0.08, 0.25)
     _within(d, "bump_stop.k_lb_in", 1500.0, 0.25)
 
 
+def test_strong_bump_stops_time_domain_refit_is_recorded(diagnosed):
+    """The refit lowers the time-domain score, its values are the final ones, its cost is in the JSON only."""
+    d, _ = diagnosed("bump-stops-strong")
+    tc = d.to_dict()["time_check"]
+    rf = tc["refit"]
+    assert rf["hypotheses"] == ["bump_stop"], rf
+    assert rf["td_score_db"] < rf["td_score_start_db"], rf
+    assert d.final_error == pytest.approx(rf["td_score_db"], rel=1e-9)
+    fp = harness.fitted(d)
+    for key, v in rf["params"].items():
+        assert fp[key] == pytest.approx(v, rel=1e-5), (key, fp, rf)
+    assert rf["time_s"] > 0 and rf["n_evaluations"] >= 1
+    assert not re.search(r"\d\s*s\b", tc["summary"]), tc["summary"]      # no time in the words
+
+
 @pytest.mark.parametrize("case_id", [
     "null-ride-2pc",
-    pytest.param("null-ride-5pc", marks=pytest.mark.xfail(strict=True, reason=(
-        "measured this version: nothing selected (right), but verdict 'not explained': the wheel channel of the "
-        "3 mph ride run is 1.26 dB too high on average, worst -5.7 dB in the lowest band (0.355-0.447 Hz), rms "
-        "1.97 dB against an estimated noise of 0.72 dB; at 5 % white noise that band is noise-dominated and the "
-        "fitted white floor / band scatter model does not cover it (verdict rule, issue 10 item 5)"))),
+    "null-ride-5pc",
     "null-rms-2pc", "null-rms-5pc"])
 def test_null_sets_have_nothing_to_explain(diagnosed, case_id):
     d, _ = diagnosed(case_id)

@@ -97,14 +97,7 @@ def get_set(case, folder):
 
 
 #: Cases the engine of this version misses, with what was measured (kept as strict xfails, not weakened).
-_KNOWN_MISSES = {
-    "bumpstop-trailer": (
-        "regression of this version's engine, measured: bump_stop is selected and removes 99 % of the excess over "
-        "the noise (fitted gap 0.17 in / 5000 lb/in at its bound, truth 0.15 / 3000), but its single-hypothesis "
-        "held-out score is the worst of the ranking (5.35 dB against a 4.27 dB baseline, in-sample 0.52 dB): the "
-        "leave-one-shake-level-out refits (two trust-region steps from the full fit) move the stop where the two "
-        "kept levels fit and the third is mispredicted; the previous engine ranked it first (88 %)"),
-}
+_KNOWN_MISSES = {}
 
 
 @pytest.fixture(scope="session")

@@ -47,7 +47,7 @@ def test_round_trip_identical_predictions(tmp_path):
     (lambda d: d.update(colour="red"), r"unknown key\(s\) \['colour'\]"),
     (lambda d: d["effects"].append({"name": "no_such", "values": {}}), r"effects\[4\] \('no_such'\).*unknown effect"),
     (lambda d: d["effects"][0]["values"].update(length_in="long"), r"effects\[0\] \('tire_envelopment'\)"),
-    (lambda d: d.update(vehicle="bus"), "vehicle: expected 'trailer' or 'truck'"),
+    (lambda d: d.update(vehicle="bus"), "vehicle: expected a shipped vehicle .*got 'bus'"),
     (lambda d: d["params"]["parameters"][0].pop("value"), r"params: parameters\[0\] needs"),
 ])
 def test_bad_files_named_errors(tmp_path, edit, match):

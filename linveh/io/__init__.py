@@ -6,6 +6,13 @@
   :mod:`linveh.io.manifest` for the format);
 * :meth:`MeasurementSet.save` -- write one (never overwrites unless asked);
 * :func:`seed_measurements` -- Table C-1 of the seed as a measurement set.
+
+Sets are of any vehicle (:func:`linveh.vehicles.get_vehicle`): the manifest names a shipped
+vehicle or a description file inside the set folder, and every column, input and channel is
+that vehicle's. ``VEHICLE_CHANNELS``, ``CHANNEL_COLUMN``, ``CHANNEL_UNITS`` and ``SHAKE_INPUTS``
+remain as compatibility tables of the seed's two vehicles; nothing depends on them.
+:func:`seed_measurements` and :data:`SEED_TRACE_LANES` are seed-specific by nature: the seed's
+own field measurements of its trailer and truck.
 """
 
 from __future__ import annotations

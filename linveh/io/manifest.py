@@ -2,7 +2,7 @@
 
 A measurement set is a folder holding ``manifest.json`` and the files it names::
 
-    {"vehicle": "trailer",
+    {"vehicle": "trailer",                         # or "my_car.toml": a description in the folder
      "surfaces": {"hard": {"roughness_C_ft": 1.4e-5},
                   "soft": {"roughness_C_ft": 2.32e-4, "soil": "seed"},
                   "course": {"profile_csv": "course.csv"}},
@@ -13,14 +13,25 @@ A measurement set is a folder holding ``manifest.json`` and the files it names::
 
 Manifest rules
 --------------
-* Required keys: ``vehicle`` ("trailer" or "truck"), ``surfaces`` (an object,
-  possibly empty for a shake-only set) and ``runs`` (a non-empty list). Optional:
-  ``notes`` (any JSON value, kept in :attr:`MeasurementSet.notes`). Any other key
-  is an error (a misspelt key must not be silently ignored).
+* Required keys: ``vehicle``, ``surfaces`` (an object, possibly empty for a
+  shake-only set) and ``runs`` (a non-empty list). Optional: ``notes`` (any JSON
+  value, kept in :attr:`MeasurementSet.notes`). Any other key is an error (a
+  misspelt key must not be silently ignored).
+* ``vehicle`` is a shipped vehicle's name (:func:`linveh.vehicles.shipped_vehicles`:
+  ``"trailer"``, ``"truck"``, ...) or the path of a vehicle description (``.toml`` or
+  ``.json``, :mod:`linveh.vehicles`) **relative to the set folder and inside it**, under
+  the same rules as every other file of the set (see "Files and paths"). A description
+  that does not load is refused naming the manifest key ``vehicle`` and the
+  description's own error (file and place in it). Every column, input and channel
+  below is the vehicle's (:class:`linveh.vehicles.Vehicle`): no vehicle is named in
+  this module.
 * A surface has exactly one of ``roughness_C_ft`` (the seed's C, ft, > 0) or
-  ``profile_csv`` (columns ``x_ft,z_ft`` for the trailer, ``x_ft,left_ft,right_ft``
-  for the truck; ``x_ft`` uniform), optionally ``soil`` ("seed" or an object of
-  soil parameter values, numbers; absent = rigid) and ``notes``.
+  ``profile_csv`` (columns ``x_ft`` then the vehicle's
+  :attr:`~linveh.vehicles.Vehicle.profile_columns`: ``z_ft`` for a one-track vehicle
+  such as the trailer, ``<track>_ft`` per track otherwise, the truck's
+  ``left_ft,right_ft``; ``x_ft`` uniform), optionally ``soil`` ("seed" or an object of
+  soil parameter values, numbers; absent = rigid; it applies under every tire) and
+  ``notes``.
 * A run has ``id`` (unique text), ``kind`` (ride, psd, shake, rms), ``csv``
   (path relative to the folder) and, for ride and psd runs, ``surface`` (a
   surface of the manifest) and ``speed_mph`` (> 0); optional ``notes``.
@@ -29,15 +40,18 @@ Manifest rules
 Run files (columns carry units; channel names inside linveh do not):
 
 * ride: ``t_s`` first (uniform within :data:`~linveh.io.csvread.UNIFORM_RTOL`),
-  then one or more of the vehicle's channel columns (trailer ``bounce_g,
-  pitch_rad_s2, wheel_g``; truck ``bounce_g, pitch_rad_s2, roll_rad_s2``);
+  then one or more of the vehicle's channel columns
+  (:meth:`~linveh.vehicles.Vehicle.channel_column`: ``<channel>_g``,
+  ``<channel>_rad_s2`` or ``<channel>_in_s2`` by the channel's unit; trailer
+  ``bounce_g, pitch_rad_s2, wheel_g``; truck ``bounce_g, pitch_rad_s2, roll_rad_s2``);
 * psd: ``f_hz`` first (>= 0, strictly increasing), then channel columns holding
   one-sided PSDs (unit²/Hz, >= 0);
 * shake: read by :meth:`linveh.shake.result.ShakeResult.from_csv` (one reader),
-  then checked against the vehicle's inputs (trailer ``tire``; truck
+  then checked against the vehicle's inputs
+  (:attr:`~linveh.vehicles.Vehicle.shake_inputs`: trailer ``tire``; truck
   ``rf, lf, rr, lr``) and channels;
 * rms: ``surface,speed_mph,channel,rms`` (channel without unit suffix, rms > 0 in
-  g or rad/s²); the surface must be one of the manifest's; a repeated
+  the channel's unit); the surface must be one of the manifest's; a repeated
   (surface, speed, channel) is an error.
 
 Every problem raises :class:`~linveh.io.csvread.MeasurementError` (a ValueError)
@@ -46,8 +60,8 @@ JSON location such as ``runs[2] (id 'hard-3')``) and the column or key.
 
 Files and paths
 ---------------
-* Every file of a set (``manifest.json``, each ``csv``, each ``profile_csv``)
-  lies inside the set's folder **after resolving symbolic links**: an absolute
+* Every file of a set (``manifest.json``, a ``vehicle`` description, each ``csv``,
+  each ``profile_csv``) lies inside the set's folder **after resolving symbolic links**: an absolute
   path, a ``..`` component, a backslash, a link that leads out of the folder, a
   path over 255 characters (or a component over 255 bytes) and anything but a
   regular file are refused naming the manifest key, before anything is opened;
@@ -72,6 +86,8 @@ Size limits (refused with a named error before reading past them)
 =============================  ==============================================
 manifest.json                  1 MiB (:data:`MAX_MANIFEST_BYTES`), JSON nesting
                                20 levels (:data:`MAX_JSON_DEPTH`)
+vehicle description            1 MiB (:data:`MAX_DESCRIPTION_BYTES`), JSON
+                               nesting 20 levels
 runs, surfaces                 1000 runs (:data:`MAX_RUNS`), 100 surfaces
 one CSV file                   64 MiB, 2,000,000 data rows, cells of 100
                                characters (:mod:`linveh.io.csvread`)
@@ -89,6 +105,7 @@ value                                  range                    reason
 ``roughness_C_ft``                     1e-9 to 1 ft             the API's range; ISO 8608 class H ~0.017 ft
 ride ``*_g`` cells, rms in g           abs <= 100 g             beyond a ride accelerometer's range
 ride ``*_rad_s2`` cells, rms rad/s²    abs <= 10,000 rad/s²     100 g at 3.9 in from the axis
+ride ``*_in_s2`` cells, rms in/s²      abs <= 38,609 in/s²      100 g
 rms values                             >= 1e-9 (g or rad/s²)    below any sensor's noise floor
 ride ``t_s``                           abs <= 1e10 s            covers Unix time stamps
 ride sample rate 1/step                1 Hz to 20 kHz           below 1 Hz no ride band; Nyquist <= 1e4 Hz
@@ -122,24 +139,29 @@ from pathlib import Path, PurePosixPath
 
 import numpy as np
 
-from linveh._validate import C_FT_LIMITS, FREQ_HZ_LIMITS, SPEED_MPH_LIMITS, fmt
+from linveh._validate import C_FT_LIMITS, FREQ_HZ_LIMITS, SPEED_MPH_LIMITS, ArgumentError, fmt
+from linveh.units import G_IN_S2
 
 from .csvread import (_CONTROL, HEADER_ROW, Limit, MeasurementError, check_increasing, check_uniform,
                       read_table, read_text)
 
 __all__ = ["VEHICLE_CHANNELS", "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "LIMITS",
-           "SOIL_KEYS", "relative_name_problem",
+           "SOIL_KEYS", "DESCRIPTION_SUFFIXES", "MAX_DESCRIPTION_BYTES", "relative_name_problem", "set_vehicle",
            "Surface", "RideData", "PsdData", "RmsData", "Run", "MeasurementSet",
            "load_measurements"]
 
-#: Channels of each vehicle (linveh names, no unit suffix).
+# Compatibility tables for the seed's two vehicles (nothing in linveh depends on them: the loader asks
+# the vehicle, linveh.vehicles.get_vehicle, for its channels, columns and inputs).
+#: Channels of the seed's vehicles (linveh names, no unit suffix).
 VEHICLE_CHANNELS = {"trailer": ("bounce", "pitch", "wheel"), "truck": ("bounce", "pitch", "roll")}
-#: Channel -> CSV column of ride and psd files.
+#: The seed channels' CSV columns of ride and psd files (any vehicle: ``Vehicle.channel_column``).
 CHANNEL_COLUMN = {"bounce": "bounce_g", "pitch": "pitch_rad_s2", "roll": "roll_rad_s2", "wheel": "wheel_g"}
-#: Channel -> unit of the signal (acceleration).
+#: The seed channels' units (any vehicle: ``Vehicle.channel_units``).
 CHANNEL_UNITS = {"bounce": "g", "pitch": "rad/s^2", "roll": "rad/s^2", "wheel": "g"}
-#: Shake inputs of each vehicle (shake-CSV spelling).
+#: Shake inputs of the seed's vehicles (shake-CSV spelling; any vehicle: ``Vehicle.shake_inputs``).
 SHAKE_INPUTS = {"trailer": ("tire",), "truck": ("rf", "lf", "rr", "lr")}
+#: File endings of a vehicle description named by the manifest's ``vehicle``.
+DESCRIPTION_SUFFIXES = (".toml", ".json")
 #: Run kinds.
 KINDS = ("ride", "psd", "shake", "rms")
 
@@ -155,6 +177,8 @@ SOIL_KEYS = {"k_lb_in": ("k_lb_in", "consolidation_lb_in", "P_lb_in", "P"),
 
 #: Largest manifest.json (bytes).
 MAX_MANIFEST_BYTES = 1024 * 1024
+#: Largest vehicle description file of a set (bytes).
+MAX_DESCRIPTION_BYTES = 1024 * 1024
 #: Deepest nesting of JSON arrays/objects in the manifest (``notes`` included).
 MAX_JSON_DEPTH = 20
 #: Most runs, most surfaces of one set.
@@ -174,10 +198,13 @@ LIMITS = {
     "roughness_C_ft": Limit(*C_FT_LIMITS, "ft", "the public API's range of C; ISO 8608 class H tops at ~0.017 ft"),
     "acceleration_g": Limit(-100.0, 100.0, "g", "beyond what a road vehicle's ride accelerometer records"),
     "acceleration_rad/s^2": Limit(-1e4, 1e4, "rad/s^2", "100 g at 3.9 in from the axis"),
+    "acceleration_in/s^2": Limit(-100.0 * G_IN_S2, 100.0 * G_IN_S2, "in/s^2",
+                                 "100 g: beyond what a road vehicle's ride accelerometer records"),
     "rms_g": Limit(1e-9, 100.0, "g", "from below any accelerometer's noise floor to beyond a road vehicle's "
                                      "ride accelerometer"),
     "rms_rad/s^2": Limit(1e-9, 1e4, "rad/s^2", "from below any sensor's noise floor to 100 g at 3.9 in from "
                                              "the axis"),
+    "rms_in/s^2": Limit(1e-9, 100.0 * G_IN_S2, "in/s^2", "from below any accelerometer's noise floor to 100 g"),
     "t_s": Limit(-1e10, 1e10, "s", "covers Unix time stamps"),
     "sample_rate_hz": Limit(1.0, 2e4, "Hz", "below 1 Hz no band of the ride analysis is sampled; above 20 kHz "
                                             "the Nyquist frequency leaves the public API's frequency range"),
@@ -207,10 +234,12 @@ class Surface:
     name : str
     C_ft : float or None
         Roughness coefficient C of P(Ω) = C·Ω⁻² (ft), or None when a profile is given.
-    profile : linveh.terrain.Profile, (Profile, Profile) or None
-        The measured profile (trailer), or (left, right) tracks (truck).
+    profile : linveh.terrain.Profile, tuple of Profile or None
+        The measured profile of a one-track vehicle (the trailer), or one profile per track in
+        the vehicle's track order (the truck: (left, right)).
     soil : None, "seed" or dict
-        None = rigid; "seed" = the seed's soft-course soil; a dict of soil parameter values.
+        None = rigid; "seed" = the seed's soft-course soil; a dict of soil parameter values;
+        under every tire.
     profile_csv : str or None
         File name of the profile inside the set (used when saving).
     notes : object
@@ -335,7 +364,12 @@ class MeasurementSet:
 
     Attributes
     ----------
-    vehicle : {"trailer", "truck"}
+    vehicle : str or linveh.vehicles.Vehicle
+        The vehicle, as :func:`linveh.vehicles.get_vehicle` takes it: a shipped vehicle's name
+        (``"trailer"``, ``"truck"``, ...), or the :class:`~linveh.vehicles.Vehicle` of a
+        description (a set whose manifest names a description file). Built with anything
+        ``get_vehicle`` takes (a description path, a VehicleDescription, a Vehicle); a shipped
+        vehicle is kept as its name.
     path : Path or None
         Folder it was loaded from (None if built in memory).
     surfaces : dict
@@ -343,17 +377,21 @@ class MeasurementSet:
     runs : list of :class:`Run`
     notes : object
         The manifest's ``notes``.
+    vehicle_file : str or None
+        The description file named by the manifest (relative to the set folder), or None for a
+        shipped vehicle; :meth:`save` writes the description under this name (default
+        ``vehicle.json``).
     """
 
-    vehicle: str
+    vehicle: object
     path: Path | None
     surfaces: dict
     runs: list
     notes: object = None
+    vehicle_file: str | None = None
 
     def __post_init__(self):
-        if self.vehicle not in VEHICLE_CHANNELS:
-            raise ValueError(f"vehicle: expected one of {tuple(VEHICLE_CHANNELS)}, got {self.vehicle!r}")
+        self.vehicle = set_vehicle(self.vehicle)
         ids = [r.id for r in self.runs]
         dup = sorted({i for i in ids if ids.count(i) > 1})
         if dup:
@@ -365,9 +403,19 @@ class MeasurementSet:
                 raise ValueError(f"run {r.id!r}: surface {r.surface!r} is not one of {sorted(self.surfaces)}")
 
     @property
+    def spec(self):
+        """The set's :class:`linveh.vehicles.Vehicle` (channels, tires, tracks, parameters)."""
+        return _vehicle(self.vehicle)
+
+    @property
+    def vehicle_name(self) -> str:
+        """The vehicle's name (a shipped name or the description's ``name``)."""
+        return self.vehicle if isinstance(self.vehicle, str) else self.vehicle.name
+
+    @property
     def channels(self):
         """The vehicle's channels."""
-        return VEHICLE_CHANNELS[self.vehicle]
+        return self.spec.channels
 
     def runs_of(self, kind):
         """Runs of one kind (``"ride"``, ``"psd"``, ``"shake"``, ``"rms"``), in manifest order."""
@@ -388,13 +436,13 @@ class MeasurementSet:
         for i in ids:
             self.run(i)
         return MeasurementSet(self.vehicle, self.path, dict(self.surfaces),
-                              [r for r in self.runs if r.id in ids], self.notes)
+                              [r for r in self.runs if r.id in ids], self.notes, self.vehicle_file)
 
     def without(self, run_id):
         """A new set without one run (leave-one-run-out)."""
         self.run(run_id)
         return MeasurementSet(self.vehicle, self.path, dict(self.surfaces),
-                              [r for r in self.runs if r.id != run_id], self.notes)
+                              [r for r in self.runs if r.id != run_id], self.notes, self.vehicle_file)
 
     def save(self, path, overwrite=False):
         """Write the set to folder ``path`` (see :func:`linveh.io.writer.save_measurements`)."""
@@ -403,7 +451,68 @@ class MeasurementSet:
 
     def __repr__(self):
         kinds = ", ".join(f"{r.id}:{r.kind}" for r in self.runs)
-        return f"MeasurementSet({self.vehicle}, surfaces={sorted(self.surfaces)}, runs=[{kinds}])"
+        return f"MeasurementSet({self.vehicle_name}, surfaces={sorted(self.surfaces)}, runs=[{kinds}])"
+
+
+# ----------------------------------------------------------------------------- vehicle
+def _vehicle(vehicle):
+    from linveh.vehicles import get_vehicle
+    return get_vehicle(vehicle)
+
+
+def _shipped():
+    from linveh.vehicles import shipped_vehicles
+    return tuple(shipped_vehicles())
+
+
+def set_vehicle(vehicle):
+    """A set's ``vehicle`` value: a shipped vehicle's name, else its :class:`~linveh.vehicles.Vehicle`.
+
+    Parameters
+    ----------
+    vehicle : str, Path, VehicleDescription or Vehicle
+        Anything :func:`linveh.vehicles.get_vehicle` takes.
+
+    Raises
+    ------
+    ValueError
+        (:class:`linveh.ArgumentError`) naming ``vehicle``: an unknown name or a bad description.
+    """
+    if isinstance(vehicle, str) and vehicle in _shipped():
+        return vehicle
+    try:
+        v = _vehicle(vehicle)
+    except ArgumentError as err:
+        msg = str(err)
+        raise type(err)(msg if msg.startswith("vehicle") else f"vehicle: {msg}") from None
+    if v.name in _shipped() and _vehicle(v.name) is v:
+        return v.name
+    return v
+
+
+def _load_vehicle(files, value, mfile):
+    """(set vehicle, description file name or None) of the manifest's ``vehicle`` value."""
+    where = "top level"
+    shipped = _shipped()
+    expected = (f"expected a shipped vehicle ({', '.join(shipped)}) or a vehicle description file "
+                f"({' or '.join(DESCRIPTION_SUFFIXES)}) inside the set folder")
+    if not isinstance(value, str) or not value:
+        raise MeasurementError(f"{_show(value)}: {expected}", mfile, where, key="vehicle")
+    if value in shipped:
+        return value, None
+    if not value.lower().endswith(DESCRIPTION_SUFFIXES):
+        raise MeasurementError(f"unknown vehicle {_show(value)}; {expected}", mfile, where, key="vehicle")
+    real, label = files.resolve(value, mfile, where, "vehicle")
+    from linveh.vehicles.description import load_description
+    try:
+        text = read_text(real, label, MAX_DESCRIPTION_BYTES, follow_links=False)      # size and encoding
+        if value.lower().endswith(".json"):
+            _json_rules(text, label)
+        v = _vehicle(load_description(real, label=label))
+    except (ArgumentError, MeasurementError) as err:
+        raise MeasurementError(f"the vehicle description {value!r} is not valid: {err}", mfile, where,
+                               key="vehicle") from None
+    return set_vehicle(v), value
 
 
 # ----------------------------------------------------------------------------- loading
@@ -437,6 +546,21 @@ def _json_depth(text):
         depth += 1 if m.group() in "[{" else -1
         deepest = max(deepest, depth)
     return deepest
+
+
+def _json_rules(text, label):
+    """The set's JSON rules on a JSON file other than the manifest (depth, repeated keys), named."""
+    depth = _json_depth(text)
+    if depth > MAX_JSON_DEPTH:
+        raise MeasurementError(f"JSON nested {depth} levels deep; expected at most {MAX_JSON_DEPTH} "
+                               f"(the stated nesting limit)", label)
+    try:
+        json.loads(text, object_pairs_hook=_pairs, parse_int=_parse_int)
+    except _DuplicateKey as exc:
+        raise MeasurementError("appears twice in one JSON object; expected each key once", label,
+                               key=str(exc.args[0])[:MAX_NAME_CHARS]) from None
+    except (json.JSONDecodeError, RecursionError):
+        pass                               # the description loader names the syntax error
 
 
 def _read_manifest(real, mfile):
@@ -581,7 +705,8 @@ class _Files:
 def _load_profile(files, fname, vehicle, surface_name, mfile, where):
     from linveh.terrain.profile import Profile
     path, label = files.resolve(fname, mfile, where, "profile_csv")
-    cols = ("x_ft", "z_ft") if vehicle == "trailer" else ("x_ft", "left_ft", "right_ft")
+    v = _vehicle(vehicle)
+    cols = ("x_ft",) + tuple(v.profile_columns)
     lim = {c: LIMITS["height_ft"] for c in cols}
     lim["x_ft"] = LIMITS["x_ft"]
     header, data, rows = read_table(path, required=cols, numeric=cols, first="x_ft", label=label,
@@ -592,12 +717,12 @@ def _load_profile(files, fname, vehicle, surface_name, mfile, where):
     x0 = float(data["x_ft"][0])
     src = f"measured profile {fname}"
     try:
-        if vehicle == "trailer":
-            return Profile(z_ft=data["z_ft"], spacing_ft=dx, surface=surface_name, lane="trailer",
+        if len(cols) == 2:                 # one track: one profile
+            return Profile(z_ft=data[cols[1]], spacing_ft=dx, surface=surface_name, lane=v.tracks[0],
                            source=src, name=surface_name, x0_ft=x0)
-        return tuple(Profile(z_ft=data[f"{lane}_ft"], spacing_ft=dx, surface=surface_name, lane=lane,
+        return tuple(Profile(z_ft=data[col], spacing_ft=dx, surface=surface_name, lane=lane,
                              source=src, name=f"{surface_name}_{lane}", x0_ft=x0)
-                     for lane in ("left", "right"))
+                     for lane, col in zip(v.tracks, cols[1:]))
     except ValueError as exc:
         raise MeasurementError(str(exc), label) from None
 
@@ -624,15 +749,15 @@ def _load_soil(soil, mfile, where):
                            mfile, where, key="soil")
 
 
-def _channel_limits(cols):
-    return {CHANNEL_COLUMN[c]: LIMITS["acceleration_" + CHANNEL_UNITS[c]] for c in CHANNEL_COLUMN
-            if CHANNEL_COLUMN[c] in cols}
+def _channel_limits(v):
+    return {v.channel_column(c): LIMITS["acceleration_" + v.channel_units[c]] for c in v.channels}
 
 
 def _load_ride(path, label, vehicle):
-    chans = VEHICLE_CHANNELS[vehicle]
-    cols = [CHANNEL_COLUMN[c] for c in chans]
-    lim = {"t_s": LIMITS["t_s"], **_channel_limits(cols)}
+    v = _vehicle(vehicle)
+    chans = v.channels
+    cols = [v.channel_column(c) for c in chans]
+    lim = {"t_s": LIMITS["t_s"], **_channel_limits(v)}
     header, data, rows = _read_with_channels(path, label, "t_s", cols, vehicle, nonneg=False, limits=lim)
     dt = check_uniform(data["t_s"], "t_s", label, rows)
     LIMITS["sample_rate_hz"].check(1.0 / dt, f"sample rate {1.0 / dt:.6g} Hz (step {dt:.6g} s)", label,
@@ -642,8 +767,7 @@ def _load_ride(path, label, vehicle):
                                f"record is analysed in Welch segments of 8 samples or more)", label, None, "t_s")
     _check_not_constant(data, header[1:], label, "sample", "a measured signal (a constant channel is a dead "
                                                           "sensor or a placeholder)")
-    return RideData(t_s=data["t_s"], channels={c: data[CHANNEL_COLUMN[c]] for c in chans
-                                               if CHANNEL_COLUMN[c] in header})
+    return RideData(t_s=data["t_s"], channels={c: data[col] for c, col in zip(chans, cols) if col in header})
 
 
 def _check_not_constant(data, cols, label, what, expected):
@@ -662,7 +786,7 @@ def _read_with_channels(path, label, first, cols, vehicle, nonneg, limits):
                                         follow_links=False)
     except MeasurementError as exc:
         if exc.detail.startswith("unknown column"):
-            raise MeasurementError(f"unknown channel column {exc.column!r} for the {vehicle}; "
+            raise MeasurementError(f"unknown channel column {exc.column!r} for the {_vehicle(vehicle).name}; "
                                    f"expected {first} then any of {', '.join(cols)}",
                                    label, HEADER_ROW, exc.column) from None
         raise
@@ -673,8 +797,9 @@ def _read_with_channels(path, label, first, cols, vehicle, nonneg, limits):
 
 
 def _load_psd(path, label, vehicle):
-    chans = VEHICLE_CHANNELS[vehicle]
-    cols = [CHANNEL_COLUMN[c] for c in chans]
+    v = _vehicle(vehicle)
+    chans = v.channels
+    cols = [v.channel_column(c) for c in chans]
     lim = {"f_hz": LIMITS["f_hz"], **{c: LIMITS["psd"] for c in cols}}
     header, data, rows = _read_with_channels(path, label, "f_hz", cols, vehicle, nonneg=True, limits=lim)
     f = data["f_hz"]
@@ -692,19 +817,21 @@ def _load_psd(path, label, vehicle):
         if not np.any(data[c] > 0):
             raise MeasurementError("every value is 0; expected a measured PSD (a zero channel is a dead "
                                    "sensor or a placeholder)", label, None, c)
-    return PsdData(f_hz=f, channels={c: data[CHANNEL_COLUMN[c]] for c in chans
-                                     if CHANNEL_COLUMN[c] in header})
+    return PsdData(f_hz=f, channels={c: data[col] for c, col in zip(chans, cols) if col in header})
 
 
 def _load_shake(path, label, vehicle):
     from linveh.shake.result import read_shake_csv
-    return read_shake_csv(path, label=label, vehicle=vehicle, inputs=SHAKE_INPUTS[vehicle],
-                          channels=VEHICLE_CHANNELS[vehicle], follow_links=False)
+    v = _vehicle(vehicle)
+    return read_shake_csv(path, label=label, vehicle=v.name, inputs=tuple(v.shake_inputs),
+                          channels=tuple(v.channels), follow_links=False)
 
 
 def _load_rms(path, label, vehicle, surfaces):
     cols = ("surface", "speed_mph", "channel", "rms")
-    chans = VEHICLE_CHANNELS[vehicle]
+    v = _vehicle(vehicle)
+    chans = v.channels
+    columns = {v.channel_column(c) for c in chans}
 
     def check(r, cells):
         s, c = cells["surface"], cells["channel"]
@@ -712,10 +839,10 @@ def _load_rms(path, label, vehicle, surfaces):
             raise MeasurementError(f"surface {s!r} is not in the manifest; expected one of "
                                    f"{sorted(surfaces) or '(none declared)'}", label, r, "surface")
         if c not in chans:
-            hint = " (without unit suffix)" if any(c == CHANNEL_COLUMN[k] for k in CHANNEL_COLUMN) else ""
-            raise MeasurementError(f"unknown channel {c!r} for the {vehicle}; expected one of "
+            hint = " (without unit suffix)" if c in columns else ""
+            raise MeasurementError(f"unknown channel {c!r} for the {v.name}; expected one of "
                                    f"{', '.join(chans)}{hint}", label, r, "channel")
-        LIMITS["rms_" + CHANNEL_UNITS[c]].check(cells["rms"], fmt(cells["rms"]), label, r, "rms")
+        LIMITS["rms_" + v.channel_units[c]].check(cells["rms"], fmt(cells["rms"]), label, r, "rms")
 
     header, data, rows = read_table(path, required=cols, numeric=("speed_mph", "rms"),
                                     positive=("speed_mph", "rms"), label=label,
@@ -743,7 +870,7 @@ def load_measurements(path) -> MeasurementSet:
         For every malformed input (see the module docstring), naming file, row
         (or JSON location) and column (or key): missing file, bad encoding or
         JSON, missing, unknown or repeated key, wrong JSON type, unknown vehicle
-        or kind, a surface with both or neither of roughness_C_ft/profile_csv, a
+        or a vehicle description that does not load (its own error quoted), unknown kind, a surface with both or neither of roughness_C_ft/profile_csv, a
         run naming an unknown surface, speed missing for ride/psd runs, unknown
         channel, a path leaving the folder, a file or value beyond the stated
         limits, non-uniform time or distance, NaN/inf or non-numeric cells,
@@ -772,10 +899,7 @@ def load_measurements(path) -> MeasurementSet:
         raise
     man = _read_manifest(mreal, mfile)
     _check_keys(man, _TOP_KEYS, ("vehicle", "surfaces", "runs"), mfile, "top level")
-    vehicle = man["vehicle"]
-    if not isinstance(vehicle, str) or vehicle not in VEHICLE_CHANNELS:
-        raise MeasurementError(f"unknown vehicle {_show(vehicle)}; expected one of {', '.join(VEHICLE_CHANNELS)}",
-                               mfile, "top level", key="vehicle")
+    vehicle, vehicle_file = _load_vehicle(files, man["vehicle"], mfile)
     if not isinstance(man["surfaces"], dict):
         raise MeasurementError(f"expected an object of surfaces (may be empty), got {_json_type(man['surfaces'])}",
                                mfile, "top level", key="surfaces")
@@ -848,4 +972,4 @@ def load_measurements(path) -> MeasurementSet:
         else:
             data = _load_rms(fpath, label, vehicle, surfaces)
         runs.append(Run(rid, kind, surface, speed, data, csv=r["csv"], notes=r.get("notes")))
-    return MeasurementSet(vehicle, path, surfaces, runs, notes=man.get("notes"))
+    return MeasurementSet(vehicle, path, surfaces, runs, notes=man.get("notes"), vehicle_file=vehicle_file)

@@ -2,9 +2,16 @@
 
 A :func:`linveh.simulate` result becomes a ``ride`` run (a time-history CSV
 ``t_s`` + the vehicle's channel columns), a :func:`linveh.shake.shake_test`
-result a ``shake`` run (the shake CSV), in the format of :mod:`linveh.io.manifest`.
-The channel names of the CSV columns come from one place,
-:data:`linveh.io.manifest.CHANNEL_COLUMN` (``bounce`` -> ``bounce_g``, ...).
+result a ``shake`` run (the shake CSV), in the format of :mod:`linveh.io.manifest`,
+for any vehicle (:func:`linveh.vehicles.get_vehicle`). The CSV columns come from one
+place, the vehicle's :meth:`~linveh.vehicles.Vehicle.channel_column` (``bounce`` ->
+``bounce_g``, ``seat`` -> ``seat_g``, ...).
+
+The vehicle of a result is its ``vehicle`` (a simulate result) or ``meta["vehicle"]``
+(a shake result): a shipped name or a :class:`~linveh.vehicles.Vehicle`. A vehicle that
+is neither (a description's name) is taken from the ``vehicle`` argument or from the
+existing set when the names agree; a new set of a non-shipped vehicle gets its
+description written beside the manifest (``vehicle.json``).
 
 Nothing existing is replaced: an existing run id, run file or profile file is
 an error (:class:`RunExistsError`, a ``FileExistsError``). After writing, the set
@@ -21,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from .csvread import MeasurementError
-from .manifest import CHANNEL_COLUMN, VEHICLE_CHANNELS, MeasurementSet, RideData, Run, Surface, load_measurements
+from .manifest import MeasurementSet, RideData, Run, Surface, _vehicle, load_measurements, set_vehicle
 from .writer import _safe_name, _write_columns, save_measurements
 
 __all__ = ["save_run", "write_time_history", "RunExistsError"]
@@ -37,25 +44,53 @@ def _is_shake(result):
     return isinstance(result, ShakeResult)
 
 
-def _ride_columns(result):
-    """(vehicle, t_s, {channel: samples}) of a simulate result, channels in the set's order."""
+def _result_vehicle(claimed, given, existing=None):
+    """The set vehicle of a result: ``given`` (the ``vehicle`` argument), else the result's own
+    (``claimed``: a shipped name or a Vehicle), else the existing set's vehicle of that name."""
+    from linveh._validate import ArgumentError
+    if given is not None:
+        v = set_vehicle(given)
+        if claimed is not None and _name_of(claimed) != _vehicle(v).name:
+            raise ValueError(f"vehicle: {_vehicle(v).name!r} given, but the result is of vehicle "
+                             f"{_name_of(claimed)!r}")
+        return v
+    if claimed is None:
+        raise ValueError("result: it does not say its vehicle; pass vehicle=")
+    try:
+        return set_vehicle(claimed)
+    except ArgumentError:
+        if existing is not None and _vehicle(existing).name == _name_of(claimed):
+            return existing
+        raise ValueError(f"result: its vehicle {_name_of(claimed)!r} is not a shipped vehicle; pass vehicle= "
+                         f"(its description file, VehicleDescription or Vehicle)") from None
+
+
+def _name_of(v):
+    return v if isinstance(v, str) else getattr(v, "name", repr(v))
+
+
+def _ride_columns(result, vehicle=None, existing=None):
+    """(set vehicle, t_s, {channel: samples}) of a simulate result, channels in the vehicle's order."""
     labels = list(getattr(result, "output_labels", None) or [])
-    vehicle = getattr(result, "vehicle", None)
-    if not labels or vehicle is None or getattr(result, "time", None) is None:
+    claimed = getattr(result, "vehicle", None)
+    if not labels or (claimed is None and vehicle is None) or getattr(result, "time", None) is None:
         raise ValueError("result: expected a linveh.simulate result (control.TimeResponseData with "
                          f"output_labels and vehicle) or a linveh.shake ShakeResult, got {type(result).__name__}")
-    if vehicle not in VEHICLE_CHANNELS:
-        raise ValueError(f"result: the measurement-set format knows the vehicles {tuple(VEHICLE_CHANNELS)}, "
-                         f"got a result of vehicle {vehicle!r}")
+    veh = _result_vehicle(claimed, vehicle, existing)
+    v = _vehicle(veh)
     Y = np.atleast_2d(np.asarray(result.outputs, dtype=float))
-    chans = {c: Y[labels.index(c)] for c in VEHICLE_CHANNELS[vehicle] if c in labels}
+    chans = {c: Y[labels.index(c)] for c in v.channels if c in labels}
     if not chans:
-        raise ValueError(f"result: none of the {vehicle}'s channels {VEHICLE_CHANNELS[vehicle]} among its "
-                         f"outputs {labels}")
-    return vehicle, np.asarray(result.time, dtype=float), chans
+        raise ValueError(f"result: none of the {v.name}'s channels {v.channels} among its outputs {labels}")
+    return veh, np.asarray(result.time, dtype=float), chans
 
 
-def write_time_history(result, path, overwrite=False) -> Path:
+def _columns(vehicle, chans):
+    v = _vehicle(vehicle)
+    return ["t_s"] + [v.channel_column(c) for c in chans]
+
+
+def write_time_history(result, path, overwrite=False, vehicle=None) -> Path:
     """Write a :func:`linveh.simulate` result as a ride-run CSV.
 
     Parameters
@@ -66,36 +101,57 @@ def write_time_history(result, path, overwrite=False) -> Path:
         CSV file to write.
     overwrite : bool
         Replace an existing file (default False: :class:`RunExistsError`).
+    vehicle : optional
+        The result's vehicle when it is not a shipped one (a description path,
+        VehicleDescription or Vehicle; anything :func:`linveh.vehicles.get_vehicle` takes).
 
     Returns
     -------
     Path
         The file: header ``t_s`` then the vehicle's channel columns
-        (:data:`~linveh.io.manifest.CHANNEL_COLUMN`: ``bounce_g, pitch_rad_s2, wheel_g`` for the
+        (:meth:`~linveh.vehicles.Vehicle.channel_column`: ``bounce_g, pitch_rad_s2, wheel_g`` for the
         trailer, ``bounce_g, pitch_rad_s2, roll_rad_s2`` for the truck), 10 significant digits.
     """
-    _, t, chans = _ride_columns(result)
+    veh, t, chans = _ride_columns(result, vehicle)
     path = Path(path)
     if path.exists() and not overwrite:
         raise RunExistsError(f"{path}: file exists; pass overwrite=True (CLI: choose another name) to replace")
     path.parent.mkdir(parents=True, exist_ok=True)
-    _write_columns(path, ["t_s"] + [CHANNEL_COLUMN[c] for c in chans], [t, *chans.values()])
+    _write_columns(path, _columns(veh, chans), [t, *chans.values()])
     return path
 
 
 # ----------------------------------------------------------------------------- surfaces
+def _seed_soil_of(vehicle):
+    """The seed soil of the vehicle's tires (SoilParams or one per tire), or None without soil tire data."""
+    from linveh._validate import ArgumentError
+    from linveh.nonlinear import soil as soil_mod
+    v = _vehicle(vehicle)
+    if v.soil_tire is None:
+        return None
+    try:
+        fn = getattr(soil_mod, "seed_soil", None)
+        return fn(v) if fn is not None else soil_mod.SoilParams.from_seed(v)
+    except ArgumentError:
+        return None
+
+
 def _soil_entry(soil, vehicle):
-    """SoilParams (or None) -> the manifest's soil value: None, "seed" or an object of values."""
+    """SoilParams (or None) -> the manifest's soil value: None, "seed" or an object of values (every tire)."""
     if soil is None:
         return None
-    from linveh.nonlinear.soil import SoilParams
-    if vehicle in ("trailer", "truck") and soil == SoilParams.from_seed(vehicle):
+    if soil == _seed_soil_of(vehicle):
         return "seed"
+    per = getattr(soil, "soils", None)
+    if isinstance(per, dict) and per:
+        first = next(iter(per.values()))
+        if all(x == first for x in per.values()):
+            soil = first
     names = ("m_e", "c_s", "P", "R", "rt_in")
     if all(hasattr(soil, k) for k in names):
         return {k: float(getattr(soil, k)) for k in names}
     raise ValueError(f"result: its soil ({type(soil).__name__}) has no measurement-set spelling; "
-                     "expected None, the seed's soil or a SoilParams")
+                     "expected None, the seed's soil or a SoilParams (the same under every tire)")
 
 
 def _surface_of(result, name, vehicle, profile):
@@ -110,10 +166,20 @@ def _surface_of(result, name, vehicle, profile):
     if pr is None:
         raise ValueError("profile: the result ran on a measured profile that it does not carry; "
                          "pass profile=Profile (truck: (left, right))")
+    tracks = _vehicle(vehicle).tracks
     if isinstance(pr, dict):
-        pr = (pr["left"], pr["right"])
-    if vehicle == "truck" and not isinstance(pr, tuple):
-        pr = (pr, pr)
+        missing = [t for t in tracks if t not in pr]
+        if missing:
+            raise ValueError(f"profile: no profile of track(s) {missing}; the vehicle's tracks are {list(tracks)}")
+        pr = tuple(pr[t] for t in tracks)
+    if isinstance(pr, list):
+        pr = tuple(pr)
+    if len(tracks) > 1 and not isinstance(pr, tuple):
+        pr = (pr,) * len(tracks)
+    if isinstance(pr, tuple) and len(tracks) == 1 and len(pr) == 1:
+        pr = pr[0]
+    if isinstance(pr, tuple) and len(pr) != len(tracks):
+        raise ValueError(f"profile: {len(pr)} profiles for the vehicle's {len(tracks)} tracks {list(tracks)}")
     return Surface(name, profile=pr, soil=soil, profile_csv=f"profile_{_safe_name(name)}.csv")
 
 
@@ -142,18 +208,19 @@ def _same_surface(entry, surface, folder):
 
 
 # ----------------------------------------------------------------------------- save_run
-def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None) -> str:
+def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, vehicle=None) -> str:
     """Add a simulation result to a measurement set as one run.
 
     Parameters
     ----------
     result : control.TimeResponseData or ShakeResult
         A :func:`linveh.simulate` result (written as a ``ride`` run: ``t_s`` and the
-        vehicle's channel columns, :data:`~linveh.io.manifest.CHANNEL_COLUMN`) or a
-        :func:`linveh.shake.shake_test` result (a ``shake`` run).
+        vehicle's channel columns, :meth:`~linveh.vehicles.Vehicle.channel_column`) or a
+        :func:`linveh.shake.shake_test` result (a ``shake`` run), of any vehicle.
     set_dir : str or Path
         Measurement-set folder. Created, with ``manifest.json`` (vehicle from the
-        result), if it has no manifest.
+        result; a non-shipped vehicle's description written as ``vehicle.json``), if it
+        has no manifest.
     surface : str
         Ride runs: name of the surface in the set. Added when absent (``roughness_C_ft``
         from the result's random road, or ``profile_csv`` for a measured profile, with
@@ -162,10 +229,15 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None) -
     id : str, optional
         Run id (default ``<surface>-<speed>mph`` for ride runs, ``shake`` for shake
         runs, with ``-2``, ``-3``, ... appended when taken).
-    profile : Profile or (Profile, Profile), optional
-        The measured profile of a profile run when the result does not carry it.
+    profile : Profile, tuple of Profile or dict, optional
+        The measured profile of a profile run when the result does not carry it (one per
+        track of the vehicle, in its track order, or a dict track -> Profile; one profile is
+        used on every track).
     notes : object, optional
         The run's ``notes`` (JSON).
+    vehicle : optional
+        The result's vehicle when it is not a shipped one and the set does not exist yet
+        (a description path, VehicleDescription or Vehicle).
 
     Returns
     -------
@@ -184,16 +256,19 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None) -
     """
     folder = Path(set_dir)
     shake = _is_shake(result)
+    mfile = folder / "manifest.json"
+    mset = load_measurements(folder) if mfile.exists() else None       # validates the existing set
+    existing = mset.vehicle if mset is not None else None
     if shake:
-        vehicle = result.meta.get("vehicle")
-        if vehicle not in VEHICLE_CHANNELS:
-            raise ValueError(f"result: shake result of vehicle {vehicle!r}; the measurement-set format "
-                             f"knows {tuple(VEHICLE_CHANNELS)} (set result.meta['vehicle'])")
+        claimed = result.meta.get("vehicle")
+        if claimed is None and vehicle is None:
+            raise ValueError("result: shake result without a vehicle; set result.meta['vehicle'] or pass vehicle=")
+        vehicle = _result_vehicle(claimed, vehicle, existing)
         if surface is not None or profile is not None:
             raise ValueError("surface: a shake run takes no surface or profile")
         base_id = "shake"
     else:
-        vehicle, t, chans = _ride_columns(result)
+        vehicle, t, chans = _ride_columns(result, vehicle, existing)
         if not isinstance(surface, str) or not surface.strip():
             raise ValueError(f"surface: expected the name of the run's surface (text), got {surface!r}")
         speed = float(result.speed_mph)
@@ -202,13 +277,12 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None) -
     if id is not None and (not isinstance(id, str) or not id.strip()):
         raise ValueError(f"id: expected a non-empty text, got {id!r}")
 
-    mfile = folder / "manifest.json"
     manifest = None
-    if mfile.exists():
-        mset = load_measurements(folder)            # validates the existing set
+    if mset is not None:
         manifest = json.loads(mfile.read_text())
-        if mset.vehicle != vehicle:
-            raise ValueError(f"result: a {vehicle} result cannot go into {folder}, a set of the {mset.vehicle}")
+        if (_vehicle(mset.vehicle).key, _vehicle(mset.vehicle).name) != (_vehicle(vehicle).key, _vehicle(vehicle).name):
+            raise ValueError(f"result: a {_vehicle(vehicle).name} result cannot go into {folder}, a set of the "
+                             f"{mset.vehicle_name}")
     taken = {r["id"] for r in (manifest or {}).get("runs", [])}
     if id is None:
         id, k = base_id, 2
@@ -249,7 +323,7 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None) -
                 if pfile.exists():
                     raise RunExistsError(f"{pfile}: file exists; give another surface name")
                 prs = surf.profile if isinstance(surf.profile, tuple) else (surf.profile,)
-                header = ["x_ft", "z_ft"] if len(prs) == 1 else ["x_ft", "left_ft", "right_ft"]
+                header = ["x_ft"] + list(_vehicle(vehicle).profile_columns)
                 _write_columns(pfile, header, [prs[0].x_ft] + [p.z_ft for p in prs])
                 new_files.append(pfile)
             manifest["surfaces"][surface] = se
@@ -262,7 +336,7 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None) -
         if shake:
             result.to_csv(folder / fname)
         else:
-            _write_columns(folder / fname, ["t_s"] + [CHANNEL_COLUMN[c] for c in chans], [t, *chans.values()])
+            _write_columns(folder / fname, _columns(vehicle, chans), [t, *chans.values()])
         mfile.write_text(json.dumps(manifest, indent=2) + "\n")
         load_measurements(folder)
     except (MeasurementError, ValueError, OSError):

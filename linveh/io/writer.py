@@ -1,10 +1,16 @@
 """Write a :class:`~linveh.io.manifest.MeasurementSet` to a folder in the set format.
 
 Nothing existing is replaced unless ``overwrite=True``: before writing, every
-target file (manifest.json, run CSVs, profile CSVs) is checked, and if any exists
+target file (manifest.json, the vehicle description, run CSVs, profile CSVs) is checked, and if any exists
 a ``FileExistsError`` names it. Numbers are written with 10 significant digits
 (``%.10g``): relative rounding ≤ 5e-11, far inside the uniform-sampling
 tolerance of the reader.
+
+Columns are the set vehicle's (:class:`linveh.vehicles.Vehicle`: channel columns, profile
+columns per track). A set of a shipped vehicle names it in the manifest; a set of any other
+vehicle gets its description written into the folder as JSON (``vehicle_file`` when it ends
+in ``.json``, else the same name ending in ``.json``; default ``vehicle.json``), and the
+manifest's ``vehicle`` names that file.
 """
 
 from __future__ import annotations
@@ -16,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .manifest import CHANNEL_COLUMN, MeasurementSet, relative_name_problem
+from .manifest import MeasurementSet, _vehicle, relative_name_problem
 
 __all__ = ["save_measurements"]
 
@@ -30,6 +36,14 @@ def _safe_name(text):
 def _write_columns(path, header, columns):
     arr = np.column_stack([np.asarray(c, dtype=float) for c in columns])
     np.savetxt(path, arr, delimiter=",", fmt=_FMT, header=",".join(header), comments="")
+
+
+def _description_file(mset):
+    """File name of a set's vehicle description: ``vehicle_file`` as JSON, default ``vehicle.json``."""
+    name = mset.vehicle_file or "vehicle.json"
+    if not name.lower().endswith(".json"):
+        name = name.rsplit(".", 1)[0] + ".json"
+    return name
 
 
 def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
@@ -53,13 +67,16 @@ def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
     FileExistsError
         If a file to be written exists and ``overwrite`` is False.
     ValueError
-        If two runs or profiles would be written to the same file, or a file
-        name would leave the folder (absolute, ``..``, backslash, too long).
+        If two runs or profiles would be written to the same file, a file name
+        would leave the folder (absolute, ``..``, backslash, too long), a surface
+        has not one profile per track of the vehicle, or a non-shipped vehicle has
+        no description to write.
     """
     if not isinstance(mset, MeasurementSet):
         raise ValueError(f"mset: expected a MeasurementSet, got {type(mset).__name__}")
     folder = Path(path)
     plan = {}          # file name -> writer
+    v = _vehicle(mset.vehicle)
 
     def claim(name, what, fn):
         problem = relative_name_problem(name)
@@ -77,20 +94,24 @@ def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
         else:
             fname = s.profile_csv or f"profile_{_safe_name(name)}.csv"
             entry["profile_csv"] = fname
-            if mset.vehicle == "trailer":
+            cols = ["x_ft"] + list(v.profile_columns)
+            if v.n_tracks == 1:
                 p = s.profile
                 if isinstance(p, tuple):
-                    raise ValueError(f"surface {name!r}: the trailer takes one profile, got a pair")
-                claim(fname, f"surface {name}", lambda fp, p=p: _write_columns(
-                    fp, ["x_ft", "z_ft"], [p.x_ft, p.z_ft]))
+                    raise ValueError(f"surface {name!r}: the {v.name} has one track and takes one profile, "
+                                     f"got {len(p)}")
+                claim(fname, f"surface {name}", lambda fp, p=p, c=cols: _write_columns(fp, c, [p.x_ft, p.z_ft]))
             else:
-                if not (isinstance(s.profile, tuple) and len(s.profile) == 2):
-                    raise ValueError(f"surface {name!r}: the truck takes a (left, right) pair of profiles")
-                left, right = s.profile
-                if left.n != right.n or abs(left.spacing_ft - right.spacing_ft) > 1e-12 * left.spacing_ft:
-                    raise ValueError(f"surface {name!r}: left and right profiles must share x (same n and spacing)")
-                claim(fname, f"surface {name}", lambda fp, l=left, r=right: _write_columns(
-                    fp, ["x_ft", "left_ft", "right_ft"], [l.x_ft, l.z_ft, r.z_ft]))
+                if not (isinstance(s.profile, tuple) and len(s.profile) == v.n_tracks):
+                    raise ValueError(f"surface {name!r}: the {v.name} takes one profile per track "
+                                     f"({', '.join(v.tracks)})")
+                first = s.profile[0]
+                if any(p.n != first.n or abs(p.spacing_ft - first.spacing_ft) > 1e-12 * first.spacing_ft
+                       for p in s.profile[1:]):
+                    raise ValueError(f"surface {name!r}: the profiles of the tracks must share x (same n and "
+                                     f"spacing)")
+                claim(fname, f"surface {name}", lambda fp, prs=s.profile, c=cols: _write_columns(
+                    fp, c, [prs[0].x_ft] + [p.z_ft for p in prs]))
         if s.soil is not None:
             entry["soil"] = s.soil
         if s.notes is not None:
@@ -112,11 +133,11 @@ def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
         if r.kind == "ride":
             ch = list(d.channels)
             claim(fname, f"run {r.id}", lambda fp, d=d, ch=ch: _write_columns(
-                fp, ["t_s"] + [CHANNEL_COLUMN[c] for c in ch], [d.t_s] + [d.channels[c] for c in ch]))
+                fp, ["t_s"] + [v.channel_column(c) for c in ch], [d.t_s] + [d.channels[c] for c in ch]))
         elif r.kind == "psd":
             ch = list(d.channels)
             claim(fname, f"run {r.id}", lambda fp, d=d, ch=ch: _write_columns(
-                fp, ["f_hz"] + [CHANNEL_COLUMN[c] for c in ch], [d.f_hz] + [d.channels[c] for c in ch]))
+                fp, ["f_hz"] + [v.channel_column(c) for c in ch], [d.f_hz] + [d.channels[c] for c in ch]))
         elif r.kind == "shake":
             claim(fname, f"run {r.id}", lambda fp, d=d: d.to_csv(fp, overwrite=True))
         else:
@@ -128,7 +149,17 @@ def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
                         w.writerow([s, _FMT % v, c, _FMT % x])
             claim(fname, f"run {r.id}", wr)
 
-    manifest = {"vehicle": mset.vehicle, "surfaces": surfaces, "runs": runs}
+    if isinstance(mset.vehicle, str):
+        vehicle_entry = mset.vehicle
+    else:
+        vehicle_entry = _description_file(mset)
+        desc = v.description
+        if desc is None:
+            raise ValueError(f"vehicle: {v.name!r} has no description (built from a structure only); a "
+                             f"measurement set needs a shipped vehicle or a description")
+        claim(vehicle_entry, "vehicle", lambda fp, d=desc: fp.write_text(
+            json.dumps(d.to_dict(), indent=2, allow_nan=False) + "\n"))
+    manifest = {"vehicle": vehicle_entry, "surfaces": surfaces, "runs": runs}
     if mset.notes is not None:
         manifest["notes"] = mset.notes
     if not overwrite:

@@ -9,8 +9,8 @@ elasto-plastic suspension friction element and a bump stop. Within one
 
     x' = A_r x + B_r u + b_r
 
-with ``u`` the road inputs (elevation ``zr`` in, rate ``vr`` in/s and, for the
-truck's rear soils, the front wheels' delayed maximum penetration). Inputs are
+with ``u`` the road inputs (elevation ``zr`` in, rate ``vr`` in/s and, for the soils
+under following tires, the delayed maximum penetration of the tire ahead on the track). Inputs are
 first-order-hold (linear) between internal steps, so the augmented state
 ``xi = [x; u; w; 1]`` (``w`` = du/dt over the step) obeys ``xi' = F_r xi`` and
 is propagated exactly by ``E_r(h) = expm(F_r h)``.
@@ -54,7 +54,8 @@ from .. import _validate as check
 from ..units import mph_to_in_s
 
 __all__ = ["run", "check_run_options", "SimData", "SwitchingElement", "TireContact", "SoilElement",
-           "SuspensionFriction", "BumpStop", "PWASystem", "SimulationError"]
+           "SuspensionFriction", "BumpStop", "PWASystem", "SimulationError", "following_tires",
+           "rear_pairs"]
 
 
 #: Default stick stiffness of the suspension friction element, as a multiple of the
@@ -197,8 +198,8 @@ class SoilElement(SwitchingElement):
     * ``elastic``: ``F_soil = P m + R (s - m)`` and
       ``m' = -lam (m - old) + old'`` (the memory decays as the wheel rolls on;
       ``lam = 2 V / RT``, Table E-2 ``NVOR = -2·VELC/RT``; ``old`` = 0 for a
-      wheel on virgin soil, the front wheel's delayed Y_max for a following
-      truck wheel, Table E-1 ``20MX = OLDR + NU20``).
+      wheel on virgin soil, the delayed Y_max of the tire ahead for a following
+      tire, Table E-1 ``20MX = OLDR + NU20``).
 
     Guards: consolidating -> elastic when ``s' < m'`` of the elastic law (the soil
     is not pushed deeper than the memory decays); elastic -> consolidating when
@@ -482,17 +483,39 @@ def _check_inputs(struct, t_s, zr_in, vr_in):
     return t, float(dts.mean()), out[0], out[1]
 
 
-def rear_pairs(struct):
-    """Map rear tire index -> front tire index on the same track (same y, x > 0)."""
+def following_tires(struct):
+    """Each following tire and the tire immediately ahead of it on the same track.
+
+    A tire *follows* when another tire of the same track (same ``tire_y_in``, within
+    1e-6 in) runs ahead of it (smaller ``tire_x_in``, by more than 1e-9 in); the tire
+    ahead is the nearest such one. With soil, a following tire runs on the soil that
+    tire compacted (its Y_max delayed by ``gap_in / V``); a chain of axles on one track
+    is a chain of such pairs (the third axle follows the second, which follows the first).
+
+    Returns
+    -------
+    dict
+        Following tire index -> ``(index of the tire ahead, gap_in)``, the gap
+        ``x_follow - x_ahead`` (in, > 0), in tire order.
+    """
     x = np.asarray(struct.tire_x_in, float)
     y = np.asarray(getattr(struct, "tire_y_in", np.zeros(len(x))), float)
-    pairs = {}
+    out = {}
     for i in range(len(x)):
-        if x[i] > 1e-9:
-            cands = [j for j in range(len(x)) if abs(x[j]) < 1e-9 and abs(y[j] - y[i]) < 1e-6]
-            if cands:
-                pairs[i] = cands[0]
-    return pairs
+        ahead = [j for j in range(len(x)) if abs(y[j] - y[i]) < 1e-6 and x[j] < x[i] - 1e-9]
+        if ahead:
+            j = max(ahead, key=lambda k: (x[k], -k))     # the nearest ahead (first listed on a tie)
+            out[i] = (j, float(x[i] - x[j]))
+    return out
+
+
+def rear_pairs(struct):
+    """Map following tire index -> index of the tire immediately ahead on the same track.
+
+    See :func:`following_tires` (which also gives the gaps); for a two-axle vehicle this is
+    rear tire -> front tire.
+    """
+    return {i: j for i, (j, _) in following_tires(struct).items()}
 
 
 #: Stated limits of the nonlinear elements' options (lb, lb/in, in).
@@ -553,7 +576,9 @@ def build_system(struct, *, soil=None, speed_mph=None, lift_off=True, susp_frict
     Returns
     -------
     sysw : PWASystem
-    info : dict with ``tires``, ``soils`` (list or None), ``pairs`` (rear->front), ``tau_s``.
+    info : dict with ``tires``, ``soils`` (list or None), ``pairs`` (following tire -> the tire
+        ahead of it on its track, :func:`following_tires`) and ``tau_s`` (the delay of each
+        following tire behind the tire ahead, s, in the order of ``sorted(pairs)``; None without).
     """
     nt = len(struct.tires)
     T = np.asarray(struct.T, float)
@@ -572,9 +597,11 @@ def build_system(struct, *, soil=None, speed_mph=None, lift_off=True, susp_frict
             raise check.ArgumentError(f"speed_mph: expected a speed >= 0 mph, got {check.fmt(speed_mph)}")
         V = mph_to_in_s(sp_v)
         # stationary vehicle (shake test): no memory decay, every tire on its own soil
-        pairs = rear_pairs(struct) if V > 0 else {}
-        x = np.asarray(struct.tire_x_in, float)
+        follow = following_tires(struct) if V > 0 else {}
+        pairs = {i: j for i, (j, _) in follow.items()}
         sp = soil.per_tire(struct) if hasattr(soil, "per_tire") else [soil] * nt
+        if len(sp) != nt:
+            raise check.ArgumentError(f"soil: expected one soil per tire ({nt}), got {len(sp)}")
         soils = []
         rear_list = sorted(pairs)
         for i in range(nt):
@@ -584,7 +611,7 @@ def build_system(struct, *, soil=None, speed_mph=None, lift_off=True, susp_frict
                                      2.0 * V / p.rt_in, i_old=i_old))
         n_inputs += len(rear_list)
         if pairs:
-            tau = float(x[rear_list[0]] / V)
+            tau = [float(follow[i][1] / V) for i in rear_list]
     tires = []
     for i in range(nt):
         tc = TireContact(f"tire_{struct.tires[i]}", i, T[i], kt[i], ct[i], W[i],
@@ -653,8 +680,10 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         Road elevation under each tire and its rate (already through the
         200 rad/s lag, see :mod:`linveh.nonlinear.inputs`), linear between samples.
     soil : None or SoilParams (or object with ``per_tire(struct)``)
-        None: rigid surface. Otherwise a dynamic soil element under each tire;
-        truck rear wheels run on the front wheels' delayed Y_max.
+        None: rigid surface. Otherwise a dynamic soil element under each tire (one
+        SoilParams for all, or an object whose ``per_tire(struct)`` gives one per tire);
+        each following tire runs on the delayed Y_max of the tire immediately ahead of
+        it on its track (:func:`following_tires`; the seed's truck: rear behind front).
     lift_off : bool
         Limit the tire force to compression (seed: always on).
     susp_friction_lb : None or (n_susp,) array, lb
@@ -670,9 +699,9 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         Initial state [q, qd, element states]; default the static equilibrium at
         the first input sample (sinkage W/P under each tire with soil).
     speed_mph : float or None
-        Vehicle speed (mph) with soil: memory decay 2V/RT and the truck's rear
-        delay wheelbase/V. None or 0: a stationary vehicle (shake test on soil):
-        no decay, every tire on its own soil.
+        Vehicle speed (mph) with soil: memory decay 2V/RT and each following tire's
+        delay (x_follow - x_ahead)/V behind the tire ahead. None or 0: a stationary
+        vehicle (shake test on soil): no decay, every tire on its own soil.
     max_events_per_step : int
         Cap on mode switches inside one internal step (chatter guard).
 
@@ -725,11 +754,11 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
     # initial state
     u0 = U[:, 0].copy()
     if rear_list:
-        # rear soil meets soil compacted by the front wheel at static equilibrium: a
-        # fixed point (the front memory depends on the rear load through the body),
-        # started from virgin soil under the rear wheels
+        # a following tire meets soil compacted by the tire ahead at static equilibrium: a
+        # fixed point (the memory ahead depends on the following loads through the body;
+        # along a chain of axles it settles one link per iteration), started from virgin soil
         front_m = [soils[pairs[ir]].i_m for ir in rear_list]
-        for _ in range(20):
+        for _ in range(20 + len(rear_list)):
             xs, _ = static_state(sysw, u0)
             prev = u0[2 * nt_t:].copy()
             u0[2 * nt_t:] = xs[front_m]
@@ -747,10 +776,14 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
     # delay bookkeeping
     nx, nu, N = lay.nx, lay.nu, lay.N
     if rear_list:
-        tau = info["tau_s"]
-        dsteps = tau / h
+        # one delay per following tire: (x_follow - x_ahead) / V, in internal steps
+        dsteps_each = np.array(info["tau_s"], float) / h
+        dsteps = float(dsteps_each.min())
         if dsteps < 1.0:
-            raise check.ArgumentError("dt_int: the front-to-rear delay must exceed the internal step")
+            raise check.ArgumentError("dt_int: the delay between a tire and the tire ahead of it on its track "
+                                      "must exceed the internal step")
+        ds_col = dsteps_each[:, None]
+        rows_f = np.arange(len(rear_list))[:, None]
         front_m_idx = np.array([soils[pairs[ir]].i_m for ir in rear_list])
         mhist = np.empty((len(rear_list), n_steps + 1))
         mhist[:, 0] = xi[front_m_idx]
@@ -781,13 +814,13 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
             # it needs (>= tau old) is already computed, so fill a block at once
             blk = max(1, int(dsteps) - 1)
             j = np.arange(k + 1, min(k + 1 + blk, n_steps + 1))
-            jj = j - dsteps
+            jj = j[None, :] - ds_col                                  # (n_follow, block)
             ja = np.floor(jj).astype(int)
             fa = jj - ja
             jac = np.clip(ja, 0, k)
             jb = np.clip(ja + 1, 0, k)
-            vals = mhist[:, jac] * (1 - fa) + mhist[:, jb] * fa
-            vals[:, jj <= 0] = m_static[:, None]
+            vals = mhist[rows_f, jac] * (1 - fa) + mhist[rows_f, jb] * fa
+            vals = np.where(jj <= 0, m_static[:, None], vals)
             U[io0:, j] = vals
             WdT[j - 1, io0:] = ((U[io0:, j] - U[io0:, j - 1]) / h).T
             next_fill = j[-1]

@@ -57,6 +57,7 @@ import scipy.fft
 import scipy.signal
 
 from ..units import IN_PER_FT, mph_to_ft_s
+from ..spectral_inputs import tire_tracks
 
 __all__ = ["lag", "mimic_random_track", "spectral_random_tracks", "profile_track", "road_inputs", "LAG_RAD_S",
            "DT_HOLD_S", "GENERATORS"]
@@ -210,10 +211,12 @@ def road_inputs(struct, speed_mph, t_s, surface, rng=None, generator="mimic", la
     struct : VehicleStructure
     speed_mph : float
     t_s : (n,) uniform times from 0 (s)
-    surface : float or Profile or dict
-        A roughness C (ft): random road. A Profile: actual profile (every track).
-        A dict ``{"left": Profile, "right": Profile}``: one profile per track
-        (tracks by the sign of ``tire_y_in``).
+    surface : float, Profile, dict or sequence of Profile
+        A roughness C (ft): random road (independent tracks). A Profile: actual profile
+        (every track). A sequence: one profile per track, left-most first (tracks are the
+        distinct ``tire_y_in``, :func:`linveh.spectral_inputs.tire_tracks`). A dict
+        ``{"left": Profile, "right": Profile}``: the two tracks of a two-track vehicle (a
+        one-track vehicle runs on ``left``).
     rng : numpy.random.Generator (random road)
     generator : {"mimic", "random_profile", "spectral"}
         Random road (see the module docstring: "mimic" is the seed's and the default).
@@ -234,8 +237,8 @@ def road_inputs(struct, speed_mph, t_s, surface, rng=None, generator="mimic", la
     x = np.asarray(struct.tire_x_in, float)
     y = np.asarray(getattr(struct, "tire_y_in", np.zeros(x.size)), float)
     delay = x / V_in_s
-    track_of = np.where(y > 1e-9, 0, np.where(y < -1e-9, 1, 0))
-    tracks = sorted(set(track_of.tolist())) if np.any(np.abs(y) > 1e-9) else [0]
+    track_of = tire_tracks(y)                  # 0 = the left-most track (largest y)
+    tracks = sorted(set(track_of.tolist()))
     tmax_delay = float(delay.max())
     T1 = float(t[-1])
     Y = np.empty((x.size, t.size))
@@ -275,12 +278,23 @@ def road_inputs(struct, speed_mph, t_s, surface, rng=None, generator="mimic", la
             for i in np.flatnonzero(track_of == tr):
                 Y[i] = np.interp(t - delay[i], tk, yk)
     else:
-        profs = surface if isinstance(surface, dict) else {"left": surface, "right": surface}
-        for key in ("left", "right"):
-            if key not in profs:
-                raise ValueError(f"surface: dict of profiles needs keys 'left' and 'right', missing {key!r}")
+        if isinstance(surface, (list, tuple)):
+            if len(surface) != len(tracks):
+                raise ValueError(f"surface: expected one profile per track ({len(tracks)}, left-most first), "
+                                 f"got {len(surface)}")
+            by_track = list(surface)
+        elif isinstance(surface, dict):
+            for key in ("left", "right"):
+                if key not in surface:
+                    raise ValueError(f"surface: dict of profiles needs keys 'left' and 'right', missing {key!r}")
+            if len(tracks) > 2:
+                raise ValueError(f"surface: a left/right pair of profiles for {len(tracks)} tracks; give one "
+                                 "profile per track (a list, left-most first)")
+            by_track = [surface["left"], surface["right"]][:len(tracks)]
+        else:
+            by_track = [surface] * len(tracks)
         for tr in tracks:
-            pr = profs["left" if tr == 0 else "right"]
+            pr = by_track[tr]
             if not hasattr(pr, "z_ft"):
                 raise ValueError(f"surface: expected a roughness C (ft) or a linveh.terrain.Profile, "
                                  f"got {type(pr).__name__}")

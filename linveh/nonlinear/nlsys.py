@@ -3,8 +3,8 @@
 States: the dofs ``<dof>``, ``<dof>_dot``, and per tire with soil
 ``soil_s_<t>`` (sinkage, in, down positive), ``soil_v_<t>`` (in/s),
 ``soil_ymax_<t>`` (running maximum penetration, in). Inputs ``zr_<t>`` (in),
-``vr_<t>`` (in/s) and, for truck rear tires on soil, ``old_<t>`` (the front
-wheel's Y_max delayed by wheelbase/V, in) and ``oldd_<t>`` (its rate, in/s). With suspension friction, one more state per
+``vr_<t>`` (in/s) and, for each following tire on soil, ``old_<t>`` (the Y_max of the tire
+ahead of it on its track, delayed by their spacing / V, in) and ``oldd_<t>`` (its rate, in/s). With suspension friction, one more state per
 suspension element, ``fric_e_<s>`` (stick-spring deflection, in), after the soil
 states (the layout of :func:`linveh.nonlinear.core.run`).
 Outputs: the seed channels (g, rad/s²) then ``ftire_<t>`` (lb).
@@ -25,7 +25,7 @@ Regimes with ``np.maximum`` / ``np.where``:
   hybrid switch of :mod:`core` is its eps -> 0 limit; the sliding motion on
   s = m is otherwise a chattering discontinuity for an adaptive solver).
 
-python-control has no time delay, so the truck's delayed Y_max is an input; the
+python-control has no time delay, so a following tire's delayed Y_max is an input; the
 ``ivp`` method of :func:`linveh.nonlinear.simulate` feeds it from the fast
 simulation of the same run (documented in the result's ``notes``).
 """

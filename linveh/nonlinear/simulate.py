@@ -1,6 +1,6 @@
 """``linveh.simulate``: the seed's Appendix E time-domain runs.
 
-A vehicle (trailer or truck, from :func:`linveh.models.structure`) runs at
+A vehicle (any the registry gives, :func:`linveh.vehicles.get_vehicle`) runs at
 ``speed`` mph over a random road of roughness C (MIMIC generator, Table E-1) or
 an actual profile, on a rigid surface or on the dynamic soil of Section 4.1 /
 Appendix B. The tire force is limited to compression. Outputs are the seed
@@ -10,8 +10,8 @@ as the seed did with ~5 s), sampled every ``dt_out``.
 ``method="fast"`` uses the exact piecewise-affine integrator of
 :mod:`linveh.nonlinear.core`; ``method="ivp"`` runs the same physics as a
 ``control.nlsys`` through ``control.input_output_response`` with its defaults,
-for comparison (for the truck on soil the delayed front-wheel Y_max that feeds
-the rear soils is taken from the fast run, since python-control has no delay).
+for comparison (on soil the delayed Y_max of the tire ahead that feeds a following
+tire's soil is taken from the fast run, since python-control has no delay).
 """
 
 from __future__ import annotations
@@ -25,7 +25,8 @@ from .. import _validate as check
 from ..units import IN_PER_FT, mph_to_ft_s
 from .core import run, SimulationError, check_run_options
 from .inputs import road_inputs
-from .soil import SoilParams
+from .soil import SoilParams, seed_soil
+from ..vehicles import get_vehicle
 
 __all__ = ["simulate", "resolve_soil"]
 
@@ -41,10 +42,19 @@ _RUN_OPTIONS = _ELEMENT_OPTIONS | {"max_events_per_step"}
 
 
 def resolve_soil(vehicle, soil):
-    """``None`` | ``"seed"`` | dict | SoilParams -> SoilParams or None (named error otherwise).
+    """``None`` | ``"seed"`` | dict | SoilParams | TireSoils -> the soil of :func:`core.run` (named error otherwise).
 
-    A dict gives changes to the seed soil of ``vehicle`` (keys: the fields of
-    :class:`SoilParams`, ``m_e``, ``c_s``, ``P``, ``R``, ``rt_in``); unknown keys are refused.
+    ``"seed"``: the seed's soft-course soil under the vehicle's tires, derived from the
+    vehicle's soil tire data (:attr:`linveh.vehicles.Vehicle.soil_tire`,
+    :func:`linveh.nonlinear.soil.seed_soil`); refused, named, for a vehicle without them.
+    A dict gives changes to that seed soil (keys: the fields of :class:`SoilParams`,
+    ``m_e``, ``c_s``, ``P``, ``R``, ``rt_in``; applied under every tire); unknown keys are refused.
+
+    Parameters
+    ----------
+    vehicle : str, path, Vehicle or VehicleStructure
+        The vehicle (as :func:`linveh.vehicles.get_vehicle` accepts).
+    soil : None, "seed", dict, SoilParams or an object with ``per_tire(struct)``
     """
     if soil is None:
         return None
@@ -52,15 +62,14 @@ def resolve_soil(vehicle, soil):
         if isinstance(soil, str) and soil != "seed":
             raise check.ArgumentError(f"soil: expected None (rigid), 'seed', a dict of changes to the seed soil "
                                       f"or SoilParams, got unknown soil {check.fmt(soil)}")
-        if vehicle not in ("trailer", "truck"):
-            raise check.ArgumentError(f"soil: the seed soil exists only for 'trailer' and 'truck', got vehicle "
-                                      f"{check.fmt(vehicle)}")
-        seed_soil = SoilParams.from_seed(vehicle)
+        seed = seed_soil(get_vehicle(vehicle))
         if isinstance(soil, str):
-            return seed_soil
+            return seed
         changes = check.options(soil, "soil", SoilParams.FIELDS)
         try:
-            return seed_soil.replace(**changes, source=seed_soil.source + "; user changes " + ", ".join(changes))
+            if isinstance(seed, SoilParams):
+                return seed.replace(**changes, source=seed.source + "; user changes " + ", ".join(changes))
+            return seed.replace(**changes)
         except (TypeError, ValueError) as e:
             raise check.ArgumentError(f"soil: {e}") from None
     if isinstance(soil, SoilParams) or hasattr(soil, "per_tire"):
@@ -83,6 +92,32 @@ def _internal_step(dto, dt_int):
     return h
 
 
+def _track_profiles(veh, st, surface):
+    """One profile per track of the structure (left-most first) from a dict or a sequence.
+
+    A dict is keyed by the vehicle's track names (``veh.tracks``); a two-track vehicle also
+    takes ``left`` / ``right`` (today's format; the truck's tracks are named so). A one-track
+    vehicle given ``left`` / ``right`` runs on ``left`` (as before).
+    """
+    from ..spectral_inputs import tire_tracks
+    n_tr = int(tire_tracks(st.tire_y_in).max()) + 1
+    if isinstance(surface, dict):
+        names = tuple(veh.tracks) if len(veh.tracks) == n_tr else ()
+        if set(surface) == {"left", "right"} and n_tr <= 2:
+            return dict(surface)
+        if not names or set(surface) != set(names):
+            expect = list(names) if names else f"{n_tr} track(s)"
+            raise check.ArgumentError(f"surface: expected one profile per track of {st.vehicle!r}, keys "
+                                      f"{expect}" + (" (or 'left', 'right')" if n_tr == 2 else "") +
+                                      f", got keys {sorted(surface)}")
+        return [surface[k] for k in names]
+    items = list(surface)
+    if len(items) != n_tr:
+        raise check.ArgumentError(f"surface: expected {n_tr} profile(s), one per track of {st.vehicle!r} "
+                                  f"(left-most first), got {len(items)}")
+    return items
+
+
 def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0, dt_out=0.01,
              seed=None, method="fast", params=None, generator="mimic", lift_off=True,
              dt_int=None, **run_kwargs):
@@ -90,17 +125,22 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
 
     Parameters
     ----------
-    vehicle : str or VehicleStructure
-        ``"trailer"`` or ``"truck"`` (or a structure).
+    vehicle : str, path, Vehicle or VehicleStructure
+        ``"trailer"``, ``"truck"``, a shipped name or a ``.toml``/``.json`` description
+        file (:func:`linveh.vehicles.get_vehicle`), or a structure.
     speed : float
         Speed, mph, 0.1 to 200 mph (not a bool).
-    surface : float, Profile or dict
-        Roughness C (ft, 1e-9 to 1 ft) for a random road; a :class:`linveh.terrain.Profile` for
-        an actual profile (all tracks), or ``{"left": Profile, "right": Profile}``.
-    soil : None, "seed", dict or SoilParams
-        None: rigid; "seed": the seed's soft-course soil for the vehicle; a dict:
-        changes to the seed soil (keys ``m_e``, ``c_s``, ``P``, ``R``, ``rt_in`` of
-        :class:`SoilParams`; others refused).
+    surface : float, Profile, dict or sequence of Profile
+        Roughness C (ft, 1e-9 to 1 ft) for a random road (independent tracks); a
+        :class:`linveh.terrain.Profile` for an actual profile (all tracks); one profile per
+        track as a dict keyed by the vehicle's track names (``Vehicle.tracks``; a two-track
+        vehicle also takes ``{"left": Profile, "right": Profile}``) or a sequence, left-most
+        track first.
+    soil : None, "seed", dict, SoilParams or TireSoils
+        None: rigid; "seed": the seed's soft-course soil under the vehicle's tires (from its
+        soil tire data, :func:`resolve_soil`); a dict: changes to the seed soil (keys ``m_e``,
+        ``c_s``, ``P``, ``R``, ``rt_in`` of :class:`SoilParams`; others refused). Each
+        following tire runs on the soil compacted by the tire ahead of it on its track.
     duration_s : float
         Simulated time, s (> discard_s); at most 2,000,000 internal steps
         (``linveh._validate.MAX_SAMPLES``: 2000 s at the default 1 ms), refused before allocating.
@@ -133,11 +173,12 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     Returns
     -------
     control.TimeResponseData
-        ``time`` from ``discard_s``; outputs named ``bounce``, ``pitch``,
-        ``roll`` | ``wheel`` (g, rad/s²). Extra attributes: ``rms()`` (dict),
-        ``separation_fraction`` (dict per tire), ``sim`` (:class:`SimData` on the
-        full run), ``residual_profile`` (dict with ``x_ft``, ``profile_ft``,
-        ``residual_ft``, ``sinkage_in`` along the first tire's track, with soil),
+        ``time`` from ``discard_s``; outputs named by the vehicle's channels (the seed's
+        ``bounce``, ``pitch``, ``roll`` | ``wheel``; g, rad/s², in/s²; units in ``units``).
+        Extra attributes: ``rms()`` (dict), ``separation_fraction`` (dict per tire), ``sim``
+        (:class:`SimData` on the full run), ``structure`` (the simulated VehicleStructure),
+        ``residual_profile`` (dict with ``x_ft``, ``profile_ft``, ``residual_ft``,
+        ``sinkage_in`` along the first tire's track, with soil),
         ``road`` (the ``surface`` argument, for :func:`linveh.io.save_run`), ``notes``.
 
     Raises
@@ -145,7 +186,6 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     ValueError
         Bad arguments (named). :class:`SimulationError` if the run diverges.
     """
-    from ..models import structure
     import control
 
     V = check.speed_mph(speed, "speed")
@@ -169,20 +209,24 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
         if params is not None:
             raise check.ArgumentError("params: must be None when vehicle is a VehicleStructure")
         st = vehicle
+        veh = get_vehicle(st)
     else:
-        st = structure(vehicle, params)
+        veh = get_vehicle(vehicle)
+        st = veh.structure(params)
     vname = st.vehicle
-    sp = resolve_soil(vname, soil)
+    sp = resolve_soil(veh, soil)
     if isinstance(surface, (str, bytes, bool, np.bool_)) or surface is None:
         raise check.ArgumentTypeError(f"surface: expected a roughness C (ft) or a Profile, got {check.fmt(surface)}")
     if isinstance(surface, (numbers.Real, np.floating, np.integer)):
         surface = check.roughness_C(surface, "surface")
-    elif isinstance(surface, dict):
-        check.options(surface, "surface", ("left", "right"), required=("left", "right"))
+    elif isinstance(surface, (dict, list, tuple)):
+        surface = _track_profiles(veh, st, surface)
     if not all(hasattr(p, "z_ft") for p in (surface.values() if isinstance(surface, dict) else
+                                            surface if isinstance(surface, (list, tuple)) else
                                             () if isinstance(surface, float) else (surface,))):
-        raise check.ArgumentTypeError(f"surface: expected a roughness C (ft), a linveh.terrain.Profile or "
-                                      f"{{'left': Profile, 'right': Profile}}, got {check.fmt(surface)}")
+        raise check.ArgumentTypeError(f"surface: expected a roughness C (ft), a linveh.terrain.Profile, one "
+                                      f"Profile per track (a dict keyed by the tracks {list(veh.tracks)} or a "
+                                      f"list) , got {check.fmt(surface)}")
     check_run_options(st, **{k: v for k, v in run_kwargs.items() if k in _ELEMENT_OPTIONS})
     t = h * np.arange(nsamp)
     rng = check.rng(seed, "seed")
@@ -205,7 +249,7 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
         U = [zr, vr]
         if sp is not None and sim.old_in is not None and sim.old_in.shape[0]:
             U += [sim.old_in, np.gradient(sim.old_in, t, axis=1)]
-            notes.append("ivp: the rear soils' delayed front Y_max is taken from the fast run "
+            notes.append("ivp: the following tires' delayed Y_max of the tire ahead is taken from the fast run "
                          "(python-control has no time delay)")
         resp = control.input_output_response(sysn, t, np.vstack(U), X0=sim.states[:, 0])
         y = np.atleast_2d(resp.outputs)
@@ -215,11 +259,14 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
         outputs = {k: y[i] for i, k in enumerate(st.outputs)}
         notes.append(f"ivp: solve_ivp message: {resp.message}")
     names = list(st.outputs)
+    units = {k: u for k, (_, u, _) in st.outputs.items()}
     Y = np.array([outputs[k][idx] for k in names])
     out = control.TimeResponseData(t[idx], Y, output_labels=names, issiso=False,
                                    title=f"{vname} at {V:g} mph", sysname=vname)
     out.sim = sim
     out.vehicle = vname
+    out.structure = st              # the simulated structure (e.g. for linveh.comfort.point_acceleration)
+    out.units = units
     out.speed_mph = V
     out.soil = sp
     out.surface_info = info
@@ -228,13 +275,14 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     out.separation_fraction = {tn: float(sim.separated[i, idx].mean()) for i, tn in enumerate(st.tires)}
     rmsd = {k: float(np.sqrt(np.mean(outputs[k][idx] ** 2))) for k in names}
     out.rms = lambda _r=rmsd: dict(_r)
-    _attach_statistics(out, names, Y, dto)
+    _attach_statistics(out, names, Y, dto, units)
     out.residual_profile = None
     if sp is not None:
         Vft = mph_to_ft_s(V)
         x0 = 0.0
         if not isinstance(surface, (int, float, np.floating)):
-            pr = surface if not isinstance(surface, dict) else surface["left"]
+            pr = surface["left"] if isinstance(surface, dict) else \
+                surface[0] if isinstance(surface, (list, tuple)) else surface
             x0 = float(getattr(pr, "x0_ft", 0.0)) + info["delay_s"] * Vft
         prof_ft = zr[0] / IN_PER_FT
         out.residual_profile = dict(
@@ -245,10 +293,7 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     return out
 
 
-_UNITS = {"bounce": "g", "wheel": "g", "pitch": "rad/s^2", "roll": "rad/s^2"}
-
-
-def _attach_statistics(out, names, Y, dt_s):
+def _attach_statistics(out, names, Y, dt_s, units):
     """Give a simulation result the shared statistics of :mod:`linveh.stats` per channel.
 
     ``out.psd(channel, nperseg=None)`` -> Welch PSD (Hamming window), (unit)²/Hz;
@@ -266,14 +311,14 @@ def _attach_statistics(out, names, Y, dt_s):
         return rows[channel]
 
     def psd(channel, nperseg=None):
-        u = _UNITS.get(channel, "units")
+        u = units.get(channel, "units")
         return stats.welch_psd(_series(channel), fs, nperseg=nperseg, units=f"({u})^2/Hz", label=channel)
 
     def apd(channel, bins=40):
-        return stats.apd(_series(channel), bins=bins, units=_UNITS.get(channel, "units"), label=channel)
+        return stats.apd(_series(channel), bins=bins, units=units.get(channel, "units"), label=channel)
 
     def constant_q_psd(channel, f_centers_hz, q=10.0):
-        u = _UNITS.get(channel, "units")
+        u = units.get(channel, "units")
         return stats.constant_q_psd(_series(channel), fs, f_centers_hz, q=q, units=f"({u})^2/Hz",
                                     label=channel)
 

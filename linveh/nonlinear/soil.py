@@ -12,11 +12,14 @@ Decisions (documented, changeable with :func:`dataclasses.replace`):
 * ``E = 0.7e6 lb/ft²``: the middle of Table B-3's range (0.4e6 .. 1.0e6); with it
   the ``(1 + nu)`` form of Equation B-3 reproduces Table 2's 29 and 37 lb·s/in
   (Table 2 prints ``2(1 - U)``, which gives 35.5 and 45.7).
-* ``RT`` is read as a length, the undeflected tire radius: trailer 28.2/2 in,
-  truck 35.1/2 in (tire diameters D of Appendix B). The listings do not print it.
-* Truck consolidation rate from the Appendix B scaling
-  ``k1 = 715 (0.90/0.66) sqrt((28.2/35.1)(10.75/8.3))`` = 995 lb/in (Table 2
-  rounds to 1000).
+* ``RT`` is read as a length, the undeflected tire radius D/2 (trailer 28.2/2 in,
+  truck 35.1/2 in: the tire diameters D of Appendix B). The listings do not print it.
+* Consolidation rate of any tire from the Appendix B scaling of the Table B-2 fit on
+  the trailer's tire, ``P = 715 (delta/0.66) sqrt((28.2/D)(w/8.3))``: the truck's
+  ``715 (0.90/0.66) sqrt((28.2/35.1)(10.75/8.3))`` = 995 lb/in (Table 2 rounds to 1000).
+* The tire data (D, delta, w, contact area, recovery rate) come from the vehicle's
+  description (:attr:`linveh.vehicles.Vehicle.soil_tire`); :meth:`SoilParams.from_tire`
+  derives the soil of any tire.
 * Recovery rates as printed in Table 2 (Equation 6's constant C is not given).
 """
 
@@ -28,14 +31,15 @@ from dataclasses import dataclass, replace
 from .._validate import ArgumentError, fmt
 from ..data import seed_values as sv
 
-__all__ = ["SoilParams", "table_2_check", "E_MID_LB_FT2"]
+__all__ = ["SoilParams", "TireSoils", "seed_soil", "table_2_check", "E_MID_LB_FT2"]
 
 #: Young's modulus used (lb/ft²): middle of Table B-3's range.
 E_MID_LB_FT2 = 0.5 * (sv.TABLE_B3["E_max_lb_ft2"] + sv.TABLE_B3["E_min_lb_ft2"])
 
-# Appendix B tire data: diameter D (in), deflection delta (in), carcass width w (in)
-_TIRE = {"trailer": dict(D_in=28.2, delta_in=0.66, w_in=8.3),
-         "truck": dict(D_in=35.1, delta_in=0.90, w_in=10.75)}
+#: Appendix B's reference tire of the Table B-2 sinkage tests (the trailer's): diameter D (in),
+#: deflection delta (in), carcass width w (in), and the fitted consolidation rate (Z = W/715).
+_REFERENCE_TIRE = dict(D_in=28.2, delta_in=0.66, w_in=8.3)
+_P_REFERENCE_LB_IN = 715.0
 
 
 @dataclass(frozen=True)
@@ -90,35 +94,137 @@ class SoilParams:
         return replace(self, **changes)
 
     @classmethod
-    def from_seed(cls, vehicle, E_lb_ft2=E_MID_LB_FT2):
-        """Soil of the seed's soft course for ``vehicle`` ("trailer" | "truck").
+    def from_tire(cls, diameter_in, deflection_in, width_in, contact_area_ft2, recovery_lb_in,
+                  E_lb_ft2=E_MID_LB_FT2, source=None):
+        """Soil of the seed's soft course under any tire, by the Appendix B derivation.
+
+        * effective mass ``m_e = c1·rho·a^1.5`` (Eq. B-4) and radiation damping
+          ``C_s = a·b0·sqrt(E·rho / (2(1 + nu)))`` (Eq. B-3), with ``a = A/pi`` of the
+          contact area A and Table B-3's constants;
+        * consolidation rate scaled from the Table B-2 fit on the trailer's tire
+          (715 lb/in; D = 28.2 in, delta = 0.66 in, w = 8.3 in) by Appendix B:
+          ``P = 715 (delta/0.66) sqrt((28.2/D)(w/8.3))``;
+        * recovery rate R as given (Table 2's are engineering estimates);
+        * RT = D/2, the undeflected tire radius (the memory decay length).
 
         Parameters
         ----------
-        vehicle : str
+        diameter_in, deflection_in, width_in : float
+            Tire diameter D, static deflection delta and carcass width w (in), > 0.
+        contact_area_ft2 : float
+            Contact area A (ft²), > 0.
+        recovery_lb_in : float
+            Elastic recovery rate R (lb/in), >= P.
         E_lb_ft2 : float
-            Young's modulus (lb/ft²), default the middle of Table B-3.
+            Young's modulus of the soil (lb/ft²), default the middle of Table B-3.
+        source : str, optional
+            Where the tire data come from (kept in ``source``).
+
+        Raises
+        ------
+        ArgumentError
+            Naming the argument: a value that is not a finite number > 0.
         """
-        if vehicle not in ("trailer", "truck"):
-            raise ArgumentError(f"vehicle: expected 'trailer' or 'truck', got {vehicle!r}")
+        vals = dict(diameter_in=diameter_in, deflection_in=deflection_in, width_in=width_in,
+                    contact_area_ft2=contact_area_ft2, recovery_lb_in=recovery_lb_in, E_lb_ft2=E_lb_ft2)
+        for k, v in vals.items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not v > 0:
+                raise ArgumentError(f"{k}: expected a finite number > 0, got {fmt(v)}")
         b3 = sv.TABLE_B3
         rho = b3["rho_lb_s2_ft4"]
         nu = b3["poisson"]
-        A = b3[f"area_{vehicle}_ft2"]
-        a = A / math.pi
+        a = contact_area_ft2 / math.pi
         m_e = b3["c1"] * rho * a ** 1.5 / 12.0                         # lb s²/ft -> lb s²/in
         c_s = a * b3["b0"] * math.sqrt(E_lb_ft2 * rho / (2.0 * (1.0 + nu))) / 12.0
-        P_tr = 715.0                                                     # Table B-2 fit Z = W/715
-        if vehicle == "trailer":
-            P = P_tr
-        else:
-            t1, t2 = _TIRE["truck"], _TIRE["trailer"]
-            P = P_tr * t1["delta_in"] / t2["delta_in"] * math.sqrt(
-                t2["D_in"] / t1["D_in"] * t1["w_in"] / t2["w_in"])
-        R = sv.TABLE_2[vehicle]["recovery_lb_in"]
-        return cls(m_e=m_e, c_s=c_s, P=P, R=R, rt_in=_TIRE[vehicle]["D_in"] / 2.0,
-                   source=f"Table B-3 constants, Eq. B-3/B-4 (E={E_lb_ft2:g} lb/ft²), "
-                          f"Appendix B consolidation, Table 2 recovery; RT = tire radius")
+        ref = _REFERENCE_TIRE
+        P = _P_REFERENCE_LB_IN * deflection_in / ref["delta_in"] * math.sqrt(
+            ref["D_in"] / diameter_in * width_in / ref["w_in"])
+        text = (f"Table B-3 constants, Eq. B-3/B-4 (E={E_lb_ft2:g} lb/ft²), "
+                f"Appendix B consolidation, Table 2 recovery; RT = tire radius")
+        return cls(m_e=m_e, c_s=c_s, P=P, R=float(recovery_lb_in), rt_in=diameter_in / 2.0,
+                   source=text if source is None else f"{text}; tire data: {source}")
+
+    @classmethod
+    def from_seed(cls, vehicle, E_lb_ft2=E_MID_LB_FT2):
+        """Soil of the seed's soft course under ``vehicle``'s tires (:meth:`from_tire`).
+
+        Parameters
+        ----------
+        vehicle : str, path or Vehicle
+            A vehicle whose description has soil tire data (:attr:`linveh.vehicles.Vehicle.soil_tire`:
+            the seed's ``"trailer"`` and ``"truck"``, a shipped name or a description file).
+        E_lb_ft2 : float
+            Young's modulus (lb/ft²), default the middle of Table B-3.
+
+        Raises
+        ------
+        ArgumentError
+            The vehicle has no soil tire data (named).
+        """
+        from ..vehicles import get_vehicle
+        v = get_vehicle(vehicle)
+        data = v.soil_tire
+        if data is None:
+            raise ArgumentError(f"soil: vehicle {v.name!r} has no soil tire data (the description's [soil] "
+                                f"table: diameter_in, deflection_in, width_in, contact_area_ft2, recovery_lb_in); "
+                                f"give SoilParams instead of 'seed'")
+        if all(isinstance(d, dict) for d in data.values()):
+            raise ArgumentError(f"soil: vehicle {v.name!r} has soil data per tire; use TireSoils.from_seed")
+        return cls.from_tire(data["diameter_in"], data["deflection_in"], data["width_in"],
+                             data["contact_area_ft2"], data["recovery_lb_in"], E_lb_ft2=E_lb_ft2)
+
+
+@dataclass(frozen=True)
+class TireSoils:
+    """A different :class:`SoilParams` under each tire (for :func:`linveh.nonlinear.core.run`).
+
+    Attributes
+    ----------
+    soils : dict
+        Tire name -> SoilParams; every tire of the structure must be present.
+    """
+
+    soils: dict
+
+    def __post_init__(self):
+        if not isinstance(self.soils, dict) or not self.soils or \
+                not all(isinstance(v, SoilParams) for v in self.soils.values()):
+            raise ArgumentError("soils: expected a dict tire name -> SoilParams")
+
+    def per_tire(self, struct):
+        """The SoilParams of each tire of ``struct``, in tire order."""
+        missing = [t for t in struct.tires if t not in self.soils]
+        if missing:
+            raise ArgumentError(f"soil: no SoilParams for tire(s) {', '.join(missing)} of {struct.vehicle!r} "
+                                f"(given: {', '.join(self.soils)})")
+        return [self.soils[t] for t in struct.tires]
+
+    def replace(self, **changes):
+        """Copy with the same changes applied to every tire's soil (``replace(P=800.0)``)."""
+        return TireSoils({t: s.replace(**changes) for t, s in self.soils.items()})
+
+    @classmethod
+    def from_seed(cls, vehicle, E_lb_ft2=E_MID_LB_FT2):
+        """Per-tire seed soil from a vehicle whose ``soil_tire`` maps tire -> tire data."""
+        from ..vehicles import get_vehicle
+        v = get_vehicle(vehicle)
+        data = v.soil_tire or {}
+        return cls({t: SoilParams.from_tire(d["diameter_in"], d["deflection_in"], d["width_in"],
+                                            d["contact_area_ft2"], d["recovery_lb_in"], E_lb_ft2=E_lb_ft2)
+                    for t, d in data.items()})
+
+
+def seed_soil(vehicle, E_lb_ft2=E_MID_LB_FT2):
+    """The seed-soil of ``vehicle``: one :class:`SoilParams` (same tires) or a :class:`TireSoils`.
+
+    ``vehicle.soil_tire`` is either one dict of tire data (every tire) or tire name -> dict.
+    """
+    from ..vehicles import get_vehicle
+    v = get_vehicle(vehicle)
+    data = v.soil_tire
+    if data is not None and data and all(isinstance(d, dict) for d in data.values()):
+        return TireSoils.from_seed(v, E_lb_ft2)
+    return SoilParams.from_seed(v, E_lb_ft2)
 
 
 def table_2_check():

@@ -15,7 +15,7 @@ import os
 import platform
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 
 from linveh.outputs import RUN_LOG, OwnedFolder
@@ -83,7 +83,8 @@ def check_sections(sections) -> list:
 
 
 def check_jobs(jobs, n_sections) -> int:
-    """Number of worker processes: ``jobs`` (int >= 1) or None (the CPU count), capped at ``n_sections``."""
+    """Number of worker processes: ``jobs`` (int >= 1) or None (the CPU count), capped at ``n_sections``
+    (the number of tasks: sections, or their work items for sections that have them)."""
     if jobs is None:
         jobs = os.cpu_count() or 1
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
@@ -91,45 +92,89 @@ def check_jobs(jobs, n_sections) -> int:
     return max(1, min(jobs, n_sections))
 
 
-#: Relative build times of the sections (a parallel run on the 2-core machine, ordering only) that
-#: order the parallel schedule, longest first, when no earlier run log exists.
-_TYPICAL_S = {"diagnosis": 14.0, "shake": 7.6, "timedomain": 5.8, "frequency": 2.5, "models": 1.4,
-              "terrain": 0.8}
+#: Build times (s) of the sections (a parallel run on the 2-core machine, ordering only) that order the
+#: parallel schedule, longest first, when no earlier run log exists; in seconds like the sections' own
+#: ``ITEM_TYPICAL_S``, so that whole sections and work items are ordered together.
+_TYPICAL_S = {"diagnosis": 140.0, "shake": 75.0, "timedomain": 40.0, "frequency": 10.0, "models": 5.0,
+              "terrain": 5.0}
+
+
+#: Whether ``--jobs N`` splits sections with work items into their items (False: whole sections, the
+#: schedule before work items; ``benchmarks/bench_report.py --compare-split`` measures both).
+_SPLIT_WORK_ITEMS = True
+
+
+def _last_log(outdir: Path) -> dict:
+    """The previous run log of ``outdir`` (empty dict when absent or unreadable)."""
+    try:
+        log = json.loads((outdir / RUN_LOG).read_text())
+        return log if isinstance(log, dict) else {}
+    except (OSError, ValueError, TypeError):
+        return {}
 
 
 def _schedule(names, outdir: Path) -> list:
     """``names`` longest first, by the previous run log's section times (else :data:`_TYPICAL_S`)."""
     last = {}
     try:
-        log = json.loads((outdir / RUN_LOG).read_text())
-        last = {k: float(v) for k, v in log.get("section_seconds", {}).items()}
-    except (OSError, ValueError, TypeError, AttributeError):
+        last = {k: float(v) for k, v in _last_log(outdir).get("section_seconds", {}).items()}
+    except (ValueError, TypeError, AttributeError):
         pass
     return sorted(names, key=lambda n: -last.get(n, _TYPICAL_S.get(n, 1.0)))
 
 
-def _build_section(name, outdir, quick, t0, label):
-    """Build one section into ``outdir``; returns ``(section or None, seconds, timings)``.
-
-    Runs in the parent process (serial) or in a worker process (parallel).
-    """
+def _section_module(name):
+    """The module of section ``name`` (None when this version has no such module)."""
     modname = name if "." in name else f"linveh.report.{name}"
     try:
-        mod = importlib.import_module(modname)
+        return importlib.import_module(modname)
     except ModuleNotFoundError as e:
         if e.name == modname:
-            return None, 0.0, {}
+            return None
         raise
+
+
+def _work_items(name, quick) -> list:
+    """Keys of the independent work items of section ``name`` (its ``work_items(quick)``; [] if none)."""
+    mod = _section_module(name)
+    fn = getattr(mod, "work_items", None) if mod is not None else None
+    return [str(k) for k in fn(quick)] if fn is not None else []
+
+
+def _build_section(name, outdir, quick, t0, label, parts=None):
+    """Build one section into ``outdir``; returns ``(section or None, seconds, timings)``.
+
+    Runs in the parent process (serial) or in a worker process (parallel). ``parts``: the results
+    of the section's work items (built beforehand by :func:`_build_item`), passed to its ``build``.
+    """
+    mod = _section_module(name)
+    if mod is None:
+        return None, 0.0, {}
     ctx = Context(outdir=Path(outdir), quick=quick, label=label, t0=t0)
     ctx.progress("started" if label else f"section {name} ...")
     t1 = time.time()
     try:
-        sec = mod.build(ctx)
+        sec = mod.build(ctx) if parts is None else mod.build(ctx, parts=parts)
     except Exception as e:
         raise SectionError(f"section {name} failed: {type(e).__name__}: {e}") from e
     el = time.time() - t1
     ctx.progress(f"built in {el:.1f} s" if label else f"section {name} built in {el:.1f} s")
     return sec, el, dict(ctx.timings)
+
+
+def _build_item(name, key, outdir, quick, t0):
+    """Build work item ``key`` of section ``name`` (in a worker); returns ``(part, seconds, timings)``."""
+    mod = _section_module(name)
+    ctx = Context(outdir=Path(outdir), quick=quick, label=f"{name}:{key}", t0=t0)
+    ctx.progress("started")
+    t1 = time.time()
+    try:
+        part = mod.build_item(ctx, key)
+    except Exception as e:
+        raise SectionError(f"section {name} failed in {key}: {type(e).__name__}: {e}") from e
+    el = time.time() - t1
+    ctx.progress(f"built in {el:.1f} s")
+    return part, el, dict(ctx.timings)
 
 
 def _worker_init():
@@ -138,25 +183,79 @@ def _worker_init():
     os.environ.setdefault("MPLBACKEND", "Agg")
 
 
-def _build_all(names, staging: Path, quick, jobs, t0, order):
-    """Build the sections (serially, or in ``jobs`` spawned worker processes); results in ``names`` order."""
+def _build_all(names, staging: Path, quick, jobs, t0, order, outdir=None):
+    """Build the sections (serially, or in ``jobs`` spawned worker processes); results in ``names`` order.
+
+    In parallel, a section with work items (:class:`linveh.report.core.Part`) is split: its items are
+    tasks of the pool beside the other sections, and the section is assembled from their parts (a
+    task too) once all are done; its ``seconds`` are then the assembly's plus its items'. Tasks are
+    submitted longest first: sections in ``order``, items by the previous run log's
+    ``item_seconds`` (else the section module's ``ITEM_TYPICAL_S``), an item placed where its
+    section's time would be. Serially (``jobs`` 1), each section builds its own items in turn.
+    """
     results = {}
     if jobs <= 1:
         for name in names:
             results[name] = _build_section(name, staging, quick, t0, None)
         return results
+    last = _last_log(Path(outdir)) if outdir is not None else {}
+    last_items = last.get("item_seconds") if isinstance(last.get("item_seconds"), dict) else {}
+    last_secs = last.get("section_seconds") if isinstance(last.get("section_seconds"), dict) else {}
+    def seconds(x, default):
+        try:
+            return float(x) if x is not None else float(default)
+        except (TypeError, ValueError):
+            return float(default)
+
+    tasks, items_of = [], {}
+    for rank, name in enumerate(order):
+        keys = _work_items(name, quick) if _SPLIT_WORK_ITEMS else []
+        if keys:
+            items_of[name] = keys
+            typical = getattr(_section_module(name), "ITEM_TYPICAL_S", {})
+            for k in keys:
+                tasks.append((seconds(last_items.get(f"{name}:{k}"), typical.get(k, 1.0)), rank, "item", name, k))
+        else:
+            tasks.append((seconds(last_secs.get(name), _TYPICAL_S.get(name, 1.0)), rank, "section", name, None))
+    tasks.sort(key=lambda t: (-t[0], t[1]))
+    item_out = {n: {} for n in items_of}
+    item_s = {}
     ctx = mp.get_context("spawn")
     with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=_worker_init) as pool:
-        futs = {pool.submit(_build_section, n, str(staging), quick, t0, n): n for n in order}
+        futs = {}
+        for _, _, kind, name, key in tasks:
+            if kind == "item":
+                futs[pool.submit(_build_item, name, key, str(staging), quick, t0)] = (kind, name, key)
+            else:
+                futs[pool.submit(_build_section, name, str(staging), quick, t0, name)] = (kind, name, key)
         try:
-            for fut in as_completed(futs):
-                results[futs[fut]] = fut.result()
+            while futs:
+                done, _ = wait(list(futs), return_when=FIRST_COMPLETED)
+                for fut in done:
+                    kind, name, key = futs.pop(fut)
+                    out = fut.result()
+                    if kind == "item":
+                        item_out[name][key] = out
+                        item_s[f"{name}:{key}"] = out[1]
+                        if len(item_out[name]) == len(items_of[name]):
+                            parts = {k: item_out[name][k][0] for k in items_of[name]}
+                            futs[pool.submit(_build_section, name, str(staging), quick, t0, name,
+                                             parts)] = ("assemble", name, None)
+                    elif kind == "assemble":
+                        sec, el, tim = out
+                        tim = dict(tim)
+                        for k in items_of[name]:
+                            tim.update(item_out[name][k][2])
+                        results[name] = (sec, el + sum(item_out[name][k][1] for k in items_of[name]), tim)
+                    else:
+                        results[name] = out
         except BaseException:
             # a section failed (or Ctrl-C): stop the others now rather than after their build
             for proc in list(getattr(pool, "_processes", {}).values()):
                 proc.terminate()
             pool.shutdown(wait=True, cancel_futures=True)
             raise
+    results["_item_seconds"] = item_s
     return results
 
 
@@ -227,14 +326,16 @@ def write_report(outdir="reports", force=False, sections=None, quick=False, jobs
         A section failed while building (nothing was changed in ``outdir``).
     """
     names = check_sections(sections)
-    jobs = check_jobs(jobs, len(names))
+    jobs = check_jobs(jobs, sum(max(1, len(_work_items(n, quick))) if _SPLIT_WORK_ITEMS else 1
+                                for n in names))     # one task per section or work item
     outdir = Path(outdir)
     folder = OwnedFolder(outdir, MARKER, "linveh report", force=force, option="--out").check()
     order = _schedule(names, outdir)
     t0 = time.time()
     staging = folder.stage()
     try:
-        results = _build_all(names, staging, quick, jobs, t0, order)
+        results = _build_all(names, staging, quick, jobs, t0, order, outdir)
+        item_s = results.pop("_item_seconds", {})
         built, absent = [], []
         for name in names:
             sec = results[name][0]
@@ -256,6 +357,8 @@ def write_report(outdir="reports", force=False, sections=None, quick=False, jobs
                    "seconds_total": round(time.time() - t0, 2),
                    "section_seconds": {n: round(results[n][1], 2) for n in names if results[n][0] is not None},
                    "timings": {n: results[n][2] for n in names if results[n][2]}}
+        if item_s:
+            run_log["item_seconds"] = {k: round(v, 2) for k, v in sorted(item_s.items())}
         folder.commit(info={"sections": [s.title for s in built], "quick": bool(quick)}, run_log=run_log)
     except BaseException:
         folder.abort()

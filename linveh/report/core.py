@@ -18,7 +18,7 @@ from pathlib import Path
 
 from linveh.outputs import PNG_METADATA
 
-__all__ = ["Table", "Figure", "Section", "Context", "ratio", "fmt", "PNG_METADATA"]
+__all__ = ["Table", "Figure", "Section", "Part", "Context", "ratio", "fmt", "PNG_METADATA"]
 
 
 def fmt(x, digits=4):
@@ -142,6 +142,27 @@ class Section:
     def figure(self, f: Figure):
         self.items.append(f)
         return f
+
+
+@dataclass
+class Part(Section):
+    """What one *work item* of a section returns: its share of the section's items and findings, in order.
+
+    A section whose work splits into independent pieces (e.g. one diagnosis per measurement set)
+    exposes ``work_items(quick) -> list of str`` and ``build_item(ctx, key) -> Part``, and its
+    ``build(ctx, parts=None)`` assembles the parts in report order (``parts=None``: it builds them
+    itself, one after the other). ``linveh report --jobs N`` runs the items of every such section
+    in the process pool beside the other sections, then assembles. ``data`` carries picklable
+    values the assembly needs besides the items (e.g. a summary table's row).
+    """
+
+    data: dict = field(default_factory=dict)
+
+    def into(self, sec: Section) -> Section:
+        """Append this part's items and findings to ``sec`` (in order); returns ``sec``."""
+        sec.items.extend(self.items)
+        sec.findings.extend(self.findings)
+        return sec
 
 
 @dataclass

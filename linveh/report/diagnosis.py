@@ -26,9 +26,9 @@ import time
 
 import numpy as np
 
-from .core import Section, Table
+from .core import Part, Section, Table
 
-__all__ = ["build", "SYNTHETIC_CASES"]
+__all__ = ["build", "build_item", "work_items", "SYNTHETIC_CASES", "ITEM_TYPICAL_S"]
 
 #: Synthetic hidden-effect sets shown (quick mode: the first only).
 SYNTHETIC_CASES = [
@@ -96,10 +96,136 @@ def _figures(ctx, d, stem, what):
     return out
 
 
-def build(ctx) -> Section:
+#: Typical build times (s, a loaded 2-core machine; ordering of the parallel schedule only).
+ITEM_TYPICAL_S = {"seed_trailer": 12.0, "seed_truck": 22.0, "traces": 0.5, "synthetic_0": 60.0,
+                  "synthetic_1": 15.0, "synthetic_2": 12.0}
+
+
+def work_items(quick=False) -> list:
+    """The section's independent pieces (keys for :func:`build_item`), in report order.
+
+    One per diagnosis: the seed's Table C-1 for each vehicle, Table C-1 on the surveyed traces,
+    and each synthetic hidden-effect set (quick: the first only). ``linveh report --jobs N`` builds
+    them in parallel; each diagnosis starts from its own clean state, so a part does not depend on
+    which process builds it or what was built there before.
+    """
+    cases = SYNTHETIC_CASES[:1] if quick else SYNTHETIC_CASES
+    return ["seed_trailer", "seed_truck", "traces"] + [f"synthetic_{i}" for i in range(len(cases))]
+
+
+def build_item(ctx, key) -> Part:
+    """Build one piece of the section (:func:`work_items`); figures are saved under ``ctx.figdir``."""
+    if key.startswith("seed_"):
+        return _seed_part(ctx, key[len("seed_"):])
+    if key == "traces":
+        part = Part("traces")
+        _traces_table(ctx, part)
+        return part
+    if key.startswith("synthetic_"):
+        return _synthetic_part(ctx, int(key[len("synthetic_"):]))
+    raise ValueError(f"diagnosis work item: unknown key {key!r}; expected one of {work_items(False)}")
+
+
+def _seed_part(ctx, veh) -> Part:
+    """The diagnosis of the seed's Table C-1 for ``veh``: finding, text, tables, figures."""
     from linveh.workbench.diagnosis import diagnose
     from linveh.io import seed_measurements
     from linveh.data.seed_values import TABLE_D5
+    sec = Part(f"seed_{veh}")
+    ctx.progress(f"diagnosis: seed Table C-1, {veh}")
+    t0 = time.perf_counter()
+    d = diagnose(seed_measurements(veh), progress=ctx.progress)
+    el = time.perf_counter() - t0
+    sec.data["seconds"] = el
+    ctx.timing(f"diagnosis_seed_{veh}", el)
+    caveat = (f"the verdict tests {d.n_cells} RMS values against a stated RMS uncertainty of "
+              f"{d.rms_uncertainty_db:g} dB (nine numbers cannot estimate their own scatter); with so few "
+              "numbers any selection is suggestive, and a wrong parameter and a missing effect that move the "
+              "same RMS values cannot be told apart")
+    alt = (f"; about as good: {', '.join(a['hypothesis'] for a in d.alternatives)}" if d.alternatives else "")
+    if d.selected:
+        sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values), with parameter hypotheses: "
+                    f"verdict **{d.verdict}**; selected **{', '.join(d.selected)}**, the held-out "
+                    f"discrepancy falls from {d.baseline_error:.2f} to {d.final_heldout_error:.2f} dB"
+                    f"{alt}. Caveat: {caveat}.")
+    else:
+        sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values), with parameter hypotheses: "
+                    f"verdict **{d.verdict}**; no hypothesis lowers the held-out discrepancy "
+                    f"({d.baseline_error:.2f} dB) by the required margin. Caveat: {caveat}.")
+    sec.text(f"### Seed Table C-1, {veh}\n\n" + _selection_text(d))
+    lc = next((r for r in d.ranking if r.effect == "lane_coherence"), None)
+    if "lane_coherence" in d.selected and lc is not None:    # a second conclusion on lane correlation
+        from .frequency import lane_consistency_note
+        note = lane_consistency_note(float(lc.params["gamma"]), d.n_cells)
+        if note:
+            sec.text(note[0])
+            sec.finding(note[1])
+    sec.table(_ranking_table(
+        f"diagnosis_seed_{veh}", f"Table C-1 ({veh}): candidate effects ranked by held-out score", d,
+        notes=("Fitting few numbers: "
+               f"{d.n_cells} RMS values, held out one (surface, speed) condition at a time. A 1–2 parameter "
+               "effect can absorb a large share of so few errors; the ranking is suggestive, not an "
+               "identification. RMS values carry no spectral shape, so effects that reshape the spectrum "
+               "(envelopment) are confounded with level changes (input scale, friction). The baseline "
+               "itself includes linveh's departures from the seed's Table D-5 linear values "
+               "(see the frequency section), e.g. the truck's bounce.")))
+    rows = Table(f"diagnosis_seed_{veh}_rms", f"Table C-1 ({veh}): measured, seed linear model, linveh "
+                 "baseline and the diagnosed model (RMS, g or rad/s²)",
+                 ["surface", "speed_mph", "channel", "seed_measured", "seed_linear_D5", "linveh_baseline",
+                  "linveh_diagnosed", "ratio_measured_to_diagnosed"])
+    fin = {(c["surface"], c["speed_mph"], c["channel"]): c["predicted"] for c in d.final_comparison.cells}
+    for c in d.baseline_comparison.cells:
+        key = (c["surface"], c["speed_mph"], c["channel"])
+        seed_lin = TABLE_D5[veh].get((c["surface"], c["speed_mph"]), {}).get(c["channel"])
+        rows.add(c["surface"], c["speed_mph"], c["channel"], c["measured"], seed_lin, c["predicted"],
+                 fin.get(key), c["measured"] / fin[key] if fin.get(key) else None)
+    sec.table(rows)
+    sec.text("Largest remaining gaps after the diagnosis: " + "; ".join(d.final_comparison.worst(3)) + ". "
+             + _SEED_SUSPECTS[veh])
+    for f in _figures(ctx, d, f"diagnosis_seed_{veh}", f"Table C-1 {veh}"):
+        sec.figure(f)
+    return sec
+
+
+def _synthetic_part(ctx, i) -> Part:
+    """The diagnosis of synthetic set ``i`` of :data:`SYNTHETIC_CASES`: text, ranking, figures, summary row."""
+    from linveh.workbench.diagnosis import diagnose
+    from linveh.workbench.synthetic import make_set
+    case = SYNTHETIC_CASES[i]
+    n_cases = 1 if ctx.quick else len(SYNTHETIC_CASES)
+    sec = Part(f"synthetic_{i}")
+    label = case["effect"] or "none (null set)"
+    ctx.progress(f"diagnosis: synthetic set {i + 1}/{n_cases} ({label})")
+    ms = make_set(case["vehicle"], case["effect"], params=case["params"], runs=case["runs"],
+                  noise=case["noise"], seed=case["seed"])
+    t0 = time.perf_counter()
+    d = diagnose(ms, progress=ctx.progress)
+    el = time.perf_counter() - t0
+    top = d.ranking[0]
+    mine = next((r for r in d.ranking if r.effect == case["effect"]), None)
+    sec.data["hidden_row"] = [
+        case["vehicle"], label, ", ".join(f"{k}={v:g}" for k, v in case["params"].items()) or None,
+        ", ".join(r.kind for r in ms.runs), case["noise"], top.effect if case["effect"] else None,
+        ", ".join(f"{k}={v:.4g}" for k, v in mine.params.items()) if mine else None,
+        mine.improvement if mine else None, ", ".join(d.selected) or "nothing",
+        d.baseline_error, d.final_error]
+    ctx.timing(f"diagnosis_synthetic_{i}", el)
+    sec.text(f"### Synthetic set: {case['vehicle']}, hidden {label}\n\n" + _selection_text(d))
+    sec.table(_ranking_table(f"diagnosis_synthetic_{i}", f"Synthetic {case['vehicle']} set, hidden {label}: "
+                             "ranking", d))
+    for f in _figures(ctx, d, f"diagnosis_synthetic_{i}", f"synthetic {label}"):
+        sec.figure(f)
+    return sec
+
+
+def build(ctx, parts=None) -> Section:
+    """The section, assembled from its work items' parts (``parts``: {key: Part}; None: built here, in turn)."""
+    keys = work_items(ctx.quick)
+    if parts is None:
+        parts = {k: build_item(ctx, k) for k in keys}
+    missing = [k for k in keys if k not in parts]
+    if missing:
+        raise ValueError(f"diagnosis: parts missing for work items {missing}")
     sec = Section("Diagnosis: which effect is the model missing? (workbench)")
     sec.text(
         "linveh compares a measurement set with the model (overall discrepancy D, dB: root of the mean over runs "
@@ -117,92 +243,24 @@ def build(ctx) -> Section:
         "what remains is tested against the data's noise (χ² per run and channel, family-wise 1 %), giving the "
         "verdict: explained, partly explained, not explained, or nothing to explain "
         "(linveh.workbench.verdict).")
-    # --- the seed's Table C-1
+    # --- the seed's Table C-1, then Table C-1 on the surveyed traces
     t_total = 0.0
     for veh in ("trailer", "truck"):
-        ctx.progress(f"diagnosis: seed Table C-1, {veh}")
-        t0 = time.perf_counter()
-        d = diagnose(seed_measurements(veh), progress=ctx.progress)
-        el = time.perf_counter() - t0
-        t_total += el
-        ctx.timing(f"diagnosis_seed_{veh}", el)
-        caveat = (f"the verdict tests {d.n_cells} RMS values against a stated RMS uncertainty of "
-                  f"{d.rms_uncertainty_db:g} dB (nine numbers cannot estimate their own scatter); with so few "
-                  "numbers any selection is suggestive, and a wrong parameter and a missing effect that move the "
-                  "same RMS values cannot be told apart")
-        alt = (f"; about as good: {', '.join(a['hypothesis'] for a in d.alternatives)}" if d.alternatives else "")
-        if d.selected:
-            sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values), with parameter hypotheses: "
-                        f"verdict **{d.verdict}**; selected **{', '.join(d.selected)}**, the held-out "
-                        f"discrepancy falls from {d.baseline_error:.2f} to {d.final_heldout_error:.2f} dB"
-                        f"{alt}. Caveat: {caveat}.")
-        else:
-            sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values), with parameter hypotheses: "
-                        f"verdict **{d.verdict}**; no hypothesis lowers the held-out discrepancy "
-                        f"({d.baseline_error:.2f} dB) by the required margin. Caveat: {caveat}.")
-        sec.text(f"### Seed Table C-1, {veh}\n\n" + _selection_text(d))
-        lc = next((r for r in d.ranking if r.effect == "lane_coherence"), None)
-        if "lane_coherence" in d.selected and lc is not None:    # a second conclusion on lane correlation
-            from .frequency import lane_consistency_note
-            note = lane_consistency_note(float(lc.params["gamma"]), d.n_cells)
-            if note:
-                sec.text(note[0])
-                sec.finding(note[1])
-        sec.table(_ranking_table(
-            f"diagnosis_seed_{veh}", f"Table C-1 ({veh}): candidate effects ranked by held-out score", d,
-            notes=("Fitting few numbers: "
-                   f"{d.n_cells} RMS values, held out one (surface, speed) condition at a time. A 1–2 parameter "
-                   "effect can absorb a large share of so few errors; the ranking is suggestive, not an "
-                   "identification. RMS values carry no spectral shape, so effects that reshape the spectrum "
-                   "(envelopment) are confounded with level changes (input scale, friction). The baseline "
-                   "itself includes linveh's departures from the seed's Table D-5 linear values "
-                   "(see the frequency section), e.g. the truck's bounce.")))
-        rows = Table(f"diagnosis_seed_{veh}_rms", f"Table C-1 ({veh}): measured, seed linear model, linveh "
-                     "baseline and the diagnosed model (RMS, g or rad/s²)",
-                     ["surface", "speed_mph", "channel", "seed_measured", "seed_linear_D5", "linveh_baseline",
-                      "linveh_diagnosed", "ratio_measured_to_diagnosed"])
-        fin = {(c["surface"], c["speed_mph"], c["channel"]): c["predicted"] for c in d.final_comparison.cells}
-        for c in d.baseline_comparison.cells:
-            key = (c["surface"], c["speed_mph"], c["channel"])
-            seed_lin = TABLE_D5[veh].get((c["surface"], c["speed_mph"]), {}).get(c["channel"])
-            rows.add(c["surface"], c["speed_mph"], c["channel"], c["measured"], seed_lin, c["predicted"],
-                     fin.get(key), c["measured"] / fin[key] if fin.get(key) else None)
-        sec.table(rows)
-        sec.text("Largest remaining gaps after the diagnosis: " + "; ".join(d.final_comparison.worst(3)) + ". "
-                 + _SEED_SUSPECTS[veh])
-        for f in _figures(ctx, d, f"diagnosis_seed_{veh}", f"Table C-1 {veh}"):
-            sec.figure(f)
-    _traces_table(ctx, sec)
+        part = parts[f"seed_{veh}"]
+        t_total += part.data.get("seconds", 0.0)
+        part.into(sec)
+    parts["traces"].into(sec)
     # --- synthetic hidden-effect sets
-    from linveh.workbench.synthetic import make_set
-    cases = SYNTHETIC_CASES[:1] if ctx.quick else SYNTHETIC_CASES
     hid = Table("diagnosis_hidden", "Synthetic sets with a hidden effect (truth: linveh.workbench.synthetic, time domain)",
                 ["vehicle", "hidden_effect", "true_params", "runs", "noise", "ranked_first", "fitted_params",
                  "improvement", "selected", "baseline_dB", "final_dB"],
                 notes=("improvement = 1 − score/D (held-out, with the parameter penalty). The truth generator "
                        "simulates the nonlinear vehicle in the time domain on random profiles; the diagnosis "
                        "uses the frequency-domain / equivalent-linear path, so a perfect fit is not expected."))
-    for i, case in enumerate(cases):
-        label = case["effect"] or "none (null set)"
-        ctx.progress(f"diagnosis: synthetic set {i + 1}/{len(cases)} ({label})")
-        ms = make_set(case["vehicle"], case["effect"], params=case["params"], runs=case["runs"],
-                      noise=case["noise"], seed=case["seed"])
-        t0 = time.perf_counter()
-        d = diagnose(ms, progress=ctx.progress)
-        el = time.perf_counter() - t0
-        top = d.ranking[0]
-        mine = next((r for r in d.ranking if r.effect == case["effect"]), None)
-        hid.add(case["vehicle"], label, ", ".join(f"{k}={v:g}" for k, v in case["params"].items()) or None,
-                ", ".join(r.kind for r in ms.runs), case["noise"], top.effect if case["effect"] else None,
-                ", ".join(f"{k}={v:.4g}" for k, v in mine.params.items()) if mine else None,
-                mine.improvement if mine else None, ", ".join(d.selected) or "nothing",
-                d.baseline_error, d.final_error)
-        ctx.timing(f"diagnosis_synthetic_{i}", el)
-        sec.text(f"### Synthetic set: {case['vehicle']}, hidden {label}\n\n" + _selection_text(d))
-        sec.table(_ranking_table(f"diagnosis_synthetic_{i}", f"Synthetic {case['vehicle']} set, hidden {label}: "
-                                 "ranking", d))
-        for f in _figures(ctx, d, f"diagnosis_synthetic_{i}", f"synthetic {label}"):
-            sec.figure(f)
+    for k in keys:
+        if k.startswith("synthetic_"):
+            hid.add(*parts[k].data["hidden_row"])
+            parts[k].into(sec)
     sec.table(hid)
     ctx.timing("diagnosis_seed_total", t_total)   # in the run log (.linveh-run.json), not in the committed report
     hr = hid.records()

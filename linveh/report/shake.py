@@ -33,12 +33,75 @@ import numpy as np
 from linveh.units import G_IN_S2
 from .core import Section, Table
 
-__all__ = ["build", "FRICTION_LB", "BUMP_STOP"]
+__all__ = ["build", "build_item", "work_items", "FRICTION_LB", "BUMP_STOP", "ITEM_TYPICAL_S"]
 
 #: Assumed Coulomb friction force per suspension element, lb (illustrative, see module docstring).
 FRICTION_LB = {"trailer": 25.0, "truck": 100.0}
 #: Assumed bump stops (gap_in, k_lb_in) for the hardening check.
 BUMP_STOP = {"trailer": dict(gap_in=0.3, k_lb_in=1500.0), "truck": dict(gap_in=0.5, k_lb_in=2000.0)}
+#: The simulated models of the seed sequences: short name -> (row label, shake_test options).
+_SIM_MODELS = {"sim": (None, lambda v: dict(method="simulate")),       # the linear model, tire lift-off on
+               "friction": ("friction", lambda v: dict(susp_friction_lb=FRICTION_LB[v])),
+               "bump": ("bump stop", lambda v: dict(bump_stop=BUMP_STOP[v]))}
+#: Typical build times of the work items (s, a loaded 2-core machine; ordering of the parallel schedule only).
+ITEM_TYPICAL_S = {f"{v}:{m}:{i}:{lev}": t for v, m, ins, levs, t in
+                  (("truck", "friction", ("rf", "rr"), ("0.1g", "0.3g"), 15.0),
+                   ("truck", "bump", ("rf", "rr"), ("0.1g", "0.3g"), 14.0),
+                   ("truck", "sim", ("rf", "rr"), ("0.1g", "0.3g"), 2.0),
+                   ("trailer", "friction", ("tire",), ("0.1in", "0.25in", "0.5in", "1.2in"), 4.0),
+                   ("trailer", "bump", ("tire",), ("0.1in", "0.25in", "0.5in", "1.2in"), 3.0),
+                   ("trailer", "sim", ("tire",), ("0.1in", "0.25in", "0.5in", "1.2in"), 2.0))
+                  for i in ins for lev in levs}
+
+
+def _sequence(vehicle, quick):
+    """The seed's shake sequence of ``vehicle`` (quick: every other frequency)."""
+    from linveh.shake import seed_test_sequence
+    seq = seed_test_sequence(vehicle)
+    if quick:
+        seq = type(seq)(seq.vehicle, seq.inputs, seq.levels, seq.freqs_hz[::2], seq.note)
+    return seq
+
+
+def work_items(quick=False) -> list:
+    """The section's independent simulations (keys for :func:`build_item`): one per vehicle, simulated
+    model (``sim`` linear, ``friction``, ``bump``), driven input and level of the seed sequence.
+
+    Each dwell of a sequence is simulated on its own (:func:`linveh.shake.simulate.steady_sine`), so
+    the pieces joined in sequence order (:func:`_simulated`) are the whole sequence's result, the same
+    numbers whether built in one process or several.
+    """
+    keys = []
+    for vehicle in ("trailer", "truck"):
+        seq = _sequence(vehicle, quick)
+        for m in _SIM_MODELS:
+            keys += [f"{vehicle}:{m}:{inp}:{lev.label}" for inp in seq.inputs for lev in seq.levels]
+    return keys
+
+
+def build_item(ctx, key):
+    """Simulate one piece of a sequence (:func:`work_items`); returns its ShakeResult."""
+    from linveh.shake import shake_test
+    try:
+        vehicle, m, inp, lev_label = key.split(":")
+        seq = _sequence(vehicle, ctx.quick)
+        lev = next(lv for lv in seq.levels if lv.label == lev_label)
+        kw = _SIM_MODELS[m][1](vehicle)
+    except (ValueError, KeyError, StopIteration):
+        raise ValueError(f"shake work item: unknown key {key!r}; expected one of "
+                         f"{work_items(ctx.quick)}") from None
+    return shake_test(seq.vehicle, seq.freqs_hz, [lev], [inp], **kw)
+
+
+def _simulated(vehicle, m, seq, pieces):
+    """The sequence's result of model ``m`` joined from its pieces in sequence order (inputs, then levels),
+    as :func:`linveh.shake.run_sequence` orders its rows; lift-off dwells joined likewise."""
+    from linveh.shake import ShakeResult
+    parts = [pieces[f"{vehicle}:{m}:{inp}:{lev.label}"] for inp in seq.inputs for lev in seq.levels]
+    res = ShakeResult.concat(parts)
+    res.meta["lift_off_dwells"] = [x for p in parts for x in p.meta.get("lift_off_dwells", [])]
+    res.meta.pop("elapsed_s", None)
+    return res
 
 
 def _ceiling_rows(res, ceiling_g_peak=1.0):
@@ -80,10 +143,13 @@ def _findings(sec, lin_tab, flag_tab, results, f_locked):
                     "qualitative observation (departure from the linear model at small amplitude).")
 
 
-def build(ctx) -> Section:
+def build(ctx, parts=None) -> Section:
+    """The section; ``parts``: {work item key: ShakeResult} (:func:`work_items`; None: simulated here)."""
     import matplotlib
     matplotlib.use("Agg")
-    from linveh.shake import seed_test_sequence, run_sequence, diagnose_amplitude, plot_shake, shake_test
+    from linveh.shake import run_sequence, diagnose_amplitude, plot_shake, shake_test
+    if parts is None:
+        parts = {k: build_item(ctx, k) for k in work_items(ctx.quick)}
 
     sec = Section("Shake tests")
     sec.text(
@@ -117,12 +183,10 @@ def build(ctx) -> Section:
                        "at_bound", "rms_ln_resid"])
     results = {}
     for vehicle in ("trailer", "truck"):
-        seq = seed_test_sequence(vehicle)
-        if quick:
-            seq = type(seq)(seq.vehicle, seq.inputs, seq.levels, seq.freqs_hz[::2], seq.note)
+        seq = _sequence(vehicle, quick)
         ctx.progress(f"shake: {vehicle}: {seq.n_points} dwells per model")
         lin = run_sequence(seq)
-        sim = run_sequence(seq, method="simulate")          # tire lift-off on, as on the real shaker
+        sim = _simulated(vehicle, "sim", seq, parts)        # tire lift-off on, as on the real shaker
         for inp in lin.inputs():
             for ch in lin.channels():
                 a, b = lin.select(input=inp, channel=ch), sim.select(input=inp, channel=ch)
@@ -131,10 +195,8 @@ def build(ctx) -> Section:
                             float(np.max(np.abs(dph))))
         lin.meta["lift_off_dwells"] = sim.meta["lift_off_dwells"]
         models_ = {"linear": lin}
-        for name, kw in (("friction", dict(susp_friction_lb=FRICTION_LB[vehicle])),
-                         ("bump stop", dict(bump_stop=BUMP_STOP[vehicle]))):
-            ctx.progress(f"shake: {vehicle}: {name} model")
-            models_[name] = run_sequence(seq, **kw)
+        for m in ("friction", "bump"):
+            models_[_SIM_MODELS[m][0]] = _simulated(vehicle, m, seq, parts)
         for name, res in models_.items():
             d = diagnose_amplitude(res, vehicle)
             peaks = [f"{r['level']}:{r['input']}:{r['peak_freq_hz']:.2f}" for r in d.resonance_rows

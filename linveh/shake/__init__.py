@@ -2,7 +2,8 @@
 
 * :func:`shake_test` – simulate a sine test on any model (linear: frequency
   response; nonlinear: steady-state sine simulation), :func:`run_sequence`,
-  :func:`seed_test_sequence` (the seed's trailer and truck sequences);
+  :func:`seed_test_sequence` (the seed's trailer and truck sequences),
+  :func:`shake_sequence` (any vehicle: the seed's or :func:`default_test_sequence`);
 * :class:`ShakeResult` – gains and phases, read/written as the shake CSV;
 * :func:`plot_shake` – measured points against model curves (Figures 10-18);
 * :func:`diagnose_amplitude` – homogeneity, resonance per level, per-level
@@ -12,7 +13,8 @@ Submodules: ``sequence`` (levels, sequences), ``simulate``, ``result`` (CSV),
 ``diagnostics``, ``plot``. Heavy imports (control, scipy, matplotlib) are lazy.
 """
 
-from linveh.shake.sequence import ShakeLevel, ShakeSequence, parse_level, seed_test_sequence
+from linveh.shake.sequence import (ShakeLevel, ShakeSequence, parse_level, seed_test_sequence,
+                                   default_test_sequence, shake_sequence)
 from linveh.shake.result import ShakeResult
 
 
@@ -28,6 +30,7 @@ def __getattr__(name):
     raise AttributeError(f"module 'linveh.shake' has no attribute {name!r}")
 
 
-__all__ = ["ShakeLevel", "ShakeSequence", "parse_level", "seed_test_sequence", "ShakeResult", "shake_test",
+__all__ = ["ShakeLevel", "ShakeSequence", "parse_level", "seed_test_sequence", "default_test_sequence",
+           "shake_sequence", "ShakeResult", "shake_test",
            "linear_gains", "run_sequence", "steady_sine", "plot_shake", "diagnose_amplitude",
            "AmplitudeDiagnosis"]

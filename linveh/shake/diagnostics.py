@@ -61,13 +61,35 @@ INCONCLUSIVE = "inconclusive: gains differ between levels, no significant trend 
 def suspension_groups(struct):
     """Groups of suspension elements that share one k and one c scale in the refit.
 
-    Truck (fl, fr, rl, rr): ``{"front": [fl, fr], "rear": [rl, rr]}``; any other
-    vehicle: one group ``{"susp": all elements}``.
+    Elements are grouped by the axle position they carry: the smallest ``tire_x_in`` of the
+    tires on the dofs the element's wheel side moves (``S`` row and ``T`` columns). One
+    position: ``{"susp": all elements}`` (the trailer); two: ``"front"`` and ``"rear"`` (the
+    truck: ``{"front": [fl, fr], "rear": [rl, rr]}``); more: ``"axle1"``, ``"axle2"``, ...
+    front to rear. An element that carries no tire (e.g. a seat suspension) is a group of
+    its own, named by the element.
     """
-    names = list(struct.susp)
-    if sorted(names) == ["fl", "fr", "rl", "rr"]:
-        return {"front": [names.index("fl"), names.index("fr")], "rear": [names.index("rl"), names.index("rr")]}
-    return {"susp": list(range(len(names)))}
+    S = np.asarray(struct.S, float)
+    T = np.asarray(struct.T, float)
+    x = np.asarray(struct.tire_x_in, float)
+    tire_dof = np.any(T != 0, axis=0)
+    pos, own = {}, {}
+    for j, name in enumerate(struct.susp):
+        dofs = (S[j] != 0) & tire_dof
+        tires = np.flatnonzero(np.any(T[:, dofs] != 0, axis=1)) if dofs.any() else np.array([], int)
+        if tires.size:
+            pos.setdefault(round(float(x[tires].min()), 6), []).append(j)
+        else:
+            own[name] = [j]
+    keys = sorted(pos)
+    if len(keys) == 1:
+        groups = {"susp": pos[keys[0]]}
+    elif len(keys) == 2:
+        groups = {"front": pos[keys[0]], "rear": pos[keys[1]]}
+    else:
+        groups = {f"axle{k + 1}": pos[x0] for k, x0 in enumerate(keys)}
+    for name, idx in own.items():
+        groups[name if name not in groups else f"susp_{name}"] = idx
+    return groups
 
 
 # ------------------------------------------------------------ homogeneity
@@ -178,6 +200,15 @@ def _scaled(struct, groups, x):
     return dataclasses.replace(struct, k_susp=ks, c_susp=cs)
 
 
+def _tire(name, struct):
+    """Tire of ``struct`` driven by shake input ``name`` (the vehicle's names, else the seed's)."""
+    try:
+        t = tire_name(name, struct)
+    except ValueError:
+        t = None
+    return t if t in struct.tires else tire_name(name)
+
+
 def refit_levels(res: ShakeResult, struct, bound_factor: float = 30.0):
     """Per-level refit of suspension stiffness and damping (see module docstring).
 
@@ -194,7 +225,7 @@ def refit_levels(res: ShakeResult, struct, bound_factor: float = 30.0):
     for lev in res.levels():
         sub = res.select(level=lev)
         f = sub.freq_hz
-        tires = [tire_name(i) for i in sub.input]
+        tires = [_tire(i, struct) for i in sub.input]
         chans = list(sub.channel)
         y = np.log(sub.gain)
 
@@ -301,8 +332,9 @@ def diagnose_amplitude(res: ShakeResult, vehicle="trailer", *, params=None, mode
     ----------
     res : ShakeResult
         Measured (``ShakeResult.from_csv``) or simulated gains with ≥ 2 levels.
-    vehicle : str
-        Vehicle whose linear model is refitted (``"trailer"``, ``"truck"``).
+    vehicle : str, path or Vehicle
+        Vehicle whose linear model is refitted: ``"trailer"``, ``"truck"``, a shipped name or a
+        ``.toml``/``.json`` description file (:func:`linveh.vehicles.get_vehicle`).
     params : ParameterSet, optional
         Nominal parameters (default: the vehicle's defaults).
     model : VehicleStructure, optional
@@ -319,8 +351,10 @@ def diagnose_amplitude(res: ShakeResult, vehicle="trailer", *, params=None, mode
     if len(res.levels()) < 2:
         raise ValueError(f"res: amplitude diagnostics need at least 2 levels, got {res.levels()}")
     if model is None:
-        from linveh import models
-        struct = models.structure(vehicle, params)
+        from linveh.models import VehicleStructure
+        from linveh.vehicles import get_vehicle
+        struct = vehicle if isinstance(vehicle, VehicleStructure) and params is None else \
+            get_vehicle(vehicle).structure(params)
     else:
         struct = model
     hom, thr, sigma, hrows = homogeneity(res, rel_tol)

@@ -27,6 +27,18 @@ def _unwrap_deg(ph):
     return u
 
 
+def _vehicle_of(measured):
+    """The first shipped vehicle whose shake inputs and channels hold the measured ones."""
+    from linveh.vehicles import get_vehicle, shipped_vehicles
+    inputs, chans = set(measured.inputs()), set(measured.channels())
+    for name in shipped_vehicles():
+        v = get_vehicle(name)
+        if inputs <= set(v.shake_inputs) and chans <= set(v.channels):
+            return name
+    raise ValueError(f"vehicle: give the vehicle of these shake results (inputs {sorted(inputs)}, channels "
+                     f"{sorted(chans)} match no shipped vehicle)")
+
+
 def _model_curves(model, measured, vehicle, n_dense=200):
     """Normalise ``model`` into a list of (label, ShakeResult, style)."""
     if model is None:
@@ -51,7 +63,7 @@ def _model_curves(model, measured, vehicle, n_dense=200):
     if isinstance(model, str) and model != "linear":
         raise ValueError(f"model: expected 'linear', a ShakeResult, a dict of them or a linear model, got {model!r}")
     if vehicle is None:
-        vehicle = measured.meta.get("vehicle") or ("trailer" if "tire" in measured.inputs() else "truck")
+        vehicle = measured.meta.get("vehicle") or _vehicle_of(measured)
     f = np.geomspace(measured.freq_hz.min(), measured.freq_hz.max(), n_dense)
     lin = linear_gains(vehicle, f, ["1in"], measured.inputs(), None if isinstance(model, str) else model,
                        channels=measured.channels())

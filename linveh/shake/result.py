@@ -5,10 +5,12 @@ the columns ``level,input,freq_hz,input_disp_pp_in,channel,gain`` and optionally
 ``phase_deg``:
 
 * ``level`` – text label of the test level (e.g. ``0.1in``, ``0.3g``);
-* ``input`` – ``tire`` (trailer) or one of ``rf, lf, rr, lr`` (truck);
+* ``input`` – a shake input of the vehicle (``Vehicle.shake_inputs``: ``tire`` for the
+  trailer, one of ``rf, lf, rr, lr`` for the truck; by default its tire names);
 * ``freq_hz`` – drive frequency, Hz (> 0);
 * ``input_disp_pp_in`` – displacement actually applied at that point, in peak to peak (> 0);
-* ``channel`` – ``bounce``, ``pitch``, ``roll`` or ``wheel``;
+* ``channel`` – a channel of the vehicle (``Vehicle.channels``: ``bounce``, ``pitch``,
+  ``roll`` or ``wheel`` for the seed's);
 * ``gain`` – output acceleration amplitude (g for bounce/wheel, rad/s² for
   pitch/roll) over input acceleration amplitude (g); > 0;
 * ``phase_deg`` – phase of the output acceleration relative to the input
@@ -111,9 +113,10 @@ class ShakeResult:
         return list(dict.fromkeys(self.input.tolist()))
 
     def channels(self):
-        """Channels present, in the order bounce, pitch, roll, wheel."""
-        present = set(self.channel.tolist())
-        return [c for c in CHANNELS if c in present]
+        """Channels present: the seed's in the order bounce, pitch, roll, wheel, then any other
+        (a vehicle's own channels) in order of appearance."""
+        present = list(dict.fromkeys(self.channel.tolist()))
+        return [c for c in CHANNELS if c in present] + [c for c in present if c not in CHANNELS]
 
     def select(self, level=None, input=None, channel=None) -> "ShakeResult":
         """Rows matching the given level / input / channel (None = any), sorted by level (increasing
@@ -125,8 +128,9 @@ class ShakeResult:
         idx = np.nonzero(m)[0]
         lo = {l: i for i, l in enumerate(self.level_order)}
         io = {i: k for k, i in enumerate(self.inputs())}
+        co = {c: k for k, c in enumerate(self.channels())}
         idx = np.array(sorted(idx, key=lambda i: (lo.get(self.level[i], len(lo)), io[self.input[i]],
-                                                  CHANNELS.index(self.channel[i]), self.freq_hz[i])), dtype=int)
+                                                  co[self.channel[i]], self.freq_hz[i])), dtype=int)
         return self._take(idx)
 
     def _take(self, idx):
@@ -236,7 +240,7 @@ def read_shake_csv(path, label=None, vehicle=None, inputs=INPUTS, channels=CHANN
                                   "channel": (tuple(channels), f"a channel{of}")},
                          unique=("level", "input", "freq_hz", "channel"))
     inp = set(d["input"])
-    if "tire" in inp and len(inp) > 1:
+    if tuple(inputs) == INPUTS and "tire" in inp and len(inp) > 1:     # the seed's names of both vehicles
         raise MeasurementError(f"mixes the trailer input 'tire' with truck inputs {sorted(inp - {'tire'})}",
                                name, None, "input")
     n = len(d["gain"])

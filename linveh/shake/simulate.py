@@ -37,7 +37,8 @@ import numpy as np
 from linveh import _validate as check
 from linveh.units import G_IN_S2
 from linveh.shake.result import ShakeResult
-from linveh.shake.sequence import parse_level, tire_name, csv_input_name, ShakeSequence
+from linveh.shake.sequence import parse_level, tire_name, csv_input_name, ShakeSequence, TIRE_TO_CSV
+from linveh.vehicles import get_vehicle
 
 __all__ = ["shake_test", "linear_gains", "run_sequence", "steady_sine", "fit_fundamental"]
 
@@ -78,19 +79,54 @@ def _names(value, name, what):
     return list(items)
 
 
-def _input_tires(input, available, owner):
-    """linveh tire names of the driven inputs, each a tire in ``available`` of ``owner``."""
+def _input_tires(input, available, owner, vehicle=None):
+    """linveh tire names of the driven inputs, each a tire in ``available`` of ``owner``.
+
+    ``vehicle`` (a name, path, Vehicle or structure) gives the shake-input names
+    (``Vehicle.shake_inputs``); None: the seed's legacy names.
+    """
     inputs = _names(input, "input", "a tire name")
-    tires = [tire_name(i) for i in inputs]
+    names = _vehicle_or_none(vehicle)
+    tires = []
+    for i in inputs:
+        t = None
+        for who in ((names, None) if names is not None else (None,)):
+            try:
+                t = tire_name(i, who)
+            except check.ArgumentError:
+                continue
+            if t in available:
+                break
+        tires.append(t)
     for i, t in zip(inputs, tires):
-        if t not in available:
+        if t is None or t not in available:
+            shown = f"shake inputs {list(names.shake_inputs)} map to {list(names.shake_input_tire.values())}" \
+                if names is not None else "shake-CSV names rf, lf, rr, lr map to fr, fl, rr, rl"
             raise check.ArgumentError(f"input: {i!r} is not a tire of {owner} (tires {list(available)}; "
-                                      f"shake-CSV names rf, lf, rr, lr map to fr, fl, rr, rl)")
+                                      f"{shown})")
     return tires
 
 
+def _vehicle_or_none(vehicle):
+    """The :class:`linveh.vehicles.Vehicle` of ``vehicle`` (None when it is unknown to the registry)."""
+    if vehicle is None:
+        return None
+    try:
+        return get_vehicle(vehicle)
+    except check.ArgumentError:
+        return None
+
+
+def _csv_name(tire, vehicle):
+    """The shake-CSV input name of a tire of ``vehicle`` (its own name when the vehicle has none)."""
+    v = _vehicle_or_none(vehicle)
+    if v is None:
+        return csv_input_name(tire) if tire in TIRE_TO_CSV else tire
+    return {t: i for i, t in v.shake_input_tire.items()}.get(tire, tire)
+
+
 def _check_inputs(input, struct):
-    return _input_tires(input, struct.tires, repr(struct.vehicle))
+    return _input_tires(input, struct.tires, repr(struct.vehicle), struct)
 
 
 def _select_channels(channels, avail, owner):
@@ -104,15 +140,19 @@ def _select_channels(channels, avail, owner):
 
 
 def _channels(struct, channels):
-    avail = [c for c in ("bounce", "pitch", "roll", "wheel") if c in struct.outputs]
-    return _select_channels(channels, avail, repr(struct.vehicle))
+    return _select_channels(channels, list(struct.outputs), repr(struct.vehicle))
 
 
 def _as_struct(vehicle, model, params):
-    """The VehicleStructure for ``model`` (None -> default structure of ``vehicle``)."""
-    from linveh import models
+    """The VehicleStructure for ``model`` (None -> default structure of ``vehicle``, any vehicle of
+    :func:`linveh.vehicles.get_vehicle`)."""
+    from linveh.models import VehicleStructure
     if model is None:
-        return models.structure(vehicle, params)
+        if isinstance(vehicle, VehicleStructure):
+            if params is not None:
+                raise check.ArgumentError("params: must be None when vehicle is a VehicleStructure")
+            return vehicle
+        return get_vehicle(vehicle).structure(params)
     if hasattr(model, "M") and hasattr(model, "tires") and hasattr(model, "outputs"):
         return model
     raise check.ArgumentError(f"model: expected None, a control.StateSpace, a VehicleStructure or an object with "
@@ -162,21 +202,26 @@ def linear_gains(vehicle, freqs_hz, levels, input="tire", model=None, *, channel
     f = _check_freqs(freqs_hz)
     levels = _check_levels(levels)
     if _is_statespace(model):
+        from linveh.transfer import acceleration_output_names
         sys_or_struct = model
-        avail = [c for c in ("bounce", "pitch", "roll", "wheel") if c in model.output_labels]
-        chans = _select_channels(channels, avail, "the model")
-        tires = _input_tires(input, [n[3:] for n in model.input_labels if n.startswith("zr_")], "the model")
+        names = vehicle if _vehicle_or_none(vehicle) is not None else model.name
+        chans = _select_channels(channels, acceleration_output_names(model), "the model")
+        tires = _input_tires(input, [n[3:] for n in model.input_labels if n.startswith("zr_")], "the model",
+                             names)
+        vname = getattr(_vehicle_or_none(names), "name", None) or vehicle
     else:
         sys_or_struct = _as_struct(vehicle, model, params)
+        names = sys_or_struct
         chans = _channels(sys_or_struct, channels)
         tires = _check_inputs(input, sys_or_struct)
+        vname = sys_or_struct.vehicle if model is None else vehicle
     parts = []
     for t in tires:
         T = _linear_complex_gain(sys_or_struct, f, chans, t)
-        parts.append(ShakeResult(**_rows_from_complex(T, levels, f, chans, csv_input_name(t)),
+        parts.append(ShakeResult(**_rows_from_complex(T, levels, f, chans, _csv_name(t, names)),
                                  level_order=tuple(l.label for l in levels)))
     res = ShakeResult.concat(parts)
-    res.meta.update(vehicle=vehicle, method="frequency response")
+    res.meta.update(vehicle=vname, method="frequency response")
     return res
 
 
@@ -340,8 +385,10 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
 
     Parameters
     ----------
-    vehicle : str
-        ``"trailer"``, ``"truck"`` or a user vehicle name (used when ``model`` is None).
+    vehicle : str, path, Vehicle or VehicleStructure
+        ``"trailer"``, ``"truck"``, a shipped name or a ``.toml``/``.json`` description file
+        (:func:`linveh.vehicles.get_vehicle`; used when ``model`` is None, and for the names of
+        the inputs of a StateSpace model).
     freqs_hz : array_like
         Drive frequencies, Hz, 1e-3 to 1e4 Hz (a simulated dwell must also fit in
         2,000,000 samples: refused before allocating otherwise).
@@ -349,8 +396,9 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
         ``"0.1in"``: constant peak-to-peak displacement (in) with the 1 g **peak**
         ceiling; ``"0.3g"``: constant peak-to-peak acceleration (g); sizes 1e-6 to 100.
     input : str or sequence of str
-        Driven tire(s), one at a time: ``"tire"`` (trailer), ``rf, lf, rr, lr``
-        (shake-CSV names) or ``fr, fl, rr, rl`` (linveh names).
+        Driven tire(s), one at a time: the vehicle's shake inputs (``Vehicle.shake_inputs``:
+        ``"tire"`` for the trailer, ``rf, lf, rr, lr`` for the truck; by default the tire
+        names) or its tire names (truck ``fr, fl, rr, rl``).
     model : None, control.StateSpace, VehicleStructure or object with ``shake_gains``
         None: the default linear model of ``vehicle``. A StateSpace is linear
         (frequency response only). An object with a method ``shake_gains`` is
@@ -362,7 +410,7 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
         ``VehicleModel``) is simulated for real with ``method="simulate"`` (or
         when friction/bump-stop options are also passed).
     channels : sequence of str, optional
-        Output channels (default: every one of bounce, pitch, roll, wheel the model has).
+        Output channels (default: every acceleration channel of the model).
     method : {"auto", "frequency", "simulate"}
         "auto": frequency response when the model is linear (no friction or bump
         stop given), simulation otherwise.
@@ -461,11 +509,11 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
                 Y, info = steady_sine(struct, tire, fi, a, chans, start=start, decay_s=decay, return_info=True,
                                       **run_kw, **sim_kw)
                 if info["separation_fraction"] > 0:
-                    lifted.append((csv_input_name(tire), lev.label, float(fi), info["separation_fraction"]))
+                    lifted.append((_csv_name(tire, struct), lev.label, float(fi), info["separation_fraction"]))
                 T[:, j] = Y / (1j * a * (2 * np.pi * fi) ** 2 / G_IN_S2)   # over the input acceleration phasor, g
-            _rows_from_complex(T, [lev], f, chans, csv_input_name(tire), cols)
+            _rows_from_complex(T, [lev], f, chans, _csv_name(tire, struct), cols)
             if progress:
-                print(f"[shake] {struct.vehicle} {csv_input_name(tire)} {lev.label}: {len(f)} dwells, "
+                print(f"[shake] {struct.vehicle} {_csv_name(tire, struct)} {lev.label}: {len(f)} dwells, "
                       f"{time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
     res = ShakeResult(**cols, level_order=tuple(l.label for l in levels))
     res.meta.update(vehicle=struct.vehicle, method="sine simulation", start=start, lift_off_dwells=lifted,
@@ -497,12 +545,13 @@ def _call_hook(model, f, levels, input, channels):
     if struct is None and channels is None:
         raise check.ArgumentError("channels: required when the model has no structure() to name its outputs")
     chans = _channels(struct, channels) if struct is not None else _names(channels, "channels", "a channel name")
+    vehicle = struct if struct is not None else getattr(model, "vehicle", None)
     tires = _check_inputs(input, struct) if struct is not None else \
-        [tire_name(i) for i in _names(input, "input", "a tire name")]
+        [tire_name(i, _vehicle_or_none(vehicle)) for i in _names(input, "input", "a tire name")]
     parts = []
     for t in tires:
         # template rows (gain placeholder 1, phase unknown), ordered level, channel, frequency
-        cols = _rows_from_complex(np.ones((len(chans), len(f)), complex), levels, f, chans, csv_input_name(t))
+        cols = _rows_from_complex(np.ones((len(chans), len(f)), complex), levels, f, chans, _csv_name(t, vehicle))
         tmpl = ShakeResult(**cols, level_order=tuple(l.label for l in levels))
         g = np.asarray(model.shake_gains(tmpl), float)
         if g.shape != (len(tmpl),):

@@ -9,13 +9,13 @@ kind           rows (quantity / channel / unit)
 predict_rms    ``rms`` / each channel / g or rad/s^2 — :func:`linveh.predict_rms` (with soil or
                effects: ``linveh.effects.VehicleModel(...).predict_rms``), option ``band_hz``
 predict_psd    ``band_rms_<lo>-<hi>Hz`` / each channel / g or rad/s^2 for every band of
-               ``bands_hz`` (default the seed's 0.318–31.8 Hz), and ``weighted_rms_<W>`` / bounce /
+               ``bands_hz`` (default the seed's 0.318–31.8 Hz), and ``weighted_rms_<W>`` / bounce (else the first channel in g) /
                m/s^2 over 0.5–80 Hz (ISO 2631-1, :mod:`linveh.comfort`; option ``weighting``,
                default Wk, null: none)
 simulate       :func:`linveh.simulate` with the case's seed (options ``duration_s`` default 25,
                ``discard_s`` 5, ``dt_out`` 0.01): ``rms`` and ``peak`` (max abs) / each channel;
                ``separation_fraction`` / each tire / fraction of the retained time with the tire
-               off the ground; ``weighted_rms_<W>`` / bounce / m/s^2 from the Welch PSD
+               off the ground; ``weighted_rms_<W>`` / bounce (else the first channel in g) / m/s^2 from the Welch PSD
                (Hamming, 10 s segments) of the bounce record over 0.5 Hz to min(80 Hz, Nyquist)
                (option ``statistics`` selects)
 shake_test     ``gain@<level>,<f>Hz,<input>`` / each channel / g/g or (rad/s^2)/g —
@@ -39,9 +39,24 @@ import time
 
 import numpy as np
 
+from linveh.vehicles import get_vehicle
+
 __all__ = ["OUTPUT_FUNCTIONS", "compute_case"]
 
-_UNITS = {"bounce": "g", "wheel": "g", "pitch": "rad/s^2", "roll": "rad/s^2"}
+
+
+def _units(spec):
+    """Channel -> unit of the study's vehicle (``Vehicle.channel_units``)."""
+    return get_vehicle(spec.vehicle).channel_units
+
+
+def _comfort_channel(spec, channels):
+    """The channel an ISO 2631 weighted RMS is taken of: ``bounce`` if the vehicle has it, else its
+    first channel in g (None: no linear acceleration channel)."""
+    units = _units(spec)
+    if "bounce" in channels:
+        return "bounce"
+    return next((c for c in channels if units.get(c) == "g"), None)
 _SEED_BAND_HZ = (0.318, 31.8)
 #: ISO 2631-1's band of the weighted RMS (Hz).
 _ISO_BAND_HZ = (0.5, 80.0)
@@ -62,9 +77,8 @@ def _effects(values):
 
 
 def _param_set(vehicle, values):
-    from linveh.models import default_params
     pv = _vehicle_params(values)
-    return default_params(vehicle).replace(**pv) if pv else None
+    return get_vehicle(vehicle).default_params().replace(**pv) if pv else None
 
 
 def _workbench_model(vehicle, values):
@@ -125,7 +139,8 @@ def predict_rms_rows(spec, values, options, seed):
     else:
         rms = _workbench_model(spec.vehicle, values).predict_rms(_surface(values, road), values["speed_mph"],
                                                                  band_hz=band)
-    return [_row("predict_rms", "rms", ch, v, _UNITS.get(ch, "")) for ch, v in rms.items()]
+    units = _units(spec)
+    return [_row("predict_rms", "rms", ch, v, units.get(ch, "")) for ch, v in rms.items()]
 
 
 def _band_label(lo, hi):
@@ -135,7 +150,6 @@ def _band_label(lo, hi):
 def predict_psd_rows(spec, values, options, seed):
     from linveh.comfort import weighted_rms
     from linveh.frequency import default_grid, predict_psd
-    from linveh.models import structure
     from linveh.stats import band_rms
     bands = [tuple(b) for b in options.get("bands_hz", [_SEED_BAND_HZ])]
     weighting = options.get("weighting", "Wk")
@@ -144,18 +158,20 @@ def predict_psd_rows(spec, values, options, seed):
     V = values["speed_mph"]
     lo = min(b[0] for b in bands + ([_ISO_BAND_HZ] if weighting else []))
     hi = max(b[1] for b in bands + ([_ISO_BAND_HZ] if weighting else []))
-    st = structure(spec.vehicle, _param_set(spec.vehicle, values))
+    st = get_vehicle(spec.vehicle).structure(_param_set(spec.vehicle, values))
     f = default_grid(V, (lo, hi), float(np.ptp(st.tire_x_in)))
     if _linear_path(spec, values):
         psd = predict_psd(road, V, vehicle=spec.vehicle, f_hz=f, coherence=values.get("coherence", 0.0),
                           params=_vehicle_params(values) or None).psd
     else:
         psd = _workbench_model(spec.vehicle, values).predict_psd(_surface(values, road), V, f)
-    rows = [_row("predict_psd", _band_label(*b), ch, band_rms(f, p, b), _UNITS.get(ch, ""))
+    units = _units(spec)
+    rows = [_row("predict_psd", _band_label(*b), ch, band_rms(f, p, b), units.get(ch, ""))
             for b in bands for ch, p in psd.items()]
-    if weighting:
-        rows.append(_row("predict_psd", f"weighted_rms_{weighting}", "bounce",
-                         weighted_rms(f, psd["bounce"], weighting, band_hz=_ISO_BAND_HZ), "m/s^2"))
+    seat = _comfort_channel(spec, list(psd))
+    if weighting and seat is not None:
+        rows.append(_row("predict_psd", f"weighted_rms_{weighting}", seat,
+                         weighted_rms(f, psd[seat], weighting, band_hz=_ISO_BAND_HZ), "m/s^2"))
     return rows
 
 
@@ -185,18 +201,20 @@ def simulate_rows(spec, values, options, seed):
     labels = list(resp.output_labels)
     Y = np.atleast_2d(resp.outputs)
     if "rms" in stats:
-        rows += [_row("simulate", "rms", ch, v, _UNITS.get(ch, "")) for ch, v in resp.rms().items()]
+        rows += [_row("simulate", "rms", ch, v, _units(spec).get(ch, "")) for ch, v in resp.rms().items()]
     if "peak" in stats:
-        rows += [_row("simulate", "peak", ch, np.max(np.abs(Y[i])), _UNITS.get(ch, "")) for i, ch in enumerate(labels)]
+        rows += [_row("simulate", "peak", ch, np.max(np.abs(Y[i])), _units(spec).get(ch, ""))
+                 for i, ch in enumerate(labels)]
     if "separation" in stats:
         rows += [_row("simulate", "separation_fraction", t, v, "fraction") for t, v in resp.separation_fraction.items()]
-    if "iso2631" in stats:
+    seat = _comfort_channel(spec, labels)
+    if "iso2631" in stats and seat is not None:
         n = Y.shape[1]
         seg = int(min(n, round(10.0 / kw["dt_out"])))
-        sp = resp.psd("bounce", nperseg=seg)
+        sp = resp.psd(seat, nperseg=seg)
         keep = sp.f > 0
         band = (_ISO_BAND_HZ[0], min(_ISO_BAND_HZ[1], 0.5 / kw["dt_out"]))
-        rows.append(_row("simulate", f"weighted_rms_{weighting}", "bounce",
+        rows.append(_row("simulate", f"weighted_rms_{weighting}", seat,
                          weighted_rms(sp.f[keep], sp.psd[keep], weighting, band_hz=band), "m/s^2"))
     return rows
 
@@ -205,7 +223,7 @@ def shake_test_rows(spec, values, options, seed):
     from linveh.shake import shake_test
     freqs = options.get("freqs_hz", [1.0, 2.0, 3.0, 5.0, 8.0, 12.0])
     levels = options.get("levels", ["0.1in"])
-    inp = options.get("input", "tire" if spec.vehicle == "trailer" else ["rf", "lf", "rr", "lr"])
+    inp = options.get("input", list(get_vehicle(spec.vehicle).shake_inputs))
     method = options.get("method", "auto")
     if _effects(values):
         res = shake_test(spec.vehicle, freqs, levels, inp, model=_workbench_model(spec.vehicle, values),
@@ -213,8 +231,9 @@ def shake_test_rows(spec, values, options, seed):
     else:
         res = shake_test(spec.vehicle, freqs, levels, inp, params=_param_set(spec.vehicle, values), method=method)
     rows = []
+    units = _units(spec)
     for lev, i_, f, ch, g in zip(res.level, res.input, res.freq_hz, res.channel, res.gain):
-        unit = "g/g" if _UNITS.get(ch) == "g" else "(rad/s^2)/g"
+        unit = "g/g" if units.get(ch) == "g" else f"({units.get(ch, '')})/g"
         rows.append(_row("shake_test", f"gain@{lev},{f:g}Hz,{i_}", ch, g, unit))
     return rows
 

@@ -23,8 +23,8 @@ Case variables (the keys of ``vary``, ``fixed`` and of each ``cases`` entry):
 ``C_ft``                   roughness coefficient C of a random road, ft (> 0)
 ``profile``                a surveyed seed profile ``"SURFACE:LANE"`` (or ``"L,R"`` pair)
 ``soil``                   ``null`` (rigid) or ``"seed"`` (the seed's soft-course soil)
-``coherence``              left/right coherence in [-1, 1] of the linear predictions (truck)
-``param.<name>``           a vehicle parameter named as :func:`linveh.models.default_params`
+``coherence``              coherence in [-1, 1] between the tracks in the linear predictions
+``param.<name>``           a vehicle parameter named as the vehicle's ``default_params()``, within its bounds
 ``effect.<effect>.<par>``  a workbench effect and one of its parameters (``linveh.effects``)
 ``set_dir``                a measurement-set folder (the ``diagnose`` output)
 ``replicate``              the replicate number (made by ``replicates``; not set by hand)
@@ -43,6 +43,10 @@ Sampling (``sampling``):
 ``replicates: n`` crosses every case with the replicate numbers 0 … n-1. How each
 case's random seed is derived is described in :mod:`linveh.study.sampling`.
 
+``vehicle`` is a shipped vehicle name or a ``.toml``/``.json`` vehicle description file
+(:func:`linveh.vehicles.get_vehicle`); a relative path is taken relative to the spec file's
+folder (and must stay inside it), or to the working folder for a spec given as a dict.
+
 Every problem is reported as a :class:`SpecError` naming the key and what was expected.
 """
 
@@ -60,7 +64,6 @@ __all__ = ["OUTPUT_KINDS", "SAMPLINGS", "SpecError", "StudySpec", "load_spec"]
 OUTPUT_KINDS = ("predict_rms", "predict_psd", "simulate", "shake_test", "diagnose")
 #: Sampling methods.
 SAMPLINGS = ("grid", "list", "lhs")
-_VEHICLES = ("trailer", "truck")
 _TOP_KEYS = {"name", "vehicle", "seed", "sampling", "n_samples", "replicates", "common_random_numbers",
              "vary", "fixed", "cases", "outputs", "batch_size"}
 _PLAIN_VARS = ("speed_mph", "C_ft", "profile", "soil", "coherence", "set_dir")
@@ -127,7 +130,8 @@ class StudySpec:
     Attributes
     ----------
     vehicle : str
-        ``"trailer"`` or ``"truck"``.
+        A shipped vehicle name (``"trailer"``, ``"truck"``, ...) or the absolute path of a
+        ``.toml``/``.json`` vehicle description (given relative to the spec file's folder).
     seed : int
         Study seed (>= 0): every random number of the study derives from it.
     sampling : str
@@ -231,20 +235,41 @@ def load_spec(spec) -> StudySpec:
     if not isinstance(spec, dict):
         raise SpecError("(top level)", "a JSON object (dict) describing the study", type(spec).__name__, source)
     try:
-        return _validate(spec)
+        return _validate(spec, None if source is None else Path(source).resolve().parent)
     except SpecError as e:
         if source and not e.source:
             raise SpecError(e.key, e.expected, e.got, source) from None
         raise
 
 
-def _validate(d):
+def _check_vehicle(vehicle, base_dir):
+    """The spec's vehicle: a shipped name, or a ``.toml``/``.json`` description path (relative to the
+    spec file's folder when the spec is a file), returned as the name or the resolved absolute path."""
+    from linveh.vehicles import get_vehicle, shipped_vehicles
+    expected = (f"a shipped vehicle name ({', '.join(repr(n) for n in shipped_vehicles())}) or a .toml/.json "
+                "vehicle description path (relative to the spec file's folder)")
+    if not isinstance(vehicle, str) or not vehicle:
+        raise SpecError("vehicle", expected, vehicle)
+    if vehicle in shipped_vehicles():
+        get_vehicle(vehicle)
+        return vehicle
+    if not vehicle.lower().endswith((".toml", ".json")):
+        raise SpecError("vehicle", expected, vehicle)
+    path = Path(vehicle)
+    if not path.is_absolute() and base_dir is not None:
+        path = Path(base_dir) / path
+    try:
+        get_vehicle(str(path) if base_dir is None or Path(vehicle).is_absolute() else vehicle, base_dir=base_dir)
+    except (ValueError, OSError) as e:
+        raise SpecError("vehicle", f"{expected}; {e}", vehicle) from None
+    return str(path.resolve())
+
+
+def _validate(d, base_dir=None):
     unknown = sorted(set(d) - _TOP_KEYS)
     if unknown:
         raise SpecError(unknown[0], f"one of the keys {sorted(_TOP_KEYS)}", unknown[0])
-    vehicle = d.get("vehicle")
-    if vehicle not in _VEHICLES:
-        raise SpecError("vehicle", "'trailer' or 'truck'", vehicle)
+    vehicle = _check_vehicle(d.get("vehicle"), base_dir)
     seed = d.get("seed", 0)
     if not isinstance(seed, numbers.Integral) or isinstance(seed, bool) or seed < 0:
         raise SpecError("seed", "an integer >= 0", seed)
@@ -372,14 +397,19 @@ def _check_value(vehicle, name, v, key, name_key=None):
             raise SpecError(key, "a measurement-set folder (string path)", v)
         return v
     if name.startswith("param."):
-        from linveh.models import default_params
+        from linveh.vehicles import get_vehicle
         pname = name[len("param."):]
-        names = list(default_params(vehicle).keys())
+        veh = get_vehicle(vehicle)
+        ps = veh.default_params()
+        names = list(ps.keys())
         if pname not in names:
-            raise SpecError(nk, f"a {vehicle} parameter named as linveh.models.default_params: "
-                                 f"one of {names}", pname)
+            raise SpecError(nk, f"a {veh.name} parameter named as its default_params: one of {names}", pname)
         if not _is_number(v):
-            raise SpecError(key, f"a number ({default_params(vehicle)[pname].unit})", v)
+            raise SpecError(key, f"a number ({ps[pname].unit})", v)
+        p = ps[pname]
+        lo, hi = getattr(p, "min", None), getattr(p, "max", None)
+        if (lo is not None and float(v) < lo) or (hi is not None and float(v) > hi):
+            raise SpecError(key, f"a value of {pname} within its bounds [{_show(lo)}, {_show(hi)}] {p.unit}", v)
         return float(v)
     if name.startswith("effect."):
         parts = name.split(".")
@@ -414,8 +444,12 @@ def _check_effect_param(vehicle, effect, par, key):
     if effect not in cat:
         raise SpecError(key, f"a workbench effect: one of {sorted(cat)}", effect)
     e = cat[effect]()
-    if vehicle not in e.vehicles:
-        raise SpecError(key, f"an effect that applies to the {vehicle} (it applies to {list(e.vehicles)})", effect)
+    from linveh.vehicles import get_vehicle
+    veh = get_vehicle(vehicle)
+    if not e.applies_to(veh):
+        needs = [*getattr(e, "requires", ()), *(f"channel {c}" for c in getattr(e, "requires_channels", ()))]
+        what = f"it needs {', '.join(needs)}" if needs else "it does not apply to this vehicle"
+        raise SpecError(key, f"an effect that applies to the {veh.name} ({what})", effect)
     names = list(e.params().keys())
     if par not in names:
         raise SpecError(key, f"a parameter of {effect}: one of {names}", par)

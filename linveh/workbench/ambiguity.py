@@ -130,7 +130,7 @@ def separating_measurement(model_a, model_b, mset, comp=None, sigma=None, rms_un
             shake_levels |= {float(x) for x in np.unique(r.data.input_disp_pp_in)}
     levels = sorted(shake_levels) or list(SHAKE_LEVELS_PP_IN)
     s = model_a.structure()
-    chans = [c for c in ("bounce", "pitch", "wheel", "roll") if c in s.outputs]
+    chans = list(s.outputs)                  # the vehicle's acceleration channels
     rows = {"level": [], "input": [], "freq_hz": [], "input_disp_pp_in": [], "channel": []}
     for lev in levels:
         for t in s.tires:
@@ -140,7 +140,7 @@ def separating_measurement(model_a, model_b, mset, comp=None, sigma=None, rms_un
                     continue
                 for ch in chans:
                     rows["level"].append(f"{lev:g}in")
-                    rows["input"].append(tire_name(t))
+                    rows["input"].append(tire_name(t, s))
                     rows["freq_hz"].append(float(fr))
                     rows["input_disp_pp_in"].append(float(lev))
                     rows["channel"].append(ch)

@@ -282,6 +282,7 @@ class Comparison:
     Attributes
     ----------
     vehicle : str
+        The set's vehicle name (:attr:`linveh.io.MeasurementSet.vehicle_name`).
     model : str
         ``repr`` of the model.
     cells : list of dict
@@ -295,7 +296,10 @@ class Comparison:
         Welch estimate of that resolution comes from, since a psd file does not state its
         length); other grids (analyser scans, log grids) carry no such estimate.
     channels : list of dict
-        Per (run, channel) of ride/psd runs: ``lsd_db, rms_measured, rms_predicted, rms_ratio``.
+        Per (run, channel) of ride/psd runs: ``lsd_db, rms_measured, rms_predicted, rms_ratio``,
+        ``noise_floor_psd`` (the fitted white floor) and, where there is one, ``noise_floor_level_psd``
+        and ``noise_floor_part_hz``: the measured mean PSD and the width of the part of the floor region
+        that set it (the floor's sampling uncertainty, :mod:`linveh.workbench.verdict`).
     skipped : list of str
         Bands not evaluated and why (e.g. not covered by a psd file's grid).
     band_hz : (float, float)
@@ -502,13 +506,19 @@ def _spectral_cells(run, f, meas, pred, bands, band_hz, cells, chans_out, skippe
     if not np.all(np.isfinite(Pp)):
         bad = chans[int(np.flatnonzero(~np.all(np.isfinite(Pp), axis=1))[0])]
         raise ValueError(f"run {run.id} channel {bad}: the model predicts a non-finite PSD")
-    floors = {}
+    floors, floor_parts = {}, {}
     if noise_floor:
         A = _floor_matrix(f, bands[-1, 2], f_top=f_top)
         if A is not None:                   # noise_floor_psd for every channel at once
-            fl = np.maximum(0.0, ((Pm - Pp) @ A.T).min(axis=1))
+            parts = (Pm - Pp) @ A.T
+            fl = np.maximum(0.0, parts.min(axis=1))
             Pp = Pp + fl[:, None]
             floors = {ch: float(x) for ch, x in zip(chans, fl)}
+            if lite is None:                # the part that set each floor: measured level, width (the verdict's
+                j = parts.argmin(axis=1)    # floor uncertainty, linveh.workbench.verdict)
+                lvl = (Pm @ A.T)[np.arange(len(chans)), j]
+                width = np.count_nonzero(A[j] > 0, axis=1) * float(np.median(np.diff(f)))
+                floor_parts = {ch: (float(x), float(wd)) for ch, x, wd in zip(chans, lvl, width)}
     ok = (bands[:, 0] >= fmin - 1e-12) & (bands[:, 2] <= fmax + 1e-12)
     for b in bands[~ok]:
         skipped.append(f"run {run.id}: band {b[0]:.3g}–{b[2]:.3g} Hz outside the data grid "
@@ -535,7 +545,9 @@ def _spectral_cells(run, f, meas, pred, bands, band_hz, cells, chans_out, skippe
         chans_out.append(dict(run=run.id, kind=run.kind, channel=ch, lsd_db=lsd,
                               lsd_points=int(m.sum()), lsd_points_dropped=int(inband.sum() - m.sum()),
                               rms_measured=rm, rms_predicted=rp, rms_ratio=rm / rp if rp > 0 else None,
-                              noise_floor_psd=floors.get(ch)))
+                              noise_floor_psd=floors.get(ch),
+                              noise_floor_level_psd=floor_parts.get(ch, (None, None))[0],
+                              noise_floor_part_hz=floor_parts.get(ch, (None, None))[1]))
 
 
 def measured_ride_psd(run, processing=None):
@@ -598,7 +610,7 @@ def compare(mset, model, processing=None, band_hz=SEED_BAND_HZ, progress=None, n
     t0 = time.perf_counter()
     cells, chans, skipped = [], [], []
     _evaluate(mset, model, processing, band_hz, progress, noise_floor, cells, chans, skipped, None)
-    return Comparison(vehicle=mset.vehicle, model=repr(model), cells=cells, channels=chans,
+    return Comparison(vehicle=getattr(mset, "vehicle_name", mset.vehicle), model=repr(model), cells=cells, channels=chans,
                       skipped=skipped, band_hz=tuple(band_hz), timing_s=time.perf_counter() - t0)
 
 

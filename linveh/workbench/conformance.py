@@ -6,7 +6,9 @@ instance or subclass, a catalog name, or a ``parameter:<name>`` hypothesis) and 
 for every vehicle it applies to,
 
 1. **declaration**: a non-empty string ``name``; ``reveals`` a non-empty subset of
-   ``("psd", "ride", "rms", "shake")``; ``vehicles`` known; ``params()`` a
+   ``("psd", "ride", "rms", "shake")``; ``requires`` known features
+   (:data:`~linveh.workbench.hypothesis.FEATURES`), ``requires_channels`` and a user's
+   ``vehicles`` restriction tuples of names; ``params()`` a
    :class:`~linveh.params.ParameterSet` whose parameters vary, have finite bounds
    ``min < max`` and a default inside them; ``log_params`` among them and positive;
 2. **bounds respected**: :meth:`Effect.check_values` accepts the bounds and rejects
@@ -14,7 +16,10 @@ for every vehicle it applies to,
 3. **identity at the neutral values**: where :meth:`Effect.neutral` gives values
    (``None`` means "only a limit", e.g. a filter's corner → ∞, and is reported as
    such), every prediction of the composed model equals the base model's
-   (relative difference ≤ :data:`IDENTITY_RTOL`);
+   (relative difference ≤ :data:`IDENTITY_RTOL`; like with like: the RMS of a model with an
+   ``extra_psd`` or ``channel_response`` hook, which :class:`~linveh.workbench.model.VehicleModel`
+   integrates from its PSD, is compared with the base model's RMS by that same path -- the two
+   paths agree within 0.1 %, e.g. 4e-5 on a three-axle vehicle, not within the identity tolerance);
 4. **finite predictions**: at the default values and at each parameter's bounds
    (the others at their defaults), every prediction is finite and ≥ 0;
 5. **declared data kinds honoured**: a kind not in ``reveals`` is not changed by
@@ -25,8 +30,14 @@ for every vehicle it applies to,
 Predictions per kind, on the hard course (C = 1.4e-5 ft, rigid) at 3 and 8 mph:
 ``psd``: ``predict_psd(..., run_kind="psd")`` at 24 log-spaced frequencies
 0.4–30 Hz; ``ride``: the same with ``run_kind="ride"``; ``rms``: ``predict_rms``;
-``shake``: ``shake_gains`` at 0.05 and 0.4 in peak-to-peak, 1–12 Hz, every channel,
-on one tire (trailer ``tire``, truck ``rf``).
+``shake``: ``shake_gains`` at 0.05 and 0.4 in peak-to-peak, 1–12 Hz, every channel of the
+vehicle, on its first shake input (:attr:`linveh.vehicles.Vehicle.shake_inputs`: trailer
+``tire``, truck ``rf``).
+
+The vehicles checked: those given (names, description paths, :class:`~linveh.vehicles.Vehicle`
+objects: any vehicle), by default the seed's two that the hypothesis applies to
+(:meth:`~linveh.workbench.hypothesis.Effect.applies_to`), or, for a parameter hypothesis, its own
+vehicle.
 
 Example
 -------
@@ -43,7 +54,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from linveh.params import ParameterSet
-from linveh.workbench.hypothesis import CHANNELS, Effect, get
+from linveh.workbench.hypothesis import FEATURES, SEED_VEHICLES, Effect, get, vehicle_of
 from linveh.workbench.model import VehicleModel
 
 __all__ = ["check_hypothesis", "ConformanceError", "ConformanceReport", "KINDS", "IDENTITY_RTOL",
@@ -60,7 +71,6 @@ _SPEEDS_MPH = (3.0, 8.0)
 _F_HZ = np.geomspace(0.4, 30.0, 24)
 _SHAKE_FREQS_HZ = (1.0, 2.0, 4.0, 8.0, 12.0)
 _SHAKE_PP_IN = (0.05, 0.4)
-_SHAKE_INPUT = {"trailer": "tire", "truck": "rf"}
 
 
 class ConformanceError(AssertionError):
@@ -114,15 +124,22 @@ def _instance(h):
 
 
 def _shake_rows(vehicle):
-    chans = CHANNELS[vehicle]
-    rows = [(f"{pp:g}in", _SHAKE_INPUT[vehicle], f, pp, c) for pp in _SHAKE_PP_IN for f in _SHAKE_FREQS_HZ
-            for c in chans]
+    v = vehicle_of(vehicle)
+    rows = [(f"{pp:g}in", v.shake_inputs[0], f, pp, c) for pp in _SHAKE_PP_IN for f in _SHAKE_FREQS_HZ
+            for c in v.channels]
     return {k: np.asarray([r[i] for r in rows]) for i, k in
             enumerate(("level", "input", "freq_hz", "input_disp_pp_in", "channel"))}
 
 
-def _predictions(model, kinds, rows):
-    """Predictions of ``model`` per data kind: dict kind -> flat float array."""
+def _rms_by_psd(model):
+    """Whether ``model``'s RMS goes through its PSD path (an ``extra_psd`` or ``channel_response`` hook)."""
+    ok = getattr(model, "_rms_fast_path_ok", None)
+    return ok is not None and not ok()
+
+
+def _predictions(model, kinds, rows, rms_by_psd=False):
+    """Predictions of ``model`` per data kind: dict kind -> flat float array (``rms_by_psd``: the RMS
+    through the model's PSD path, as a model with an ``extra_psd``/``channel_response`` hook computes it)."""
     out = {}
     for kind in kinds:
         if kind in ("psd", "ride"):
@@ -132,8 +149,8 @@ def _predictions(model, kinds, rows):
                 parts += [np.asarray(psd[c], float) for c in sorted(psd)]
             out[kind] = np.concatenate(parts)
         elif kind == "rms":
-            out[kind] = np.asarray([x for v in _SPEEDS_MPH for _, x in sorted(model.predict_rms(_SURFACE, v).items())],
-                                   float)
+            fn = model._predict_rms_psd_path if rms_by_psd else model.predict_rms
+            out[kind] = np.asarray([x for v in _SPEEDS_MPH for _, x in sorted(fn(_SURFACE, v).items())], float)
         else:
             out[kind] = np.asarray(model.shake_gains(rows), float)
     return out
@@ -153,9 +170,20 @@ def _check_declaration(h, rep):
     rv = tuple(h.reveals) if isinstance(h.reveals, (tuple, list)) else ()
     if not rv or set(rv) - set(KINDS):
         bad.append(f"reveals: expected a non-empty subset of {KINDS}, got {h.reveals!r}")
-    veh = tuple(h.vehicles) if isinstance(h.vehicles, (tuple, list)) else ()
-    if not veh or set(veh) - set(CHANNELS):
-        bad.append(f"vehicles: expected a non-empty subset of {tuple(CHANNELS)}, got {h.vehicles!r}")
+    req = getattr(h, "requires", ())
+    if not isinstance(req, (tuple, list)) or set(req) - set(FEATURES):
+        bad.append(f"requires: expected a tuple of vehicle features among {tuple(FEATURES)}, got {req!r}")
+    rch = getattr(h, "requires_channels", ())
+    if not isinstance(rch, (tuple, list)) or not all(isinstance(c, str) and c for c in rch):
+        bad.append(f"requires_channels: expected a tuple of channel names, got {rch!r}")
+    from linveh.workbench.hypothesis import _declared_vehicles
+    try:
+        names = _declared_vehicles(h)
+    except TypeError:
+        names = ()
+    if names is not None and (not names or not all(isinstance(n, str) and n for n in names)):
+        bad.append(f"vehicles: a restriction to vehicle names must be a non-empty tuple of names, "
+                   f"got {h.__dict__.get('vehicles', type(h).vehicles)!r}")
     try:
         ps = h.params()
     except Exception as err:          # a user's hook may raise anything: report it as the finding
@@ -232,8 +260,10 @@ def check_hypothesis(h, vehicles=None, raise_on_fail=True) -> ConformanceReport:
         The hypothesis: an instance (e.g. a ``parameter:<name>`` hypothesis from
         :func:`linveh.workbench.parameters.parameter_hypothesis`), a subclass (a user's
         own effect) or a catalog name.
-    vehicles : iterable of str, optional
-        Vehicles to check on (default: those of ``h.vehicles`` that linveh models).
+    vehicles : iterable, optional
+        Vehicles to check on: names, description paths or :class:`~linveh.vehicles.Vehicle`
+        objects (default: the seed's vehicles the hypothesis applies to; a parameter
+        hypothesis's own vehicle).
     raise_on_fail : bool
         Raise :class:`ConformanceError` listing every failure (default); False returns
         the report.
@@ -247,60 +277,97 @@ def check_hypothesis(h, vehicles=None, raise_on_fail=True) -> ConformanceReport:
     ps = _check_declaration(h, rep)
     if ps is not None:
         _check_bounds(h, ps, rep)
-        veh = [v for v in (vehicles if vehicles is not None else h.vehicles) if v in CHANNELS]
-        if vehicles is not None:
-            for v in vehicles:
-                if v not in h.vehicles:
-                    rep.failures.append(f"vehicles: {v!r} was asked for but {rep.name} applies to {h.vehicles}")
-        for vehicle in veh:
+        for vehicle in _vehicles_to_check(h, vehicles, rep):
             _check_vehicle(h, ps, vehicle, rep)
     if raise_on_fail and rep.failures:
         raise ConformanceError(str(rep))
     return rep
 
 
+def _vehicles_to_check(h, vehicles, rep):
+    """The vehicles of the checks (resolved), recording a failure for one the hypothesis does not apply to."""
+    if vehicles is None:
+        own = getattr(h, "vehicle", None)
+        if own is not None and not isinstance(own, str):
+            return [own]
+        out = []
+        for n in SEED_VEHICLES:
+            try:
+                if h.applies_to(n):
+                    out.append(n)
+            except Exception as err:          # a user's hook may raise anything: report it
+                rep.failures.append(f"applies_to({n!r}): raised {type(err).__name__}: {err}")
+        return out
+    out = []
+    for v in (vehicles if isinstance(vehicles, (list, tuple)) else [vehicles]):
+        name = v if isinstance(v, str) else getattr(v, "name", repr(v))
+        if not h.applies_to(v):
+            rep.failures.append(f"vehicles: {name!r} was asked for but {rep.name} does not apply to it "
+                                f"(requires {tuple(getattr(h, 'requires', ()))}, channels "
+                                f"{tuple(getattr(h, 'requires_channels', ()))})")
+        else:
+            out.append(v)
+    return out
+
+
 def _check_vehicle(h, ps, vehicle, rep):
+    vname = vehicle_of(vehicle).name
     base = VehicleModel(vehicle)
     rows = _shake_rows(vehicle)
-    ref = _predictions(base, KINDS, rows)
+    ref_fast = _predictions(base, KINDS, rows)
+    refs = {}
+
+    def reference(model):
+        # like with like: a model whose RMS takes the PSD path (200 points per decade) is compared with
+        # the base model's RMS by the same path (the two paths agree within 0.1 %, not within IDENTITY_RTOL)
+        if not _rms_by_psd(model):
+            return ref_fast
+        if "psd" not in refs:
+            refs["psd"] = dict(ref_fast, rms=_predictions(base, ("rms",), rows, rms_by_psd=True)["rms"])
+        return refs["psd"]
+
     reveals = set(h.reveals)
     # identity at the neutral values
     try:
         neutral = h.neutral()
     except Exception as err:
-        rep.failures.append(f"{vehicle}: neutral(): raised {type(err).__name__}: {err}")
+        rep.failures.append(f"{vname}: neutral(): raised {type(err).__name__}: {err}")
         neutral = None
     if neutral is None:
-        rep.notes.append(f"{vehicle}: neutral() is None (identity only as a limit): identity not checked")
+        rep.notes.append(f"{vname}: neutral() is None (identity only as a limit): identity not checked")
     else:
         try:
-            pred = _predictions(VehicleModel(vehicle, effects=[(h, neutral)]), KINDS, rows)
+            model = VehicleModel(vehicle, effects=[(h, neutral)])
+            pred = _predictions(model, KINDS, rows)
+            ref = reference(model)
         except Exception as err:
-            rep.failures.append(f"{vehicle}: prediction at the neutral values {neutral} raised "
+            rep.failures.append(f"{vname}: prediction at the neutral values {neutral} raised "
                                 f"{type(err).__name__}: {err}")
         else:
             worst = {k: _rel_change(pred[k], ref[k]) for k in KINDS}
             off = {k: w for k, w in worst.items() if not w <= IDENTITY_RTOL}
             if off:
-                rep.failures.append(f"{vehicle}: not the identity at the neutral values {neutral}: relative change "
+                rep.failures.append(f"{vname}: not the identity at the neutral values {neutral}: relative change "
                                     + ", ".join(f"{k} {w:.3g}" for k, w in off.items())
                                     + f" (allowed {IDENTITY_RTOL:g})")
             else:
-                rep.passed_checks.append(f"{vehicle}: identity at the neutral values")
+                rep.passed_checks.append(f"{vname}: identity at the neutral values")
     # finite predictions and declared kinds
     changed = {k: 0.0 for k in KINDS}
     finite_ok, undeclared = True, []
     for label, vals in _value_sets(ps):
         try:
-            pred = _predictions(VehicleModel(vehicle, effects=[(h, vals)]), KINDS, rows)
+            model = VehicleModel(vehicle, effects=[(h, vals)])
+            pred = _predictions(model, KINDS, rows)
+            ref = reference(model)
         except Exception as err:
-            rep.failures.append(f"{vehicle}: prediction at {label} raised {type(err).__name__}: {err}")
+            rep.failures.append(f"{vname}: prediction at {label} raised {type(err).__name__}: {err}")
             finite_ok = False
             continue
         for k in KINDS:
             y = pred[k]
             if y.shape != ref[k].shape or not (np.all(np.isfinite(y)) and np.all(y >= 0)):
-                rep.failures.append(f"{vehicle}: {k} prediction at {label} is not finite and >= 0 "
+                rep.failures.append(f"{vname}: {k} prediction at {label} is not finite and >= 0 "
                                     f"(shape {y.shape}, {int(np.sum(~np.isfinite(y)))} non-finite)")
                 finite_ok = False
                 continue
@@ -309,13 +376,13 @@ def _check_vehicle(h, ps, vehicle, rep):
             if k not in reveals and rc > IDENTITY_RTOL:
                 undeclared.append(f"{k} by {rc:.3g} at {label}")
     if finite_ok:
-        rep.passed_checks.append(f"{vehicle}: finite predictions at the defaults and the bounds")
+        rep.passed_checks.append(f"{vname}: finite predictions at the defaults and the bounds")
     blind = [k for k in KINDS if k in reveals and changed[k] < SENSITIVITY_RTOL]
     if undeclared:
-        rep.failures.append(f"{vehicle}: changes data it does not declare in reveals {tuple(h.reveals)}: "
+        rep.failures.append(f"{vname}: changes data it does not declare in reveals {tuple(h.reveals)}: "
                             + "; ".join(undeclared))
     if blind:
-        rep.failures.append(f"{vehicle}: declares {blind} in reveals but no value in its bounds changes them "
+        rep.failures.append(f"{vname}: declares {blind} in reveals but no value in its bounds changes them "
                             f"(largest relative change " + ", ".join(f"{k} {changed[k]:.3g}" for k in blind) + ")")
     if not undeclared and not blind:
-        rep.passed_checks.append(f"{vehicle}: declared data kinds honoured")
+        rep.passed_checks.append(f"{vname}: declared data kinds honoured")

@@ -41,7 +41,11 @@ damping, mass, inertia or geometry of the base model is wrong, bounded ×0.5 …
 Speed: band integration is one cached matrix product (:func:`~linveh.workbench.comparison.band_matrix`),
 the measured Welch PSDs are cached per run, the model side is the frequency-domain engine of
 :class:`~linveh.workbench.model.VehicleModel` (modal decomposition cached per structure,
-equivalent-linear fixed points warm-started), held-out ranking costs no evaluation.
+equivalent-linear fixed points warm-started, from solutions of the same diagnosis only:
+:func:`~linveh.workbench.model.fresh_warm_starts`), held-out ranking costs no evaluation, and
+``n_jobs`` fits a step's hypotheses in forked worker processes with the same result
+(6-run ride set, 16 hypotheses, quiet 2-core machine: 5.9 s serial, 3.5 s with ``n_jobs=2``;
+``benchmarks/bench_diagnosis.py``).
 """
 
 from __future__ import annotations
@@ -60,10 +64,10 @@ from matplotlib.figure import Figure
 from linveh.io import load_measurements
 from linveh.workbench.ambiguity import about_as_well, describe_measurement, separating_measurement
 from linveh.workbench.comparison import compare, measured_ride_psd
-from linveh.workbench.fitting import (Fitter, heldout_exact, heldout_linearized, specs_of, to_unit,
-                                      to_values)
+from linveh.workbench.fitting import (FIT_ERRORS, Fitter, heldout_exact, heldout_linearized, run_in_workers,
+                                      specs_of, to_unit, to_values)
 from linveh.workbench.hypothesis import catalog
-from linveh.workbench.model import VehicleModel
+from linveh.workbench.model import VehicleModel, fresh_warm_starts, merge_warm
 from linveh.workbench.parameters import ParameterHypothesis, is_parameter, parameter_names
 from linveh.workbench.selection import acceptance, stepwise
 from linveh.workbench.timecheck import is_amplitude_dependent, time_domain_check
@@ -557,6 +561,7 @@ class _HeldOut:
 
     def __init__(self, comp, rho_ho):
         self.cells = [dict(c, error_db=float(r / c["weight"])) for c, r in zip(comp.cells, rho_ho)]
+        self.channels = comp.channels          # the noise floors, for the verdict's floor term
 
 
 def _final_tests(final_comp, current, sigma, selected, base_tests):
@@ -577,15 +582,15 @@ def _final_tests(final_comp, current, sigma, selected, base_tests):
 def _candidate_names(mset, base, candidates, parameters, skipped):
     vehicle = mset.vehicle
     kinds = {r.kind for r in mset.runs}
-    cat = catalog()
+    cat = catalog(vehicle)
     if candidates is None:
         names = []
         for n, cls in cat.items():
             e = cls()
             if n in base.effect_names:
                 continue
-            if vehicle not in e.vehicles:
-                skipped[n] = f"does not apply to the {vehicle}"
+            if not e.applies_to(vehicle):
+                skipped[n] = f"does not apply to the {mset.vehicle_name}"
             elif not set(e.reveals) & kinds:
                 skipped[n] = f"cannot be seen in {sorted(kinds)} data (reveals {list(e.reveals)})"
             else:
@@ -606,15 +611,16 @@ def _candidate_names(mset, base, candidates, parameters, skipped):
         if n not in cat:
             raise ValueError(f"candidates: unknown effect {n!r}; known: {', '.join(sorted(cat))} "
                              "and parameter:<name>")
-        if vehicle not in cat[n]().vehicles:
-            raise ValueError(f"candidates: effect {n!r} does not apply to the {vehicle}")
+        if not cat[n]().applies_to(vehicle):
+            raise ValueError(f"candidates: effect {n!r} does not apply to the {mset.vehicle_name}")
         names.append(n)
     return names
 
 
+@fresh_warm_starts()
 def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, processing=None,
              max_selected=3, margin=MARGIN, parameters=True, rms_uncertainty_db=RMS_UNCERTAINTY_DB,
-             time_check=True) -> Diagnosis:
+             time_check=True, n_jobs=1) -> Diagnosis:
     """Rank hypotheses (effects and wrong parameters) by how much of the discrepancy each removes; select;
     test what remains against the noise.
 
@@ -641,11 +647,18 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
         Measurement uncertainty of an RMS value (dB of power) for the residual test.
     time_check : bool
         Check a selection with an amplitude-dependent effect in the time domain.
+    n_jobs : int
+        Worker processes fitting the hypotheses of a step (step 1's single fits, later steps' fits on
+        top of the selection) in parallel (forked; 1: all in this process). The result does not
+        depend on it (:func:`linveh.workbench.fitting.run_in_workers`); timings aside, the Diagnosis
+        is the same.
 
     Returns
     -------
     Diagnosis
     """
+    if isinstance(n_jobs, bool) or not isinstance(n_jobs, (int, np.integer)) or n_jobs < 1:
+        raise ValueError(f"n_jobs: expected a whole number >= 1 (worker processes), got {n_jobs!r}")
     t0 = time.perf_counter()
     say = _Progress(progress)
     mset = load_measurements(mset_or_path) if isinstance(mset_or_path, (str, Path)) else mset_or_path
@@ -654,7 +667,7 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
     kinds = {r.kind for r in mset.runs}
     skipped = {}
     names = _candidate_names(mset, base, candidates, parameters, skipped)
-    say(f"{vehicle}: {len(mset.runs)} runs ({', '.join(sorted(kinds))}); {len(names)} hypotheses")
+    say(f"{mset.vehicle_name}: {len(mset.runs)} runs ({', '.join(sorted(kinds))}); {len(names)} hypotheses")
     comp0 = compare(mset, base, processing=processing)
     D0 = comp0.overall
     if not math.isfinite(D0):
@@ -759,12 +772,63 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
         confirmed[key] = c
         return c
 
+    def fit_many(calls):
+        """``fit_set(*call)`` for each call, in ``n_jobs`` workers when more than one is new; a fit's
+        :data:`FIT_ERRORS` exception stands in its place."""
+        todo, keys = [], set()
+        for i, c in enumerate(calls):
+            key = tuple(sorted(c[0]))
+            if key not in cache and key not in keys:
+                todo.append(i)
+                keys.add(key)
+
+        def task(c):
+            n0 = fitter.nfev
+            r = copy.copy(fit_set(*c))
+            # the models go back as names and values (an effect class made at run time, e.g. a
+            # channel's calibration gain, cannot be pickled): rebuilt below exactly as fit_set builds them
+            r.model, r._base_model = None, None
+            return r, fitter.nfev - n0
+
+        done = run_in_workers([lambda c=calls[i]: task(c) for i in todo], n_jobs) if n_jobs > 1 else None
+        out = {}
+        if done is not None:
+            for i, ((status, value), warm) in zip(todo, done):
+                merge_warm(warm)
+                if status == "ok":
+                    r, nfev = value
+                    fitter.nfev += nfev
+                    model = base
+                    for nm in calls[i][0]:
+                        model = model.with_effect(nm)
+                    r._base_model, r.model = model, model.with_values(to_values(r.u, r._specs))
+                    cache[tuple(sorted(calls[i][0]))] = r
+                    out[i] = r
+                else:
+                    out[i] = value
+        results = []
+        for i, c in enumerate(calls):
+            if i in out:
+                results.append(out[i])
+                continue
+            try:
+                results.append(fit_set(*c))
+            except FIT_ERRORS as err:
+                results.append(err)
+        return results
+
     ranking = []
-    for name in names:
-        say(f"fitting {name} ...")
+    if n_jobs > 1:
+        say(f"fitting {len(names)} hypotheses in {n_jobs} worker processes ...")
+    singles = fit_many([([name], None, name) for name in names]) if n_jobs > 1 else None
+    for j, name in enumerate(names):
+        if singles is None:
+            say(f"fitting {name} ...")
         try:
-            r = fit_set([name], None, name)
-        except (ValueError, ArithmeticError, np.linalg.LinAlgError, NotImplementedError) as err:
+            r = singles[j] if singles is not None else fit_set([name], None, name)
+            if isinstance(r, Exception):
+                raise r
+        except FIT_ERRORS as err:
             skipped[name] = f"fit failed: {type(err).__name__}: {err}"
             say(f"  {name}: failed ({err})")
             continue
@@ -790,7 +854,14 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
         selected, current, steps, history = stepwise(
             ranking, lambda nm, cur: fit_set(nm, cur, nm[-1] if cur is not None and nm and nm[-1] not in
                                              cur.effects else None),
-            confirm, D0, nf, margin, max_selected, say)
+            confirm, D0, nf, margin, max_selected, say,
+            fit_many=(lambda sets, cur: fit_many([(nm, cur, nm[-1] if cur is not None and nm and nm[-1] not in
+                                                   cur.effects else None) for nm in sets]))
+            if n_jobs > 1 else None)
+        # step 1 ranked every single hypothesis by a quick (linearized) held-out estimate and confirmed the
+        # leaders exactly: the ranking shows the exact scores where they exist
+        exact1 = {t["hypothesis"] for t in steps[0]["trials"] if t.get("heldout") == "exact"} if steps else set()
+        ranking = sorted((confirm(r) if r.new in exact1 else r for r in ranking), key=lambda r: r.score)
     else:
         selected, current, history = [], None, []
         steps = [{"step": 1, "action": "add", "candidate": ranking[0].new if ranking else None,
@@ -818,7 +889,7 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
 
         try:
             tcheck = time_domain_check(mset, cur_model, final_comp, sigma, processing=processing, refit=refit,
-                                       selected=selected, margin=margin, sigma_n=nf)
+                                       selected=selected, margin=margin, sigma_n=nf, folds=folds_arr)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
             tcheck = {"summary": f"the time-domain check failed ({type(err).__name__}: {err})", "keep": selected}
         say(tcheck.get("summary", ""))
@@ -830,6 +901,10 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
             final_tests = _final_tests(final_comp, current, sigma, selected, base_tests)
             Df = final_comp.overall
             D_ho_final = current.heldout_error if current is not None else D0
+            verdict, frac = decide(base_tests, final_tests, selected, D0, Df, nf)
+        if tcheck.get("model") is not None:    # refitted in the time domain: its values, comparison and tests
+            cur_model, final_comp, final_tests = tcheck.pop("model"), tcheck.pop("comparison"), tcheck.pop("tests")
+            Df, D_ho_final = final_comp.overall, tcheck["refit"]["heldout_score_db"]
             verdict, frac = decide(base_tests, final_tests, selected, D0, Df, nf)
 
     # ambiguity: trials of an accepted step that the rule cannot tell from the winner
@@ -862,6 +937,7 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
     uncertainty = {}
     if current is not None:
         uncertainty = dict(current._ident_full)
+        uncertainty.update((tcheck or {}).pop("uncertainty", {}))
 
     step_models = [("baseline", base)]
     acc = [s for s in steps if s["action"] == "add" and s["accepted"] and s["candidate"] in selected]
@@ -885,7 +961,7 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
                      f"stated RMS uncertainty {rms_uncertainty_db:g} dB")
     el = time.perf_counter() - t0
     say(f"done in {el:.1f} s ({fitter.nfev} model comparisons); selected: {selected or 'nothing'}; verdict {verdict}")
-    return Diagnosis(vehicle=vehicle, baseline_error=D0, ranking=ranking, selected=selected,
+    return Diagnosis(vehicle=mset.vehicle_name, baseline_error=D0, ranking=ranking, selected=selected,
                      final_error=float(Df), final_heldout_error=float(D_ho_final),
                      heldout_scheme=scheme, improvement_basis=basis, noise_floor_db=nf, n_cells=n,
                      steps=steps, time_s=el, set_path=str(getattr(mset, "path", "") or ""),

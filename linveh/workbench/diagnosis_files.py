@@ -29,7 +29,8 @@ def report_folder(outdir, force=False, option="--report") -> OwnedFolder:
     return OwnedFolder(outdir, MARKER, _TOOL, force=force, option=option).check()
 
 
-def run_cli(path, json_out=None, report_out=None, force=False, progress=True, candidates=None, echo=True):
+def run_cli(path, json_out=None, report_out=None, force=False, progress=True, candidates=None, echo=True,
+            n_jobs=1):
     """``linveh diagnose DIR [--json OUT] [--report OUTDIR]``.
 
     Parameters
@@ -51,6 +52,9 @@ def run_cli(path, json_out=None, report_out=None, force=False, progress=True, ca
         Effect names to try (default all applicable).
     echo : bool
         Print the text report on stdout.
+    n_jobs : int
+        Worker processes for the candidate fits (:func:`~linveh.workbench.diagnosis.diagnose`; the
+        result does not depend on it).
 
     Returns
     -------
@@ -64,7 +68,7 @@ def run_cli(path, json_out=None, report_out=None, force=False, progress=True, ca
     if json_out is not None:
         json_out = check_file(json_out, "--json", force=force)
     folder = report_folder(report_out, force=force) if report_out is not None else None
-    d = diagnose(path, candidates=candidates, progress=progress)
+    d = diagnose(path, candidates=candidates, progress=progress, n_jobs=n_jobs)
     if json_out is not None:
         write_file(json_out, d.to_json())
     if folder is not None:

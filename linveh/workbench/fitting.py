@@ -28,14 +28,22 @@ in-sample error could still beat it are confirmed by exact refits (:mod:`linveh.
 from __future__ import annotations
 
 import math
+import multiprocessing as mp
+import pickle
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 from scipy.optimize import least_squares
 
 from linveh.workbench.comparison import residual_vector
+from linveh.workbench.model import warm_entries_since, warm_snapshot
 
 __all__ = ["Fitter", "specs_of", "to_values", "to_unit", "heldout_linearized", "heldout_exact",
-           "BAD_RESIDUAL_DB"]
+           "BAD_RESIDUAL_DB", "FIT_ERRORS", "run_in_workers"]
+
+#: Errors of one hypothesis's fit that skip that hypothesis (any other error propagates).
+FIT_ERRORS = (ValueError, ArithmeticError, np.linalg.LinAlgError, NotImplementedError)
 
 #: Residual (dB) given to every cell when a model cannot be evaluated at a trial point.
 BAD_RESIDUAL_DB = 60.0
@@ -250,3 +258,54 @@ def heldout_exact(fitter, model, specs, u, folds, fold_ids):
         ho[test] = full_f[test]
         fold_u[fid] = uf
     return ho, fold_u
+
+
+# ----------------------------------------------------------------------------- worker processes
+_TASKS = None          # the callables of run_in_workers, inherited by its forked workers
+
+
+def _run_task(i):
+    """Worker side of :func:`run_in_workers`: ``(("ok", value) | ("error", exception), warm entries)``."""
+    snap = warm_snapshot()
+    try:
+        out = ("ok", _TASKS[i]())
+    except FIT_ERRORS as err:
+        out = ("error", err)
+    return out, warm_entries_since(snap)
+
+
+def run_in_workers(tasks, n_jobs):
+    """Call each of ``tasks`` (callables without arguments) in ``n_jobs`` forked worker processes.
+
+    Each worker starts as a copy of this process (fork: the caller's caches, selection and warm
+    starts), calls its tasks and sends back the value (or the :data:`FIT_ERRORS` exception it raised)
+    with the equivalent-linear warm starts it added (:func:`linveh.workbench.model.warm_entries_since`),
+    which the caller merges. For tasks that touch disjoint warm-start keys (the fits of different
+    hypotheses: one key per composition of effects and road condition) the values are then the ones a
+    serial loop gives, to the last bit.
+
+    Parameters
+    ----------
+    tasks : list of callable
+    n_jobs : int
+        Worker processes (>= 2; at most one per task).
+
+    Returns
+    -------
+    list of ((status, value), dict) or None
+        Per task; None when worker processes are not available here (no ``fork`` start method) or a
+        value could not be sent back (an effect class defined inside a function cannot be pickled):
+        the caller then runs the tasks itself.
+    """
+    global _TASKS
+    if "fork" not in mp.get_all_start_methods() or len(tasks) < 2 or n_jobs < 2:
+        return None
+    _TASKS = list(tasks)
+    try:
+        with ProcessPoolExecutor(max_workers=min(int(n_jobs), len(tasks)),
+                                 mp_context=mp.get_context("fork")) as pool:
+            return list(pool.map(_run_task, range(len(tasks))))
+    except (pickle.PicklingError, AttributeError, TypeError, BrokenProcessPool):
+        return None
+    finally:
+        _TASKS = None

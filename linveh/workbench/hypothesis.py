@@ -14,7 +14,7 @@ hook                         meaning
                              mass: the parameter hypotheses of :mod:`linveh.workbench.parameters`)
 ``modify_structure``         a linear change of the :class:`~linveh.models.VehicleStructure`
 ``input_gain``               gain F(Ω) on every tire's elevation (Ω in cycles/ft)
-``coherence``                left/right coherency γ (truck); ``None`` = no opinion
+``coherence``                coherency γ between the tracks (vehicles with two or more); ``None`` = no opinion
 ``soil``                     the linearized soil under the tires of a surface
 ``equivalent_linear``        amplitude-dependent suspension stiffness/damping increments
 ``extra_psd``                an additional input path added to the output PSDs
@@ -24,6 +24,17 @@ hook                         meaning
                              channel (PSD × |H|², RMS of that PSD, shake gain × |H|), never on the road
 ``nonlinear_options``        keyword arguments for ``linveh.nonlinear.core.run`` / shake simulation
 ===========================  ===================================================
+
+Which vehicles an effect applies to is decided by the vehicle's *features*, never by its name:
+an effect declares what it needs (``requires``: names of :data:`FEATURES`, e.g. ``"two_tracks"``
+for a left/right coherency, ``"hitch"`` for the trailer's hitch coupling; ``requires_channels``:
+output channels it acts on) and :meth:`Effect.applies_to` asks the
+:class:`~linveh.vehicles.Vehicle` (:func:`linveh.vehicles.get_vehicle`). Effects that come in one
+variant per channel (``channel_gain:<channel>``) are a *family* (:func:`register_family`): the
+variants of a vehicle's channels are made when :func:`catalog` is asked for that vehicle (or
+:func:`get` for that name). ``Effect.vehicles`` remains as a compatibility view: the seed's two
+vehicles (``"trailer"``, ``"truck"``) the effect applies to (a user's effect may still set it to
+a tuple of vehicle names, which then restricts it to those names).
 
 The composed model that runs the hooks is :class:`linveh.workbench.model.VehicleModel`.
 """
@@ -37,20 +48,41 @@ import numpy as np
 
 from linveh.params import ParameterSet
 
-__all__ = ["Effect", "catalog", "get", "register", "SEED_BAND_HZ", "INTERNAL_PREFIX", "CHANNELS"]
+__all__ = ["Effect", "catalog", "get", "register", "register_family", "SEED_BAND_HZ", "INTERNAL_PREFIX",
+           "CHANNELS", "FEATURES", "SEED_VEHICLES", "vehicle_of"]
 
 #: The seed's analysis band, 2 to 200 rad/s (Appendix C), Hz.
 SEED_BAND_HZ = (0.318, 31.8)
 #: Prefix of internal (non-suspension) elements added to ``susp`` by the soil linearization.
 INTERNAL_PREFIX = "tire_"
-#: Seed output channels per vehicle.
+#: Seed output channels per vehicle (compatibility table for the seed's two vehicles; every other
+#: vehicle's channels are ``linveh.vehicles.get_vehicle(v).channels``).
 CHANNELS = {"trailer": ("bounce", "pitch", "wheel"), "truck": ("bounce", "pitch", "roll")}
+#: The seed's two vehicles: what the compatibility view ``Effect.vehicles`` lists.
+SEED_VEHICLES = ("trailer", "truck")
+#: Vehicle features an effect may require (``Effect.requires``): name -> (test on a
+#: :class:`~linveh.vehicles.Vehicle`, what it means).
+FEATURES = {
+    "two_tracks": (lambda v: v.n_tracks >= 2, "two or more tracks (a left/right input pair)"),
+    "hitch": (lambda v: bool(v.hitch), "a fixed hitch (the description's [features] hitch = true)"),
+    "soil_tire": (lambda v: v.soil_tire is not None,
+                  "the tire data of the seed-soil derivation (the description's [soil] table)"),
+}
 #: Modules of the built-in catalog under :mod:`linveh.workbench.effects` (one effect each).
 BUILTIN_EFFECTS = ("suspension_friction", "tire_envelopment", "lane_coherence", "input_scale",
                    "bump_stop", "soil_compliance", "hitch_coupling", "constant_q_processing",
                    "sensor_lowpass", "channel_gain")
 
 _REGISTRY: dict = {}
+#: Families of effects with one variant per vehicle item: prefix -> (factory(suffix) -> class or None,
+#: members(vehicle) -> iterable of suffixes).
+_FAMILIES: dict = {}
+
+
+def vehicle_of(vehicle):
+    """The :class:`~linveh.vehicles.Vehicle` of ``vehicle`` (anything :func:`linveh.vehicles.get_vehicle` takes)."""
+    from linveh.vehicles import get_vehicle
+    return get_vehicle(vehicle)
 
 
 # ----------------------------------------------------------------------------- registry
@@ -64,23 +96,106 @@ def register(cls):
     return cls
 
 
+def register_family(prefix, factory, members):
+    """Register a family of effects named ``<prefix><suffix>`` (e.g. ``channel_gain:`` + a channel).
+
+    Parameters
+    ----------
+    prefix : str
+        Name prefix, ending in ``":"``.
+    factory : callable
+        ``factory(suffix)`` -> the registered Effect subclass of that member (or None when the
+        suffix names no member).
+    members : callable
+        ``members(vehicle)`` -> the suffixes a :class:`~linveh.vehicles.Vehicle` has (its channels).
+    """
+    if not (isinstance(prefix, str) and prefix.endswith(":") and len(prefix) > 1):
+        raise ValueError(f"register_family: prefix must be a name ending in ':', got {prefix!r}")
+    _FAMILIES[prefix] = (factory, members)
+
+
 def _load_catalog():
     for mod in BUILTIN_EFFECTS:
         importlib.import_module(f"linveh.workbench.effects.{mod}")
 
 
-def catalog() -> dict:
-    """All known effects: ``name -> Effect subclass`` (the built-in catalog plus registered user effects)."""
+def catalog(vehicle=None) -> dict:
+    """All known effects: ``name -> Effect subclass`` (the built-in catalog plus registered user effects).
+
+    Parameters
+    ----------
+    vehicle : optional
+        A vehicle (anything :func:`linveh.vehicles.get_vehicle` takes): the family members of its
+        items are added first (``channel_gain:seat`` for a vehicle with a ``seat`` channel). The
+        catalog is not filtered: ask :meth:`Effect.applies_to` which effects apply.
+    """
     _load_catalog()
+    if vehicle is not None:
+        v = vehicle_of(vehicle)
+        for prefix, (factory, members) in _FAMILIES.items():
+            for suffix in members(v):
+                if prefix + suffix not in _REGISTRY:
+                    factory(suffix)
     return dict(_REGISTRY)
 
 
 def get(name):
-    """The effect class called ``name`` (``ValueError`` naming the known ones otherwise)."""
+    """The effect class called ``name`` (``ValueError`` naming the known ones otherwise).
+
+    A family member (``channel_gain:<channel>``) is made on first use.
+    """
     cat = catalog()
+    if name not in cat and isinstance(name, str):
+        for prefix, (factory, _) in _FAMILIES.items():
+            suffix = name[len(prefix):]
+            if name.startswith(prefix) and suffix.isidentifier():
+                cls = factory(suffix)
+                if cls is not None:
+                    return cls
     if name not in cat:
         raise ValueError(f"effect: unknown effect {name!r}; known: {', '.join(sorted(cat))}")
     return cat[name]
+
+
+class _SeedVehicles:
+    """``Effect.vehicles``: the seed's vehicles (:data:`SEED_VEHICLES`) the effect applies to.
+
+    A compatibility view for code written before vehicles were descriptions; applicability is
+    :meth:`Effect.applies_to` (by features). A subclass or an instance may set ``vehicles`` to a
+    tuple of vehicle names, which then restricts the effect to those names.
+    """
+
+    def __get__(self, obj, cls):
+        if obj is None:
+            return tuple(v for v in SEED_VEHICLES if _applies(cls, v))
+        return tuple(v for v in SEED_VEHICLES if obj.applies_to(v))
+
+
+def _declared_vehicles(h):
+    """The names a user's effect restricts itself to (``vehicles = (...)``), or None."""
+    inst = getattr(h, "__dict__", {}) if not isinstance(h, type) else {}
+    if "vehicles" in inst:
+        return tuple(inst["vehicles"])
+    for klass in (h if isinstance(h, type) else type(h)).__mro__:
+        if "vehicles" in klass.__dict__:
+            val = klass.__dict__["vehicles"]
+            return None if isinstance(val, _SeedVehicles) else tuple(val)
+    return None
+
+
+def _applies(h, vehicle):
+    """Whether effect (class or instance) ``h`` applies to ``vehicle`` (features, channels, declared names)."""
+    v = vehicle_of(vehicle)
+    names = _declared_vehicles(h)
+    if names is not None and v.name not in names:
+        return False
+    for feat in getattr(h, "requires", ()):
+        if feat not in FEATURES:
+            raise ValueError(f"effect {getattr(h, 'name', h)!r}: requires unknown feature {feat!r}; "
+                             f"known: {', '.join(FEATURES)}")
+        if not FEATURES[feat][0](v):
+            return False
+    return all(c in v.channels for c in getattr(h, "requires_channels", ()))
 
 
 # ----------------------------------------------------------------------------- Effect
@@ -93,8 +208,13 @@ class Effect:
         Registry name, e.g. ``"suspension_friction"``.
     reveals : tuple of str
         Data kinds that can reveal the effect: ``"psd"``, ``"ride"``, ``"rms"``, ``"shake"``.
+    requires : tuple of str
+        Vehicle features the effect needs (names of :data:`FEATURES`; default none: every vehicle).
+    requires_channels : tuple of str
+        Output channels the effect acts on (the vehicle must have them; default none).
     vehicles : tuple of str
-        Vehicles the effect applies to.
+        Compatibility view (read-only unless a user's effect sets it): the seed vehicles the effect
+        applies to; see :meth:`applies_to`.
     log_params : tuple of str
         Parameters fitted on a logarithmic scale (positive, wide ranges).
 
@@ -107,7 +227,9 @@ class Effect:
 
     name: str = ""
     reveals: tuple = ()
-    vehicles: tuple = ("trailer", "truck")
+    requires: tuple = ()
+    requires_channels: tuple = ()
+    vehicles = _SeedVehicles()
     log_params: tuple = ()
     #: One line on what the effect is, for tables.
     summary: str = ""
@@ -153,9 +275,17 @@ class Effect:
             out[k] = x
         return out
 
+    def applies_to(self, vehicle) -> bool:
+        """Whether the effect can act on ``vehicle`` (a name, description path, Vehicle, ...).
+
+        Decided by the vehicle's features (:attr:`requires`, :attr:`requires_channels`), and by the
+        names of ``vehicles`` where a user's effect sets it.
+        """
+        return _applies(self, vehicle)
+
     def applies(self, vehicle, kinds=None) -> bool:
         """Whether the effect can act on ``vehicle`` and be seen in data of ``kinds`` (iterable)."""
-        if vehicle not in self.vehicles:
+        if not self.applies_to(vehicle):
             return False
         return kinds is None or bool(set(kinds) & set(self.reveals))
 
@@ -235,7 +365,7 @@ class Effect:
         p : dict
             Effect parameter values.
         channel : str
-            Output channel (``"bounce"``, ``"pitch"``, ``"wheel"`` | ``"roll"``).
+            Output channel (one of the vehicle's channels, e.g. ``"bounce"``, ``"pitch"``).
         f_hz : ndarray
             Frequencies (Hz), > 0.
 

@@ -36,6 +36,7 @@ Roberts & Spanos (1990) *Random Vibration and Statistical Linearization*.
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 from dataclasses import replace as _dc_replace
 
 import numpy as np
@@ -43,7 +44,7 @@ import numpy as np
 from linveh import models
 from linveh._validate import positive
 from linveh.frequency import predict_psd, predict_rms
-from linveh.io.manifest import SOIL_KEYS
+from linveh.io.manifest import SOIL_KEYS, set_vehicle
 from linveh.params import ParameterSet
 from linveh.data.seed_values import TABLE_2
 from linveh.nonlinear.soil import SoilParams
@@ -51,19 +52,56 @@ from linveh.shake.sequence import tire_name
 from linveh.terrain.input_spectrum import cached_profile_spectrum
 from linveh.units import G_IN_S2
 from linveh.workbench.effects.constant_q_processing import constant_q_smooth
-from linveh.workbench.hypothesis import (CHANNELS, INTERNAL_PREFIX, SEED_BAND_HZ, Effect, catalog, get,
-                                         register)
+from linveh.workbench.hypothesis import (CHANNELS, INTERNAL_PREFIX, SEED_BAND_HZ, Effect, catalog, get,  # noqa: F401
+                                         register, vehicle_of)                  # (CHANNELS: compatibility)
 from linveh.workbench.parameters import is_parameter, parameter_hypothesis
 
 __all__ = ["VehicleModel", "SEED_BAND_HZ", "with_series_soil", "seed_soil", "INTERNAL_PREFIX",
-           "Effect", "catalog", "get", "register"]
+           "fresh_warm_starts", "Effect", "catalog", "get", "register"]
 
 #: Frequency grid of the response-level (RMS) integrals of the equivalent linearization, Hz.
 _LEVEL_GRID_HZ = np.geomspace(0.05, 80.0, 200)
 _SUSP_OUT = "_susp_acc_"
 #: Warm starts of the equivalent-linear fixed points (the last solution per case); results do not
-#: depend on it beyond the fixed point's tolerance.
+#: depend on it beyond the fixed point's tolerance (:func:`fresh_warm_starts` scopes it).
 _WARM: dict = {}
+#: Entries of the process-wide warm-start store before it is emptied (None: no limit, inside
+#: :func:`fresh_warm_starts`, whose store lives only as long as its block).
+_WARM_LIMIT = 512
+
+
+@contextmanager
+def fresh_warm_starts():
+    """Within the block (or the decorated call), equivalent-linear fixed points warm-start only from
+    solutions found inside it: an empty store on entry, the previous one restored on exit.
+
+    :func:`linveh.workbench.diagnosis.diagnose` runs in one, so a diagnosis does not depend on what
+    was computed before it in the process (a report's parallel work items, a test session's order),
+    and the warm starts of its hypotheses (one key per composition of effects and road condition)
+    can be computed in worker processes and merged (:func:`warm_entries_since`, :func:`merge_warm`).
+    """
+    global _WARM, _WARM_LIMIT
+    saved, saved_limit = _WARM, _WARM_LIMIT
+    _WARM, _WARM_LIMIT = {}, None
+    try:
+        yield
+    finally:
+        _WARM, _WARM_LIMIT = saved, saved_limit
+
+
+def warm_snapshot() -> dict:
+    """A shallow copy of the current warm-start store (for :func:`warm_entries_since`)."""
+    return dict(_WARM)
+
+
+def warm_entries_since(snapshot) -> dict:
+    """Warm-start entries added or replaced since ``snapshot`` (:func:`warm_snapshot`)."""
+    return {k: v for k, v in _WARM.items() if snapshot.get(k) is not v}
+
+
+def merge_warm(entries):
+    """Put warm-start entries computed elsewhere (a worker process) into the current store."""
+    _WARM.update(entries)
 
 
 # ----------------------------------------------------------------------------- soil
@@ -80,8 +118,8 @@ def seed_soil(vehicle) -> dict:
         ``k_lb_in`` = consolidation rate P (lb/in), ``c_lb_s_in`` = radiation damping
         C_s (lb·s/in), ``m_e_lb_s2_in`` = effective soil mass (lb·s²/in).
     """
-    if vehicle in ("trailer", "truck"):
-        sp = SoilParams.from_seed(vehicle)
+    if vehicle_of(vehicle).soil_tire is not None or not (isinstance(vehicle, str) and vehicle in TABLE_2):
+        sp = SoilParams.from_seed(vehicle)          # any vehicle with soil tire data (named error otherwise)
         return {"k_lb_in": float(sp.P), "c_lb_s_in": float(sp.c_s), "m_e_lb_s2_in": float(sp.m_e)}
     if vehicle not in TABLE_2:
         raise ValueError(f"soil 'seed': no seed soil values for vehicle {vehicle!r} (known: {sorted(TABLE_2)})")
@@ -99,7 +137,7 @@ def _surface_soil(soil, vehicle):
             raise ValueError(f"surface soil: expected 'seed' or an object of soil parameters, got {soil!r}")
         return seed_soil(vehicle)
     if isinstance(soil, dict):
-        base = seed_soil(vehicle) if vehicle in ("trailer", "truck") else {}
+        base = seed_soil(vehicle) if vehicle_of(vehicle).soil_tire is not None else {}
         known = [n for names in SOIL_KEYS.values() for n in names]
         unknown = sorted(str(k) for k in soil if k not in known)
         if unknown:
@@ -278,8 +316,9 @@ class VehicleModel:
 
     Parameters
     ----------
-    vehicle : {"trailer", "truck"}
-        Seed vehicle (:func:`linveh.models.structure`).
+    vehicle : str, Path, VehicleDescription or Vehicle
+        Any vehicle :func:`linveh.vehicles.get_vehicle` takes (``"trailer"``, ``"truck"``, a shipped
+        name, a description file); kept as its name when shipped (:func:`linveh.io.manifest.set_vehicle`).
     params : ParameterSet or dict, optional
         Vehicle parameters (a dict gives changes to :func:`linveh.models.default_params`).
     effects : iterable
@@ -294,9 +333,8 @@ class VehicleModel:
     """
 
     def __init__(self, vehicle, params=None, effects=()):
-        if vehicle not in CHANNELS:
-            raise ValueError(f"vehicle: expected 'trailer' or 'truck', got {vehicle!r}")
-        self.vehicle = vehicle
+        self.vehicle = set_vehicle(vehicle)
+        self.spec = vehicle_of(self.vehicle)
         if isinstance(params, dict):
             params = models.default_params(vehicle).replace(**params)
         self.vehicle_params = params
@@ -323,8 +361,9 @@ class VehicleModel:
             e = e()
         if not isinstance(e, Effect):
             raise ValueError(f"effect: expected an Effect, an Effect subclass or a name, got {e!r}")
-        if self.vehicle not in e.vehicles:
-            raise ValueError(f"effect {e.name!r} does not apply to the {self.vehicle} (vehicles {e.vehicles})")
+        if not e.applies_to(self.vehicle):
+            raise ValueError(f"effect {e.name!r} does not apply to the {self.spec.name} (it requires "
+                             f"{tuple(e.requires) + tuple(e.requires_channels) or e.vehicles})")
         return e, e.check_values(values)
 
     # composition --------------------------------------------------------------
@@ -369,11 +408,12 @@ class VehicleModel:
         for e, vals in self._effects:
             for name, p in e.params().items():
                 out.append(_dc_replace(p, name=f"{e.name}.{name}", value=vals[name]))
-        return ParameterSet(out, name=f"{self.vehicle}+{'+'.join(self.effect_names) or 'base'}")
+        return ParameterSet(out, name=f"{self.spec.name}+{'+'.join(self.effect_names) or 'base'}")
 
     def __repr__(self):
         parts = [f"{e.name}({', '.join(f'{k}={v:g}' for k, v in vals.items())})" for e, vals in self._effects]
-        return f"VehicleModel({self.vehicle!r}{', ' if parts else ''}{', '.join(parts)})"
+        veh = self.vehicle if isinstance(self.vehicle, str) else self.spec.name
+        return f"VehicleModel({veh!r}{', ' if parts else ''}{', '.join(parts)})"
 
     # save / load (linveh.workbench.model_json) ------------------------------------
     def to_json(self, path, overwrite=False):
@@ -513,7 +553,7 @@ class VehicleModel:
             prev = (ell, g)
             ell = ell + step
         dk, dc = increments(ell)
-        if len(_WARM) > 512:
+        if _WARM_LIMIT is not None and len(_WARM) > _WARM_LIMIT:
             _WARM.clear()
         _WARM[wkey] = ell.copy()
         info.update(dk_lb_in=dk.tolist(), dc_lb_s_in=dc.tolist(), susp_rms_in=np.exp(ell[:ns]).tolist(),
@@ -573,7 +613,7 @@ class VehicleModel:
         else:
             fg = f
         r = predict_psd(C, speed, structure=s, f_hz=fg, coherence=coh, input_filter=filt)
-        psd = {ch: np.array(r.psd[ch]) for ch in CHANNELS[self.vehicle] if ch in r.psd}
+        psd = {ch: np.array(r.psd[ch]) for ch in self.spec.channels if ch in r.psd}
         for e, v in self._effects:
             psd = e.extra_psd(self, v, surface, speed, fg, psd)
         psd = self._channel_chain(psd, fg)
@@ -632,7 +672,7 @@ class VehicleModel:
         s, filt, coh = self._linear_parts(surface)
         s, _ = self._equivalent_random(s, C, speed, filt, coh)
         r = predict_rms(C, speed, coherence=coh, band_hz=band_hz, structure=s, input_filter=filt)
-        return {ch: float(r[ch]) for ch in CHANNELS[self.vehicle] if ch in r}
+        return {ch: float(r[ch]) for ch in self.spec.channels if ch in r}
 
     def _rms_fast_path_ok(self) -> bool:
         """Whether :meth:`predict_rms` can use :func:`linveh.frequency.predict_rms` (no ``extra_psd`` or
@@ -710,16 +750,16 @@ class VehicleModel:
         chans = [str(c) for c in d["channel"]]
         for i, c in enumerate(chans):
             if c not in s.outputs:
-                raise ValueError(f"rows: row {i} channel {c!r} is not an output of the {self.vehicle} "
-                                 f"({list(CHANNELS[self.vehicle])})")
+                raise ValueError(f"rows: row {i} channel {c!r} is not an output of the {self.spec.name} "
+                                 f"({list(self.spec.channels)})")
         tires = []
         for i, x in enumerate(d["input"]):
             try:
-                t = tire_name(str(x))
+                t = tire_name(str(x), self.vehicle)
             except ValueError as err:
                 raise ValueError(f"rows: row {i}: {err}") from None
             if t not in s.tires:
-                raise ValueError(f"rows: row {i} input {x!r} is not a tire of the {self.vehicle} {list(s.tires)}")
+                raise ValueError(f"rows: row {i} input {x!r} is not a tire of the {self.spec.name} {list(s.tires)}")
             tires.append(s.tires.index(t))
         tires = np.asarray(tires)
         f = d["freq_hz"]
@@ -753,31 +793,44 @@ def _sine_response(s, w, tires, amp, nl, tol=1e-5, max_iter=80):
     dk = np.zeros((nr, ns))
     dc = np.zeros((nr, ns))
     x_amp = None
+    # loop invariants (the same elementwise operations as inline, so the same numbers to the last bit)
+    w2M = (w ** 2)[:, None, None] * M[None]
+    jw = 1j * w[:, None, None]
+    rhs = b[:, :, None]
+    Kt3, Ct3 = Kt[None], Ct[None]
+    w_col = w[:, None]
+    omega = np.broadcast_to(w_col, (nr, ns))
+    amp_col = amp[:, None]
+    ST = S.T
 
     def solve(dk, dc):
         ks = ks0[None] + dk
         cs = cs0[None] + dc
-        K = np.einsum("si,rs,sj->rij", S, ks, S) + Kt[None]
-        C = np.einsum("si,rs,sj->rij", S, cs, S) + Ct[None]
-        Z = K - (w ** 2)[:, None, None] * M[None] + 1j * w[:, None, None] * C
-        return np.linalg.solve(Z, b[:, :, None])[:, :, 0]
+        K = np.einsum("si,rs,sj->rij", S, ks, S) + Kt3
+        C = np.einsum("si,rs,sj->rij", S, cs, S) + Ct3
+        Z = K - w2M + jw * C
+        return np.linalg.solve(Z, rhs)[:, :, 0]
+
+    def as_rows(x):
+        x = np.asarray(x, float)
+        return x if x.shape == (nr, ns) else np.broadcast_to(x, (nr, ns))
 
     q = solve(dk, dc)
     if not nl:
         return q
     for it in range(max_iter):
-        xa_new = np.abs(q @ S.T) * amp[:, None]                                  # (nr, ns) in
+        xa_new = np.abs(q @ ST) * amp_col                                        # (nr, ns) in
         x_amp = xa_new if x_amp is None else np.sqrt(x_amp * np.maximum(xa_new, 1e-15))
         level = {"kind": "sine", "susp_amp_in": np.maximum(x_amp, 1e-12),
-                 "susp_rate_amp_in_s": np.maximum(x_amp * w[:, None], 1e-12),
-                 "omega_rad_s": np.broadcast_to(w[:, None], (nr, ns))}
+                 "susp_rate_amp_in_s": np.maximum(x_amp * w_col, 1e-12),
+                 "omega_rad_s": omega}
         ndk = np.zeros((nr, ns))
         ndc = np.zeros((nr, ns))
         for e, v in nl:
             res = e.equivalent_linear(s, v, level)
             if res is not None:
-                ndk = ndk + np.broadcast_to(np.asarray(res[0], float), (nr, ns))
-                ndc = ndc + np.broadcast_to(np.asarray(res[1], float), (nr, ns))
+                ndk = ndk + as_rows(res[0])
+                ndc = ndc + as_rows(res[1])
         change = max(np.max(np.abs(ndk - dk) / (np.abs(ks0) + np.abs(ndk) + 1e-9)),
                      np.max(np.abs(ndc - dc) / (np.abs(cs0) + np.abs(ndc) + 1e-9)))
         dk, dc = ndk, ndc

@@ -3,11 +3,14 @@
 Format (version 1)::
 
     {"format": "linveh.VehicleModel", "version": 1,
-     "vehicle": "trailer",
+     "vehicle": "trailer",                           # or the vehicle's description (an object)
      "params": null | <ParameterSet.to_dict()>,      # the vehicle parameters (null = the seed's)
      "effects": [{"name": "tire_envelopment", "values": {"length_in": 8.0}}, ...]}
 
-Effects are stored by name with their parameter values, in composition order, and
+The vehicle is a shipped vehicle's name, or, for any other vehicle, its description
+(:meth:`linveh.vehicles.VehicleDescription.to_dict`, the same keys as a description file), so
+that the file is complete without the description file it came from. Effects are stored by
+name with their parameter values, in composition order, and
 rebuilt from the catalog (:func:`linveh.workbench.catalog`; a user's effect must be
 registered with :func:`linveh.workbench.register` before loading) or, for
 ``parameter:<name>`` hypotheses, from the vehicle. Every problem of a file raises
@@ -48,7 +51,15 @@ def model_to_dict(model) -> dict:
                 raise ValueError(f"model: effect {e.name!r} value {k} = {v!r} is not a finite number")
         effects.append({"name": e.name, "values": {k: float(v) for k, v in vals.items()}})
     params = model.vehicle_params
-    return {"format": FORMAT, "version": VERSION, "vehicle": model.vehicle,
+    if isinstance(model.vehicle, str):
+        vehicle = model.vehicle
+    else:
+        desc = getattr(model.vehicle, "description", None)
+        if desc is None:
+            raise ValueError(f"model: its vehicle {model.vehicle.name!r} has no description (built from a "
+                             "structure only) and cannot be saved")
+        vehicle = desc.to_dict()
+    return {"format": FORMAT, "version": VERSION, "vehicle": vehicle,
             "params": None if params is None else params.to_dict(), "effects": effects}
 
 
@@ -81,8 +92,18 @@ def model_from_dict(d, origin="<dict>"):
         if not isinstance(item, dict) or set(item) != {"name", "values"} or not isinstance(item["values"], dict):
             raise ModelFileError(f"{where}: expected {{\"name\": ..., \"values\": {{...}}}}, got {item!r}")
         effs.append((item["name"], item["values"]))
+    vehicle = d["vehicle"]
+    if isinstance(vehicle, dict):
+        from linveh.vehicles.description import VehicleDescription
+        try:
+            vehicle = VehicleDescription.from_dict(vehicle, source=f"{origin}: vehicle")
+        except ValueError as err:
+            raise ModelFileError(str(err)) from None
+    elif not isinstance(vehicle, str):
+        raise ModelFileError(f"{origin}: vehicle: expected a shipped vehicle's name or a vehicle description "
+                             f"(an object), got {type(vehicle).__name__}")
     try:
-        model = VehicleModel(d["vehicle"], params, [])
+        model = VehicleModel(vehicle, params, [])
         for i, (name, values) in enumerate(effs):
             try:
                 model = model.with_effect(name, **values)

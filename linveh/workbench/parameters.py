@@ -11,9 +11,12 @@ halving and doubling are equally far from the start). It is an
 :class:`~linveh.workbench.hypothesis.Effect` whose only hook is ``modify_params``, so it is
 fitted, scored, ranked and checked exactly like an effect (a user's own included).
 
-Which parameters (:func:`parameter_names`): every stiffness, damping, mass and inertia of
-:func:`linveh.models.default_params` with a non-zero value, and the geometry that changes the
-response:
+Which parameters (:func:`parameter_names`): those the vehicle's description marks
+identifiable (:attr:`linveh.vehicles.Vehicle.identifiable`, the parameter flag
+``identify = true``) that have a positive finite value in the base model's parameters. No
+vehicle is named here: any vehicle of :func:`linveh.vehicles.get_vehicle` has its own list.
+For the seed's two vehicles the lists are every stiffness, damping, mass and inertia with a
+non-zero value, and the geometry that changes the response:
 
 * trailer: ``m_body, m_wheel, k_susp, c_susp, k_tire, c_tire``. Not ``I_body`` (0: the
   2-dof trailer has no pitch inertia) nor ``hitch_arm`` (it only divides the bounce
@@ -23,9 +26,12 @@ response:
   right, as the model ties them), ``k_tire``, ``c_tire`` (one value for the four tires, as in
   the model), the spring spacings ``s_front, s_rear`` and ``tire_half_track`` (roll), and
   ``a``: the c.g. position, with ``b`` tied so that the wheelbase ``a + b`` is unchanged
-  (bounded so that ``b`` stays ≥ 10 % of the wheelbase).
+  (bounded so that ``b`` stays ≥ 10 % of the wheelbase). The same tie holds for any vehicle
+  whose parameters are named ``a`` and ``b`` (c.g. behind the front axle, rear axle behind the
+  c.g.).
 
-A fitted value reads in words as "tire stiffness 1,190 lb/in instead of 915 (+30 %)"
+A parameter's words in the report are :data:`WORDS` for the seed's names, else the
+description's ``description`` of the parameter, else its name. A fitted value reads in words as "tire stiffness 1,190 lb/in instead of 915 (+30 %)"
 (:meth:`ParameterHypothesis.describe`).
 """
 
@@ -33,9 +39,8 @@ from __future__ import annotations
 
 import math
 
-from linveh import models
 from linveh.params import Parameter, ParameterSet
-from linveh.workbench.hypothesis import Effect
+from linveh.workbench.hypothesis import Effect, vehicle_of
 
 __all__ = ["ParameterHypothesis", "parameter_names", "parameter_hypotheses", "parameter_hypothesis",
            "PREFIX", "is_parameter", "WORDS"]
@@ -58,12 +63,6 @@ WORDS = {
     "tire_half_track": "tire half-track",
 }
 
-_CANDIDATES = {
-    "trailer": ("m_body", "m_wheel", "k_susp", "c_susp", "k_tire", "c_tire"),
-    "truck": ("m_body", "I_pitch", "I_roll", "m_axle_front", "m_axle_rear", "I_axle_front", "I_axle_rear",
-              "k_susp_front", "k_susp_rear", "c_susp_front", "c_susp_rear", "k_tire", "c_tire",
-              "s_front", "s_rear", "a", "tire_half_track"),
-}
 
 
 def is_parameter(name) -> bool:
@@ -76,20 +75,21 @@ def parameter_names(vehicle, params=None):
 
     Parameters
     ----------
-    vehicle : {"trailer", "truck"}
+    vehicle : str, Path, Vehicle, ...
+        Anything :func:`linveh.vehicles.get_vehicle` takes (a shipped name, a description file).
     params : ParameterSet, optional
-        The base model's parameters (default :func:`linveh.models.default_params`); names
+        The base model's parameters (default the vehicle's ``default_params()``); names
         whose value is not a positive finite number there are left out.
 
     Returns
     -------
     tuple of str
+        In the order of :attr:`linveh.vehicles.Vehicle.identifiable`.
     """
-    if vehicle not in _CANDIDATES:
-        raise ValueError(f"parameter hypotheses: vehicle must be 'trailer' or 'truck', got {vehicle!r}")
-    ps = params if params is not None else models.default_params(vehicle)
+    v = vehicle_of(vehicle)
+    ps = params if params is not None else v.default_params()
     out = []
-    for n in _CANDIDATES[vehicle]:
+    for n in v.identifiable:
         if n in ps:
             v = ps[n].value
             if math.isfinite(v) and v > 0:
@@ -102,11 +102,20 @@ class ParameterHypothesis(Effect):
 
     Parameters
     ----------
-    vehicle : {"trailer", "truck"}
+    vehicle : str, Path, Vehicle, ...
+        Anything :func:`linveh.vehicles.get_vehicle` takes.
     parameter : str
-        Name in the vehicle's :class:`~linveh.params.ParameterSet` (``"k_tire"``, ...).
+        Name in the vehicle's :class:`~linveh.params.ParameterSet` (``"k_tire"``, ...), one of
+        :func:`parameter_names`.
     base : ParameterSet, optional
-        The base model's parameters (default :func:`linveh.models.default_params`).
+        The base model's parameters (default the vehicle's ``default_params()``).
+
+    Attributes
+    ----------
+    vehicle : linveh.vehicles.Vehicle
+        The vehicle the hypothesis belongs to (it applies to that vehicle only).
+    unit : str
+        The parameter's own unit (the fitted ``value`` is in it).
     """
 
     reveals = ("ride", "psd", "rms", "shake")
@@ -114,18 +123,19 @@ class ParameterHypothesis(Effect):
     fit_grid = 7
 
     def __init__(self, vehicle, parameter, base=None):
-        names = parameter_names(vehicle, base)
+        v = vehicle_of(vehicle)
+        names = parameter_names(v, base)
         if parameter not in names:
-            raise ValueError(f"parameter hypothesis: {parameter!r} is not a parameter the {vehicle} data can "
+            raise ValueError(f"parameter hypothesis: {parameter!r} is not a parameter the {v.name} data can "
                              f"reveal; known: {', '.join(names)}")
-        ps = base if base is not None else models.default_params(vehicle)
+        ps = base if base is not None else v.default_params()
         p = ps[parameter]
+        self.vehicle = v
         self.parameter = parameter
         self.name = PREFIX + parameter
-        self.vehicles = (vehicle,)
         self.base_value = float(p.value)
         self.unit = p.unit
-        self.words = WORDS.get(parameter, parameter)
+        self.words = WORDS.get(parameter) or getattr(p, "description", "") or parameter
         lo, hi = FACTOR_RANGE[0] * self.base_value, FACTOR_RANGE[1] * self.base_value
         self._tied = None
         if parameter == "a" and "b" in ps:
@@ -134,6 +144,11 @@ class ParameterHypothesis(Effect):
             self._tied = wb
         self.bounds = (lo, hi)
         self.summary = f"the model's {self.words} ({parameter}, {self.base_value:g} {self.unit}) is wrong"
+
+    def applies_to(self, vehicle) -> bool:
+        """Only to its own vehicle (same description content)."""
+        v = vehicle_of(vehicle)
+        return v is self.vehicle or (v.key == self.vehicle.key and v.name == self.vehicle.name)
 
     def params(self) -> ParameterSet:
         return ParameterSet([Parameter("value", self.base_value, self.unit,
@@ -171,11 +186,11 @@ def _num(x):
 
 
 def parameter_hypothesis(vehicle, name, base=None) -> ParameterHypothesis:
-    """The hypothesis ``parameter:<name>`` (the prefix is optional) of ``vehicle``."""
+    """The hypothesis ``parameter:<name>`` (the prefix is optional) of ``vehicle`` (any vehicle)."""
     par = name[len(PREFIX):] if is_parameter(name) else name
     return ParameterHypothesis(vehicle, par, base)
 
 
 def parameter_hypotheses(vehicle, base=None):
-    """Every parameter hypothesis of ``vehicle`` (list of :class:`ParameterHypothesis`)."""
+    """Every parameter hypothesis of ``vehicle`` (any vehicle; list of :class:`ParameterHypothesis`)."""
     return [ParameterHypothesis(vehicle, n, base) for n in parameter_names(vehicle, base)]

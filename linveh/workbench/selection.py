@@ -49,7 +49,8 @@ def _row(r, label=None):
             "score": r.score, "error": r.error}
 
 
-def stepwise(singles, fit_on_top, confirm, base_score, sigma_n, margin, max_selected, say=lambda m: None):
+def stepwise(singles, fit_on_top, confirm, base_score, sigma_n, margin, max_selected, say=lambda m: None,
+             fit_many=None):
     """Forward selection with full refits and a backward check (module docstring).
 
     Parameters
@@ -66,6 +67,11 @@ def stepwise(singles, fit_on_top, confirm, base_score, sigma_n, margin, max_sele
     sigma_n : float or None
     margin : float
     max_selected : int
+    say : callable
+        Progress messages.
+    fit_many : callable, optional
+        ``(list of names, current) -> list`` of what ``fit_on_top`` gives for each (or the exception it
+        raised), e.g. computed in worker processes; None: ``fit_on_top`` one after the other.
 
     Returns
     -------
@@ -133,9 +139,13 @@ def stepwise(singles, fit_on_top, confirm, base_score, sigma_n, margin, max_sele
             break
         remaining = [t.new for t in singles if t.new not in selected and t.new not in dropped]
         trials = []
-        for h in remaining:
+        many = fit_many([selected + [h] for h in remaining], current) if fit_many is not None else None
+        for j, h in enumerate(remaining):
             try:
-                trials.append(fit_on_top(selected + [h], current))
+                r = many[j] if many is not None else fit_on_top(selected + [h], current)
+                if isinstance(r, BaseException):
+                    raise r
+                trials.append(r)
             except (ValueError, ArithmeticError) as err:
                 say(f"step {step + 1}: {h} on top failed ({err})")
     return selected, current, steps, history

@@ -1,7 +1,10 @@
 """Truth generator: synthetic measurement sets from time-domain simulation with hidden causes.
 
 :func:`make_set` writes (or returns) a :class:`linveh.io.MeasurementSet` whose data
-come from **time-domain** simulation of the seed vehicle with
+come from **time-domain** simulation of a vehicle (any vehicle of
+:func:`linveh.vehicles.get_vehicle`: a shipped name, a description file, a
+:class:`~linveh.vehicles.Vehicle`; its channels, tracks, tires and shake inputs are the
+vehicle's) with
 :func:`linveh.nonlinear.core.run` (or, for physics core.run cannot express, the
 small independent integrator :func:`integrate_trailer`) on explicit random road
 profiles (:func:`linveh.terrain.random_profile`), with *hidden* causes implemented
@@ -28,19 +31,20 @@ How each cause is made physically:
 =======================  ======================================================================
 cause                    truth implementation
 =======================  ======================================================================
-None (null set)          the seed vehicle, point-contact tires, rigid ground; noise only
+None (null set)          the vehicle's linear model, point-contact tires, rigid ground; noise only
 suspension_friction      ``core.run(susp_friction_lb=friction_lb)``: elasto-plastic Coulomb
                          element on every suspension (stick stiffness 100·k_susp, core's default)
 tire_envelopment         profile replaced by its moving average over ``length_in`` (boxcar in
                          space, on the fine profile) before it reaches the tires
-lane_coherence (truck)   left/right tracks from ``random_profile(coherence=gamma)`` (coherency γ)
+lane_coherence           two tracks from ``random_profile(coherence=gamma)`` (coherency γ); three or
+(two or more tracks)     more: a common component, pairwise coherency γ >= 0 between every two
 input_scale              profile generated with ``C_scale·C``; ``exponent_change`` Δw reshapes
                          its increments by (Ω/Ω₀)^(−Δw/2), Ω₀ = 0.2 cycles/ft, before summing
 bump_stop                ``core.run(bump_stop={"gap_in", "k_lb_in"})`` (a spring beyond ±gap)
 soil_compliance          ``core.run(soil=SoilParams)``: the seed's dynamic soil (consolidation
                          P = ``k_lb_in``, damping C_s = ``c_lb_s_in``, recovery R = max(R, P))
                          on every surface, also those the manifest calls rigid
-hitch_coupling (trailer) a second simulation: the truck (core.run, its own random lanes of the
+hitch_coupling (a hitch) a second simulation: the seed's truck (core.run, its own random lanes of the
                          same C, same speed) gives the vertical acceleration a_h of its pintle
                          (bounce − (b + 40 in)·pitch); the trailer's measured pitch is
                          (a_cg − transfer·a_h)/180 in, the hitch-relative pitch the seed's
@@ -60,10 +64,10 @@ sensor_lowpass           the recorded acceleration series (every channel, or ``c
 channel_gain             the recorded series of ``channel`` multiplied by ``gain`` (calibration)
 true_params              the truth's VehicleStructure built from the changed ParameterSet
 asymmetric_damper        :func:`integrate_trailer`: damper force ``c_compression_lb_s_in``·ẋ while
-(trailer, outside)       the suspension compresses (ẋ > 0), ``c_rebound_lb_s_in``·ẋ in rebound;
+(2-dof form, outside)    the suspension compresses (ẋ > 0), ``c_rebound_lb_s_in``·ẋ in rebound;
                          the seed's linear spring; lift-off as core.run
 progressive_spring       :func:`integrate_trailer`: spring force k·x + ``k3_lb_in3``·x³ (x the
-(trailer, outside)       compression about the static ride height; stiffness rising with
+(2-dof form, outside)    compression about the static ride height; stiffness rising with
                          deflection, symmetric); the seed's damper (or the asymmetric one)
 =======================  ======================================================================
 
@@ -71,6 +75,23 @@ The integrator (:func:`integrate_trailer`, fixed-step RK4 at ≤ 1/600 s on the
 same road input, linear between samples) agrees with core.run on the linear
 trailer (tested); it cannot be combined with core.run's switching elements
 (friction, bump stop, soil), which the generator refuses.
+
+Which causes a vehicle can carry is decided by its features, not its name
+(:data:`REQUIRES`): lane_coherence needs two or more tracks; soil_compliance and a
+surface's ``"soil": "seed"`` the tire data of the seed-soil derivation
+(:attr:`~linveh.vehicles.Vehicle.soil_tire`); hitch_coupling a hitch
+(:attr:`~linveh.vehicles.Vehicle.hitch`) and a pitch channel -- seed-specific by
+nature: the towing vehicle is the seed's truck, the arm the vehicle's ``hitch_arm``
+(else 180 in); the causes outside the catalog the 2-dof form that
+:func:`integrate_trailer` is written for (one body over one wheel, the seed's trailer
+or any vehicle of that form). A surface's soil acts under every tire (per tire where
+the vehicle's soil data are per tire).
+
+Shake runs drive, by default, one input per axle on the right-most track (the
+vehicle's :attr:`~linveh.vehicles.Vehicle.shake_inputs`; the truck's ``rf, rr``, the
+trailer's ``tire``), at the seed's levels and frequencies for the seed's two vehicles
+(their lab tests: displacement levels for the trailer, acceleration levels for the
+truck) and at the truck's for any other vehicle.
 
 Signal chain (all causes): simulation at :data:`SIM_RATE_HZ` = 300 Hz (exact
 per-regime discretization of core.run with first-order-hold inputs; profile
@@ -82,8 +103,9 @@ Chebyshev I order 8, zero phase), then white measurement noise of standard
 deviation ``noise`` × the channel's RMS. No 200 rad/s input lag (that is the
 seed's MIMIC artefact, not reality).
 
-Surfaces: random roads of the surface's ``roughness_C_ft``, or a measured
-``profile`` (one trace, or a left/right pair for the truck: the records then are
+Surfaces: random roads of the surface's ``roughness_C_ft`` (one track per track of the
+vehicle), or a measured ``profile`` (one trace for every track, or one per track, the
+truck's left/right pair: the records then are
 the responses to that very trace, as linearly interpolated; lane_coherence and
 hitch_coupling cannot be hidden on one). A surface declared
 with ``"soil"`` is simulated with core.run's *nonlinear* soil (consolidation P,
@@ -131,9 +153,11 @@ from scipy import signal
 
 from linveh import models
 from linveh.units import G_IN_S2, IN_PER_FT, mph_to_ft_s
+from linveh.vehicles import get_vehicle
 
 __all__ = ["make_set", "default_runs", "EFFECTS", "CATALOG_EFFECTS", "OUTSIDE_CATALOG", "DEFAULT_PARAMS",
-           "SIM_RATE_HZ", "OMEGA0_CYC_FT", "constant_q_scan", "integrate_trailer"]
+           "REQUIRES", "SIM_RATE_HZ", "OMEGA0_CYC_FT", "constant_q_scan", "integrate_trailer",
+           "default_shake_inputs"]
 
 #: Hidden causes that are effects of the workbench's catalog (same names and parameters).
 CATALOG_EFFECTS = ("suspension_friction", "tire_envelopment", "lane_coherence", "input_scale", "bump_stop",
@@ -160,16 +184,30 @@ DEFAULT_PARAMS = {
     "asymmetric_damper": {"c_compression_lb_s_in": 8.0, "c_rebound_lb_s_in": 24.0},
     "progressive_spring": {"k3_lb_in3": 2000.0},
 }
-_VEHICLES = {"suspension_friction": ("trailer", "truck"), "tire_envelopment": ("trailer", "truck"),
-             "lane_coherence": ("truck",), "input_scale": ("trailer", "truck"),
-             "bump_stop": ("trailer", "truck"), "soil_compliance": ("trailer", "truck"),
-             "hitch_coupling": ("trailer",), "constant_q_processing": ("trailer", "truck"),
-             "sensor_lowpass": ("trailer", "truck"), "channel_gain": ("trailer", "truck"),
-             "asymmetric_damper": ("trailer",), "progressive_spring": ("trailer",)}
+
+
+def _two_dof(v, struct):
+    """Whether ``struct`` has the 2-dof form :func:`integrate_trailer` is written for."""
+    S, T, M = (np.atleast_2d(np.asarray(a, float)) for a in (struct.S, struct.T, struct.M))
+    return (tuple(struct.dofs) == ("z_b", "z_w") and S.shape == (1, 2) and np.allclose(S, [[-1.0, 1.0]])
+            and T.shape == (1, 2) and np.allclose(T, [[0.0, 1.0]]) and M[0, 1] == 0 and M[1, 0] == 0)
+
+
+#: What a hidden cause needs of the vehicle (any other cause: nothing): name -> (test of
+#: (Vehicle, structure), what it needs).
+REQUIRES = {
+    "lane_coherence": (lambda v, s: v.n_tracks >= 2, "two or more tracks"),
+    "soil_compliance": (lambda v, s: v.soil_tire is not None,
+                        "the tire data of the seed-soil derivation (the description's [soil] table)"),
+    "hitch_coupling": (lambda v, s: bool(v.hitch) and "pitch" in v.channels,
+                       "a hitch ([features] hitch = true) and a pitch channel"),
+    "asymmetric_damper": (_two_dof, "the 2-dof form of integrate_trailer (dofs z_b, z_w; one suspension, "
+                                    "one tire)"),
+    "progressive_spring": (_two_dof, "the 2-dof form of integrate_trailer (dofs z_b, z_w; one suspension, "
+                                     "one tire)"),
+}
 #: core.run's switching elements, which the independent integrator does not have.
 _CORE_ONLY = ("suspension_friction", "bump_stop", "soil_compliance")
-#: Recorded channels per vehicle.
-_CHANNELS = {"trailer": ("bounce", "pitch", "wheel"), "truck": ("bounce", "pitch", "roll")}
 #: Simulation rate of road runs (Hz).
 SIM_RATE_HZ = 300.0
 #: Simulation rate of shake dwells (Hz).
@@ -178,7 +216,7 @@ SHAKE_RATE_HZ = 400.0
 OMEGA0_CYC_FT = 0.2
 #: Distance of the truck's pintle behind its rear axle (in).
 PINTLE_BEHIND_REAR_AXLE_IN = 40.0
-#: Trailer: c.g. to hitch (in).
+#: Trailer: c.g. to hitch (in), for a vehicle with a hitch but no ``hitch_arm`` parameter.
 TRAILER_ARM_IN = 180.0
 #: Largest internal step of :func:`integrate_trailer` (s).
 INTEGRATOR_STEP_S = 1.0 / 600.0
@@ -186,10 +224,49 @@ _SETTLE_S = 5.0
 #: Road margin before the first tire and after the last sample (ft): > half the longest footprint (36 in).
 _MARGIN_FT = 4.0
 _BAND_HZ = (0.318, 31.8)
-_SHAKE_FREQS = {"trailer": (0.7, 1.0, 1.4, 1.8, 2.2, 2.8, 3.6, 4.5, 5.6, 7.0, 8.5, 10.0, 12.5, 15.0),
-                "truck": (0.7, 1.0, 1.4, 1.8, 2.2, 2.8, 3.6, 4.5, 5.6, 7.0, 8.0, 10.0, 12.5, 15.0)}
-_SHAKE_LEVELS = {"trailer": ("0.1in", "0.5in"), "truck": ("0.1g", "0.3g")}
-_SHAKE_INPUTS = {"trailer": ("tire",), "truck": ("rf", "rr")}
+#: Default shake frequencies (Hz) and levels: the seed's two vehicles' lab conventions (the trailer
+#: driven in displacement, the truck in acceleration), keyed by the vehicles' names; any other vehicle
+#: takes the truck's ("acceleration").
+_SEED_SHAKE = {"trailer": ((0.7, 1.0, 1.4, 1.8, 2.2, 2.8, 3.6, 4.5, 5.6, 7.0, 8.5, 10.0, 12.5, 15.0),
+                           ("0.1in", "0.5in")),
+               "truck": ((0.7, 1.0, 1.4, 1.8, 2.2, 2.8, 3.6, 4.5, 5.6, 7.0, 8.0, 10.0, 12.5, 15.0),
+                         ("0.1g", "0.3g"))}
+_OTHER_SHAKE = "truck"
+
+
+def _shake_defaults(v):
+    """(frequencies, levels) of a vehicle's default shake runs (see :data:`_SEED_SHAKE`)."""
+    for name, dflt in _SEED_SHAKE.items():
+        if get_vehicle(name).key == v.key and name == v.name:
+            return dflt
+    return _SEED_SHAKE[_OTHER_SHAKE]
+
+
+def default_shake_inputs(vehicle, struct=None):
+    """The default shake inputs of a vehicle: one per axle, the tire on the right-most track.
+
+    Parameters
+    ----------
+    vehicle : anything :func:`linveh.vehicles.get_vehicle` takes
+    struct : VehicleStructure, optional
+        Its structure (default ``vehicle.structure()``).
+
+    Returns
+    -------
+    tuple of str
+        Shake-CSV input names, front axle first (truck ``("rf", "rr")``, trailer ``("tire",)``).
+    """
+    v = get_vehicle(vehicle)
+    s = struct if struct is not None else v.structure()
+    tire_input = {t: i for i, t in v.shake_input_tire.items()}
+    track_rank = {t: k for k, t in enumerate(v.tracks)}
+    x = np.asarray(s.tire_x_in, float)
+    out = []
+    for xa in sorted({round(float(a), 6) for a in x}):
+        on_axle = [t for t, xt in zip(s.tires, x) if round(float(xt), 6) == xa and t in tire_input]
+        if on_axle:
+            out.append(tire_input[max(on_axle, key=lambda t: track_rank.get(v.tire_track.get(t), -1))])
+    return tuple(out)
 
 
 def default_runs(vehicle):
@@ -235,18 +312,42 @@ def _shape_tracks(zs, spacing_ft, dw):
 
 
 def _tracks(vehicle, C_ft, length_ft, spacing_ft, rng, eff):
-    """Road tracks (ft) after the hidden road effects ``eff``: x (ft) and a list of heights, one per track."""
+    """Road tracks (ft) after the hidden road effects ``eff``: x (ft) and a list of heights, one per track
+    of the vehicle (in its track order, left-most first)."""
     from linveh.terrain import random_profile
     sc = eff.get("input_scale", {})
     C = C_ft * sc.get("C_scale", 1.0)
     dw = sc.get("exponent_change", 0.0)
-    ntrack = 2 if vehicle == "truck" else 1
+    ntrack = get_vehicle(vehicle).n_tracks
     gamma = eff["lane_coherence"]["gamma"] if "lane_coherence" in eff else 0.0
-    prof = random_profile(C, length_ft, spacing_ft, seed=rng, coherence=gamma if ntrack == 2 else None)
-    profs = list(prof) if ntrack == 2 else [prof]
-    x = np.asarray(profs[0].x_ft, float)
-    zs = _shape_tracks([np.asarray(q.z_ft, float) for q in profs], spacing_ft, dw)
+    if ntrack <= 2:
+        prof = random_profile(C, length_ft, spacing_ft, seed=rng, coherence=gamma if ntrack == 2 else None)
+        profs = [np.asarray(q.z_ft, float) for q in (list(prof) if ntrack == 2 else [prof])]
+        x = np.asarray((prof[0] if ntrack == 2 else prof).x_ft, float)
+    else:
+        x, profs = _many_tracks(C, length_ft, spacing_ft, rng, gamma, ntrack)
+    zs = _shape_tracks(profs, spacing_ft, dw)
     return x, _envelop(x, zs, spacing_ft, eff)
+
+
+def _many_tracks(C_ft, length_ft, spacing_ft, rng, gamma, ntrack):
+    """Three or more random tracks with pairwise coherency γ >= 0: increments √γ·c + √(1 − γ)·e_k
+    of a common white sequence c and independent e_k, the walk of :func:`linveh.terrain.random_profile`."""
+    from linveh.terrain import random_profile
+    if gamma < 0:
+        raise ValueError(f"params: lane_coherence.gamma must be >= 0 for a vehicle of {ntrack} tracks (a "
+                         f"negative coherency between every two of three or more tracks is not a valid "
+                         f"spectrum), got {gamma!r}")
+    base = random_profile(C_ft, length_ft, spacing_ft, seed=rng)         # the spacing and length checks
+    x = np.asarray(base.x_ft, float)
+    n = x.size
+    sigma = math.pi * math.sqrt(2.0 * C_ft * spacing_ft)
+    common = np.diff(np.asarray(base.z_ft, float)) / sigma
+    zs = []
+    for _ in range(ntrack):
+        e = math.sqrt(gamma) * common + math.sqrt(1.0 - gamma) * rng.standard_normal(n - 1)
+        zs.append(np.concatenate([[0.0], np.cumsum(sigma * e)]))
+    return x, zs
 
 
 def _envelop(x, zs, spacing_ft, eff):
@@ -275,11 +376,22 @@ def _profile_tracks(vehicle, profile, length_ft, spacing_ft, eff, name):
     from linveh.terrain.input_spectrum import _as_pair
     if "lane_coherence" in eff:
         raise ValueError(f"effect: lane_coherence needs random surfaces; surface {name!r} is a measured profile")
-    prs = _as_pair(profile)
-    if vehicle == "truck" and len(prs) == 1:
-        prs = (prs[0], prs[0])
-    if vehicle == "trailer" and len(prs) != 1:
-        raise ValueError(f"surfaces: {name!r}: the trailer runs on one trace, got {len(prs)}")
+    v = get_vehicle(vehicle)
+    if isinstance(profile, dict):
+        missing = [t for t in v.tracks if t not in profile]
+        if missing:
+            raise ValueError(f"surfaces: {name!r}: no profile of track(s) {missing} (the {v.name}'s tracks are "
+                             f"{list(v.tracks)})")
+        prs = tuple(profile[t] for t in v.tracks)
+    elif isinstance(profile, (tuple, list)) and len(profile) > 2:
+        prs = tuple(profile)
+    else:
+        prs = _as_pair(profile)
+    if v.n_tracks > 1 and len(prs) == 1:
+        prs = prs * v.n_tracks
+    if len(prs) != v.n_tracks:
+        raise ValueError(f"surfaces: {name!r}: the {v.name} runs on {v.n_tracks} track(s) "
+                         f"({', '.join(v.tracks)}), got {len(prs)} profiles")
     avail = min(pr.length_ft for pr in prs)
     if length_ft > avail:
         raise ValueError(f"surfaces: {name!r}: the profile covers {avail:g} ft but the run needs {length_ft:.1f} ft "
@@ -313,15 +425,33 @@ def _tire_track(z, start, n):
     return z[m:m + n]
 
 
+def _seed_soil(vehicle):
+    """The seed soil under the vehicle's tires (SoilParams, or one per tire where its data are per tire)."""
+    from linveh.nonlinear import soil as soil_mod
+    v = get_vehicle(vehicle)
+    if v.soil_tire is None:
+        raise ValueError(f"surfaces: a soil of the seed's kind needs the tire data of the seed-soil derivation; the "
+                         f"{v.name} has none (its description's [soil] table); declare no soil")
+    fn = getattr(soil_mod, "seed_soil", None)
+    return fn(v) if fn is not None else soil_mod.SoilParams.from_seed(v)
+
+
+def _each_tire(soil, fn):
+    """``fn`` applied to a SoilParams, or to each tire's of a per-tire soil."""
+    per = getattr(soil, "soils", None)
+    if per is not None:
+        return type(soil)({t: fn(x) for t, x in per.items()})
+    return fn(soil)
+
+
 def _soil_params(vehicle, surface_soil, eff):
-    from linveh.nonlinear.soil import SoilParams
     if "soil_compliance" in eff:
         p = eff["soil_compliance"]
-        base = SoilParams.from_seed(vehicle)
-        return base.replace(P=float(p["k_lb_in"]), c_s=float(p["c_lb_s_in"]), R=max(base.R, float(p["k_lb_in"])))
+        return _each_tire(_seed_soil(vehicle), lambda base: base.replace(
+            P=float(p["k_lb_in"]), c_s=float(p["c_lb_s_in"]), R=max(base.R, float(p["k_lb_in"]))))
     if surface_soil is None:
         return None
-    base = SoilParams.from_seed(vehicle)
+    base = _seed_soil(vehicle)
     if surface_soil == "seed":
         return base
     ch = {}
@@ -332,8 +462,11 @@ def _soil_params(vehicle, surface_soil, eff):
         for nm in names:
             if nm in surface_soil:
                 ch[key] = float(surface_soil[nm])
-    s = base.replace(**ch)
-    return s.replace(R=max(s.R, s.P))
+
+    def custom(b):
+        s = b.replace(**ch)
+        return s.replace(R=max(s.R, s.P))
+    return _each_tire(base, custom)
 
 
 # ----------------------------------------------------------------------------- simulation
@@ -534,8 +667,10 @@ def _simulate_road(vehicle, struct, C_ft, soil, speed_mph, duration_s, rng, eff,
         x, zs = _tracks(vehicle, C_ft, length, ds, rng, road_eff)
     n = int(round(T * fs)) + 1
     t = np.arange(n) / fs
-    y = np.asarray(getattr(struct, "tire_y_in", np.zeros(tire_x_ft.size)), float)
-    track = np.where(y < -1e-9, 1, 0) if len(zs) == 2 else np.zeros(y.size, int)
+    v = get_vehicle(vehicle)
+    rank = {tr: k for k, tr in enumerate(v.tracks)}
+    track = np.array([rank[v.tire_track[tire]] for tire in struct.tires], int) if len(zs) > 1 \
+        else np.zeros(tire_x_ft.size, int)
     zr = np.empty((tire_x_ft.size, n))
     for i in range(tire_x_ft.size):
         zr[i] = _tire_track(zs[track[i]], (margin + tire_x_ft.max() - tire_x_ft[i]) / ds, n) * IN_PER_FT
@@ -596,12 +731,13 @@ def _record(vehicle, struct, surf, speed_mph, duration_s, rng, eff, noise, fs_hz
         soil_t = _soil_params("truck", surf.get("soil"), {}) if surf.get("soil") is not None else None
         a_h = _hitch_acc(ctx["truck_struct"](), surf["roughness_C_ft"], soil_t, speed_mph, duration_s, rng)
         m = min(a_h.size, out["pitch"].size)
-        out["pitch"] = out["pitch"][:m] - eff["hitch_coupling"]["transfer"] * a_h[:m] / TRAILER_ARM_IN
+        arm = float(struct.params.value("hitch_arm")) if "hitch_arm" in struct.params else TRAILER_ARM_IN
+        out["pitch"] = out["pitch"][:m] - eff["hitch_coupling"]["transfer"] * a_h[:m] / arm
         out = {c: v[:m] for c, v in out.items()}
     out = _sensor_chain(out, SIM_RATE_HZ, eff)
     q = int(round(SIM_RATE_HZ / fs_hz))
     rec = {}
-    for c in ("bounce", "pitch", "roll", "wheel"):
+    for c in get_vehicle(vehicle).channels:
         if c in out:
             y = out[c][k0:]
             y = _decimate(y, q) if q > 1 else y
@@ -661,19 +797,25 @@ def constant_q_scan(x, fs_hz, q=10.0, f_hz=None, settle_tau=3.0):
 # ----------------------------------------------------------------------------- shake
 def _shake(vehicle, struct, spec, rng, eff, noise, lift_off):
     from linveh.shake.result import ShakeResult
-    from linveh.shake.sequence import parse_level, tire_name
+    from linveh.shake.sequence import parse_level
+    v = get_vehicle(vehicle)
+    dflt_freqs, dflt_levels = _shake_defaults(v)
     ceiling = float(spec.get("ceiling_g_peak", 0.5))
-    levels = [parse_level(lv, ceiling_g_peak=ceiling) for lv in spec.get("levels", _SHAKE_LEVELS[vehicle])]
-    inputs = list(spec.get("inputs", _SHAKE_INPUTS[vehicle]))
-    freqs = np.asarray(spec.get("freqs_hz", _SHAKE_FREQS[vehicle]), float)
+    levels = [parse_level(lv, ceiling_g_peak=ceiling) for lv in spec.get("levels", dflt_levels)]
+    inputs = list(spec.get("inputs", default_shake_inputs(v, struct)))
+    bad = [i for i in inputs if i not in v.shake_input_tire]
+    if bad:
+        raise ValueError(f"runs: shake inputs {bad} are not inputs of the {v.name}; expected any of "
+                         f"{', '.join(v.shake_inputs)}")
+    freqs = np.asarray(spec.get("freqs_hz", dflt_freqs), float)
     fs = SHAKE_RATE_HZ
     if freqs.max() > fs / 16:
         raise ValueError(f"freqs_hz: at most {fs / 16:g} Hz (16 samples per cycle at {fs:g} Hz)")
     cols = {k: [] for k in ("level", "input", "freq_hz", "input_disp_pp_in", "channel", "gain", "phase_deg")}
-    chans = [c for c in ("bounce", "pitch", "roll", "wheel") if c in struct.outputs]
+    chans = [c for c in v.channels if c in struct.outputs]
     for lv in levels:
         for inp in inputs:
-            it = list(struct.tires).index(tire_name(inp))
+            it = list(struct.tires).index(v.shake_input_tire[inp])
             segs, marks, off = [], [], 0
             for f in freqs:
                 A = float(lv.amplitude_in(f))
@@ -728,16 +870,21 @@ def _shake(vehicle, struct, spec, rng, eff, noise, lift_off):
 
 
 # ----------------------------------------------------------------------------- make_set
-def _check_one(vehicle, name, params):
+def _check_one(vehicle, name, params, struct=None):
     """Validated parameters of one hidden cause (defaults filled in)."""
     if name not in EFFECTS or name is None:
         raise ValueError(f"effect: expected None or one of {EFFECTS[1:]}, got {name!r}")
-    if vehicle not in _VEHICLES[name]:
-        raise ValueError(f"effect: {name!r} applies to {_VEHICLES[name]}, not the {vehicle}")
+    v = get_vehicle(vehicle)
+    if name in REQUIRES:
+        test, what = REQUIRES[name]
+        if not test(v, struct if struct is not None else v.structure()):
+            raise ValueError(f"effect: {name!r} applies to vehicles with {what}; the {v.name} has not")
     if params is not None and not isinstance(params, dict):
         raise ValueError(f"params of {name!r}: expected a dict of parameter values, got {type(params).__name__}")
     p = dict(DEFAULT_PARAMS[name])
-    chans = _CHANNELS[vehicle]
+    chans = v.channels
+    if "channel" in p and p["channel"] not in chans:
+        p["channel"] = chans[0]
     for k, v in dict(params or {}).items():
         if k not in p:
             raise ValueError(f"params: unknown parameter {k!r} of {name!r}; known: {sorted(p)}")
@@ -773,7 +920,7 @@ def _check_one(vehicle, name, params):
     return p
 
 
-def _check_effects(vehicle, effect, params, effects):
+def _check_effects(vehicle, effect, params, effects, struct=None):
     """The hidden causes as ``{name: params}`` from either calling form."""
     if effects is not None:
         if effect is not None or params:
@@ -781,13 +928,13 @@ def _check_effects(vehicle, effect, params, effects):
                              "not both")
         if not isinstance(effects, dict):
             raise ValueError(f"effects: expected a dict {{effect name: parameter dict}}, got {type(effects).__name__}")
-        eff = {name: _check_one(vehicle, name, prm) for name, prm in effects.items()}
+        eff = {name: _check_one(vehicle, name, prm, struct) for name, prm in effects.items()}
     elif effect is None:
         if params:
             raise ValueError(f"params: unknown parameter(s) {sorted(params)} of the null set (effect None)")
         eff = {}
     else:
-        eff = {effect: _check_one(vehicle, effect, params)}
+        eff = {effect: _check_one(vehicle, effect, params, struct)}
     outside = [e for e in eff if e in OUTSIDE_CATALOG]
     core = [e for e in eff if e in _CORE_ONLY]
     if outside and core:
@@ -802,11 +949,12 @@ def _check_true_params(vehicle, true_params):
         return None, {}
     if not isinstance(true_params, dict):
         raise ValueError(f"true_params: expected a dict {{parameter name: value}}, got {type(true_params).__name__}")
-    base = models.default_params(vehicle)
+    base = get_vehicle(vehicle).default_params()
     vals = {}
     for k, v in true_params.items():
         if k not in base:
-            raise ValueError(f"true_params: unknown parameter {k!r} of the {vehicle}; known: {', '.join(base)}")
+            raise ValueError(f"true_params: unknown parameter {k!r} of the {get_vehicle(vehicle).name}; known: "
+                             f"{', '.join(base)}")
         try:
             x = float(v)
         except (TypeError, ValueError):
@@ -824,7 +972,9 @@ def make_set(vehicle, effect=None, params=None, runs=None, noise=0.005, seed=0, 
 
     Parameters
     ----------
-    vehicle : {"trailer", "truck"}
+    vehicle : str, Path, VehicleDescription or Vehicle
+        Any vehicle :func:`linveh.vehicles.get_vehicle` takes (``"trailer"``, ``"truck"``, a shipped
+        name, a description file); the set records the vehicle (a shipped one by name).
     effect : str or None
         One hidden cause of :data:`EFFECTS` (None: the null set, noise only);
         shorthand for ``effects={effect: params}``.
@@ -882,10 +1032,14 @@ def make_set(vehicle, effect=None, params=None, runs=None, noise=0.005, seed=0, 
     from linveh.workbench.comparison import ride_segment_length
     from linveh.stats import welch_psd, band_rms
     t_start = time.perf_counter()
-    if vehicle not in ("trailer", "truck"):
-        raise ValueError(f"vehicle: expected 'trailer' or 'truck', got {vehicle!r}")
-    eff = _check_effects(vehicle, effect, params, effects)
-    truth_ps, true_vals = _check_true_params(vehicle, true_params)
+    from linveh._validate import ArgumentError
+    try:
+        veh = get_vehicle(vehicle)
+    except ArgumentError as err:
+        raise ValueError(str(err) if str(err).startswith("vehicle") else f"vehicle: {err}") from None
+    truth_ps, true_vals = _check_true_params(veh, true_params)
+    struct = veh.structure() if truth_ps is None else veh.structure(truth_ps)
+    eff = _check_effects(veh, effect, params, effects, struct)
     if not (isinstance(noise, (int, float)) and 0 <= noise < 1):
         raise ValueError(f"noise: expected a fraction in [0, 1), got {noise!r}")
     q_dec = SIM_RATE_HZ / fs_hz
@@ -908,7 +1062,7 @@ def make_set(vehicle, effect=None, params=None, runs=None, noise=0.005, seed=0, 
                              f"{[e for e in eff if e in OUTSIDE_CATALOG]}) does not model")
     surfs = {name: dict(s, _name=name) for name, s in surfs.items()}
     rng = np.random.default_rng(seed)
-    struct = models.structure(vehicle) if truth_ps is None else models.structure(vehicle, truth_ps)
+    vehicle = veh
     cache = {}
 
     def truck_struct():

@@ -26,6 +26,26 @@ Per group g (a ride/psd (run, channel), a shake (run, level, input, channel), an
 χ²_g = Σ_i (e_i/σ_i)², compared with the χ² distribution with n_g degrees of freedom; the group
 *fails* when its p-value is below α/G (α = 0.01 for the whole set, Bonferroni over the G groups).
 
+**The measurement floor's uncertainty** (ride/psd groups with a fitted white floor). The comparison
+adds each channel's white floor F (PSD) to the prediction, estimated as the mean of measured −
+predicted PSD over a part of width B_p above the analysis bands (:mod:`linveh.workbench.comparison`).
+That estimate scatters as the measured PSD there does: σ_F = L/√(B_p·T) (L the part's measured mean
+PSD, T the record length, from the cells' 4.34/√(B·T) — the band-power scatter rule above applied
+to the floor's part). Its error is common to every band of the channel, with the largest effect
+where the floor dominates (a wheel channel's lowest bands at 5 % noise: the floor is 77 % of the
+prediction there, and a floor 1 σ_F too high makes the band −5 dB). So the floor is a nuisance
+parameter with the prior N(F, σ_F²), independent of the bands (it comes from frequencies above
+them), and the group's statistic is the profile
+
+    χ²_g = min over F' ≥ 0 of  Σ_i (e_i(F')/σ_i)² + ((F' − F)/σ_F)²,
+    e_i(F') = 10·log10(P_meas,i / (P_model,i + F'·B_i)),
+
+which is χ² with n_g degrees of freedom under the null (one prior observation, one fitted
+nuisance; exactly so where e is linear in F', the Gaussian covariance diag(σ_i²) + a·aᵀ,
+a_i = 4.34·B_i·σ_F/P_i, of the rank-one floor error). A model error that no floor shift within its
+uncertainty can produce — anything in bands where the floor is small — keeps its full χ². The
+tests report both (``chi2`` profiled, ``chi2_fixed_floor``) and the profiled floor.
+
 Verdict
 -------
 * ``"nothing to explain"``: every group of the *baseline* passes;
@@ -43,10 +63,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 from scipy.stats import chi2
 
-__all__ = ["cell_sigma", "noise_floor_db", "residual_tests", "decide", "describe_failures", "ALPHA",
-           "RMS_UNCERTAINTY_DB", "MODEL_ACCURACY_DB", "SHAKE_ACCURACY_DB", "VERDICTS"]
+__all__ = ["cell_sigma", "noise_floor_db", "residual_tests", "floor_uncertainty", "decide", "describe_failures",
+           "ALPHA", "RMS_UNCERTAINTY_DB", "MODEL_ACCURACY_DB", "SHAKE_ACCURACY_DB", "VERDICTS"]
 
 #: Family-wise significance of the residual test.
 ALPHA = 0.01
@@ -125,31 +146,92 @@ def noise_floor_db(comp, sigma):
     return float(math.sqrt(np.sum((w * sigma) ** 2) / len(sigma)))
 
 
+def floor_uncertainty(comp):
+    """The white measurement floor of each ride/psd (run, channel) of ``comp`` and its standard error.
+
+    Returns
+    -------
+    dict
+        ``(run, channel) -> (F, σ_F)`` (unit²/Hz) where the comparison fitted a floor and states the
+        part that set it and the record length (cells' ``scatter_db``); σ_F = L/√(B_p·T) (module
+        docstring).
+    """
+    out = {}
+    cells_of = {}
+    for c in getattr(comp, "cells", ()):
+        if c["kind"] in ("ride", "psd") and c.get("scatter_db"):
+            cells_of.setdefault((c["run"], c["channel"]), c)
+    for ch in getattr(comp, "channels", None) or ():
+        key = (ch.get("run"), ch.get("channel"))
+        F, L, Bp = ch.get("noise_floor_psd"), ch.get("noise_floor_level_psd"), ch.get("noise_floor_part_hz")
+        c = cells_of.get(key)
+        if F is None or L is None or not Bp or c is None or L <= 0:
+            continue
+        BT = (10.0 / math.log(10.0) / float(c["scatter_db"])) ** 2          # B·T of that cell
+        T = BT / (c["band_hi_hz"] - c["band_lo_hz"])
+        out[key] = (float(F), float(L) / math.sqrt(float(Bp) * T))
+    return out
+
+
+def _floor_profile(cells, s, F, sF):
+    """Profile χ² over the floor F' ≥ 0 with the prior N(F, σ_F²) (module docstring): (χ², F')."""
+    B = np.array([c["band_hi_hz"] - c["band_lo_hz"] for c in cells], float)
+    Pm = np.array([c["measured"] for c in cells], float)
+    M = np.maximum(np.array([c["predicted"] for c in cells], float) - F * B, 0.0)
+    if np.any(Pm <= 0) or sF <= 0:
+        return None
+
+    def q(Fp):
+        pred = M + Fp * B
+        if np.any(pred <= 0):
+            return math.inf
+        return float(np.sum((10.0 * np.log10(Pm / pred) / s) ** 2) + ((Fp - F) / sF) ** 2)
+
+    hi = F + 6.0 * sF
+    r = minimize_scalar(q, bounds=(0.0, hi), method="bounded", options={"xatol": 1e-3 * sF})
+    best = min((q(F), F), (float(r.fun), float(r.x)))
+    return best
+
+
 def residual_tests(comp, sigma, alpha=ALPHA):
     """The χ² test of every cell group of a comparison against its noise (module docstring).
+
+    Ride/psd groups whose comparison states its white measurement floor and that floor's part
+    (``comp.channels``) are tested with the floor profiled within its uncertainty; other groups (and
+    objects with ``cells`` only) with the floor as fitted.
 
     Returns
     -------
     list of dict
         One per group: ``run, kind, channel, input, level, n, chi2, p_value, fails, mean_db,
         rms_db, sigma_db`` (the group's rms σ), ``cells`` (indices), ``worst`` (index of the cell
-        with the largest |e|/σ).
+        with the largest |e|/σ); floor-profiled groups also ``chi2_fixed_floor``, ``floor_psd``,
+        ``floor_sd_psd`` and ``floor_profiled_psd``.
     """
     groups = _groups(comp)
     G = len(groups)
+    floors = floor_uncertainty(comp)
     out = []
     for key, idx in groups.items():
         e = np.array([comp.cells[i]["error_db"] for i in idx])
         s = sigma[idx]
         q = float(np.sum((e / s) ** 2))
-        p = float(chi2.sf(q, len(idx)))
         c0 = comp.cells[idx[0]]
+        extra = {}
+        fk = (c0["run"], c0["channel"])
+        if c0["kind"] in ("ride", "psd") and fk in floors:
+            F, sF = floors[fk]
+            prof = _floor_profile([comp.cells[i] for i in idx], s, F, sF)
+            if prof is not None and prof[0] < q:
+                extra = {"chi2_fixed_floor": q, "floor_psd": F, "floor_sd_psd": sF, "floor_profiled_psd": prof[1]}
+                q = prof[0]
+        p = float(chi2.sf(q, len(idx)))
         worst = idx[int(np.argmax(np.abs(e) / s))]
         out.append({"run": c0["run"], "kind": c0["kind"], "channel": c0["channel"] if c0["kind"] != "rms" else None,
                     "input": c0.get("input"), "level": c0.get("level"), "n": len(idx), "chi2": q, "p_value": p,
                     "fails": bool(p < alpha / G), "mean_db": float(e.mean()),
                     "rms_db": float(np.sqrt(np.mean(e ** 2))), "sigma_db": float(np.sqrt(np.mean(s ** 2))),
-                    "cells": list(idx), "worst": worst})
+                    "cells": list(idx), "worst": worst, **extra})
     return out
 
 

@@ -43,7 +43,6 @@ class BumpStop(Effect):
 
     name = "bump_stop"
     reveals = ("psd", "ride", "rms", "shake")
-    vehicles = ("trailer", "truck")
     log_params = ("gap_in",)
     summary = "bump stops engaging past a travel gap (equivalent stiffness at the response level)"
 

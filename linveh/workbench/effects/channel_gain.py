@@ -11,9 +11,14 @@ acceleration over the 180 in hitch arm: a gain on one of them breaks that ratio)
 
 The module registers one hypothesis per output channel, named
 ``channel_gain:<channel>`` (``channel_gain:bounce``, ``channel_gain:pitch``,
-``channel_gain:wheel`` for the trailer, ``channel_gain:roll`` for the truck),
-each with its one parameter ``gain``, so that a diagnosis tries each channel as a
-separate one-parameter cause.
+``channel_gain:wheel`` for the trailer, ``channel_gain:roll`` for the truck,
+``channel_gain:seat`` for a vehicle with a ``seat`` channel), each with its one
+parameter ``gain``, so that a diagnosis tries each channel as a separate
+one-parameter cause. They are a family
+(:func:`~linveh.workbench.hypothesis.register_family`): the variants of the seed's
+channels are registered on import, those of any other vehicle's channels when the
+catalog is asked for that vehicle (``catalog(vehicle)``) or the name is looked up.
+A variant applies to every vehicle that has its channel (``requires_channels``).
 
 Source: measurement practice (calibration of transducers, ISO 16063). Revealed
 by: every kind of data through the chain (ride, psd, rms, shake).
@@ -22,11 +27,10 @@ by: every kind of data through the chain (ride, psd, rms, shake).
 import numpy as np
 
 from linveh.params import Parameter, ParameterSet
-from linveh.workbench.hypothesis import Effect, register
+from linveh.workbench.hypothesis import _REGISTRY, Effect, register, register_family
 
-#: Channels with a gain hypothesis, and the vehicles that record them.
-CHANNEL_VEHICLES = {"bounce": ("trailer", "truck"), "pitch": ("trailer", "truck"), "wheel": ("trailer",),
-                    "roll": ("truck",)}
+#: Channels of the seed's vehicles, whose variants are registered on import.
+SEED_CHANNELS = ("bounce", "pitch", "wheel", "roll")
 
 
 class ChannelGain(Effect):
@@ -53,12 +57,26 @@ class ChannelGain(Effect):
         return np.full(np.shape(f_hz), float(p["gain"]))
 
 
-def _variant(channel, vehicles):
-    cls = type(f"ChannelGain_{channel}", (ChannelGain,),
-               {"name": f"channel_gain:{channel}", "channel": channel, "vehicles": vehicles,
-                "summary": f"calibration of the {channel} channel is off by a factor",
-                "__doc__": f"Calibration gain on the recorded {channel} channel.", "__module__": __name__})
-    return register(cls)
+#: The variants made so far: channel -> class.
+VARIANTS: dict = {}
 
 
-VARIANTS = {ch: _variant(ch, v) for ch, v in CHANNEL_VEHICLES.items()}
+def variant(channel):
+    """The ``channel_gain:<channel>`` effect class (made and registered on first use)."""
+    if not (isinstance(channel, str) and channel.isidentifier()):
+        raise ValueError(f"channel_gain: expected a channel name (an identifier), got {channel!r}")
+    if channel not in VARIANTS:
+        cls = type(f"ChannelGain_{channel}", (ChannelGain,),
+                   {"name": f"channel_gain:{channel}", "channel": channel, "requires_channels": (channel,),
+                    "summary": f"calibration of the {channel} channel is off by a factor",
+                    "__doc__": f"Calibration gain on the recorded {channel} channel.", "__module__": __name__})
+        VARIANTS[channel] = cls
+    cls = VARIANTS[channel]
+    if _REGISTRY.get(cls.name) is not cls:       # (again, after a registry reset)
+        register(cls)
+    return cls
+
+
+for _ch in SEED_CHANNELS:
+    variant(_ch)
+register_family("channel_gain:", variant, lambda v: v.channels)

@@ -100,7 +100,6 @@ class ConstantQProcessing(Effect):
 
     name = "constant_q_processing"
     reveals = ("psd",)
-    vehicles = ("trailer", "truck")
     log_params = ("q",)
     summary = "measurement chain smoothed the PSDs with a constant-Q filter scan"
 

@@ -27,6 +27,13 @@ that: the tow length is short, a choice documented here), so the PSDs add:
 
     S_pitch = S_pitch,model + κ²·S_a_truck,hitch · (g/180)²     ((rad/s²)²/Hz).
 
+Applies to: vehicles hinged at a fixed hitch (feature ``"hitch"``,
+:attr:`linveh.vehicles.Vehicle.hitch`; the description's ``[features] hitch =
+true``) with a ``pitch`` channel. The effect is seed-specific by nature: the
+towing vehicle is the seed's truck (its linear model, pintle 40 in behind its
+rear axle); the arm is the vehicle's ``hitch_arm`` parameter where it has one
+(the seed's trailer: 180 in), else 180 in.
+
 Source: seed Appendix C (tow-arm bending, hitch motion), Appendix D (coupling
 check, fixed hitch), Figure 5 (universal-joint hitch). Revealed by: trailer
 pitch in ride/psd/rms data (pitch in excess of bounce/180 in); not by the
@@ -78,13 +85,22 @@ def truck_hitch_acc_psd(surface, speed_mph, f_hz):
     return out
 
 
+def hitch_arm_in(model):
+    """The hitch arm (in, c.g. to hitch) of ``model``'s vehicle: its ``hitch_arm`` parameter, else 180 in."""
+    ps = model.base_params() if hasattr(model, "base_params") else None
+    if ps is not None and "hitch_arm" in ps:
+        return float(ps.value("hitch_arm"))
+    return TRAILER_ARM_IN
+
+
 @register
 class HitchCoupling(Effect):
     """Hitch vertical motion κ × (truck rear motion) added to the trailer's measured pitch."""
 
     name = "hitch_coupling"
     reveals = ("psd", "ride", "rms")
-    vehicles = ("trailer",)
+    requires = ("hitch",)
+    requires_channels = ("pitch",)
     summary = "truck rear motion transmitted through the tow arm moves the hitch (pitch channel)"
 
     def params(self):
@@ -99,7 +115,7 @@ class HitchCoupling(Effect):
         k = p["transfer"]
         if k == 0 or "pitch" not in psd:
             return psd
-        add = k * k * truck_hitch_acc_psd(surface, speed_mph, f_hz) / TRAILER_ARM_IN ** 2
+        add = k * k * truck_hitch_acc_psd(surface, speed_mph, f_hz) / hitch_arm_in(model) ** 2
         out = dict(psd)
         out["pitch"] = psd["pitch"] + add
         return out

@@ -34,7 +34,6 @@ class InputScale(Effect):
 
     name = "input_scale"
     reveals = ("psd", "ride", "rms")
-    vehicles = ("trailer", "truck")
     log_params = ("C_scale",)
     summary = "roughness level (C) and spectral exponent differ from the declared ones"
 

@@ -1,4 +1,4 @@
-"""Left/right profile coherence (truck).
+"""Left/right profile coherence (every vehicle with two or more tracks).
 
 Physics
 -------
@@ -10,9 +10,14 @@ and that of the difference L−R, which drives roll, by (1 − γ) (Table A-6:
 γ = +1 gives √2 on bounce RMS and no roll). Applied as the ``coherence``
 of :func:`linveh.frequency.predict_psd`.
 
+Applies to: every vehicle with two or more tracks (feature ``"two_tracks"``,
+:attr:`linveh.vehicles.Vehicle.n_tracks` >= 2; the coherency is the one
+:func:`linveh.frequency.predict_psd` applies between its tracks). The seed's
+trailer has one track.
+
 Source: seed Tables A-5 and A-6 and the discussion of roll in Section 5.
-Revealed by: truck ride/psd/rms data with both roll and bounce/pitch channels
-(the ratio roll : bounce). The trailer has one track.
+Revealed by: ride/psd/rms data with both roll and bounce/pitch channels
+(the ratio roll : bounce).
 """
 
 from linveh.params import Parameter, ParameterSet
@@ -21,11 +26,11 @@ from linveh.workbench.hypothesis import Effect, register
 
 @register
 class LaneCoherence(Effect):
-    """Constant left/right coherency γ of the truck's two tracks."""
+    """Constant left/right coherency γ of a vehicle's tracks."""
 
     name = "lane_coherence"
     reveals = ("psd", "ride", "rms")
-    vehicles = ("truck",)
+    requires = ("two_tracks",)
     summary = "correlated left and right tracks (constant coherency)"
 
     def params(self):

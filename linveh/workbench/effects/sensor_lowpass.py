@@ -60,7 +60,6 @@ class SensorLowpass(Effect):
 
     name = "sensor_lowpass"
     reveals = ("ride", "psd", "rms", "shake")
-    vehicles = ("trailer", "truck")
     log_params = ("corner_hz",)
     summary = "measurement chain low-pass filtered the recorded accelerations (sensor / anti-alias filter)"
 

@@ -21,6 +21,11 @@ average P and C_s (the seed: "average soil parameters on a course that firms
 up"). In time-domain simulation it gives the same values to
 ``linveh.nonlinear.core.run``'s soil (``nonlinear_options``).
 
+Applies to: every vehicle whose description gives the tire data of the seed-soil
+derivation (feature ``"soil_tire"``, :attr:`linveh.vehicles.Vehicle.soil_tire`: the
+effective soil mass m_e and the recovery rate come from it); the soil acts under
+every tire.
+
 Source: seed Section 4, Appendix B, Tables 2 and B-3. Revealed by: ride/psd/rms
 data on the yielding surface (wheel channel most; shake tests on a rigid shaker
 cannot reveal it).
@@ -38,7 +43,7 @@ class SoilCompliance(Effect):
 
     name = "soil_compliance"
     reveals = ("psd", "ride", "rms")
-    vehicles = ("trailer", "truck")
+    requires = ("soil_tire",)
     log_params = ("k_lb_in",)
     summary = "a yielding surface: soil spring and damper in series with the tire"
 
@@ -60,4 +65,12 @@ class SoilCompliance(Effect):
     def nonlinear_options(self, struct, p):
         """``soil=SoilParams`` for core.run: the seed's soil with P = k and C_s = c (R ≥ P kept)."""
         base = SoilParams.from_seed(struct.vehicle)
-        return {"soil": base.replace(P=p["k_lb_in"], c_s=p["c_lb_s_in"], R=max(base.R, p["k_lb_in"]))}
+        return {"soil": _fitted(base, p)}
+
+
+def _fitted(base, p):
+    """The seed soil ``base`` (SoilParams, or one per tire) with P = k, C_s = c and R >= P."""
+    soils = getattr(base, "soils", None)
+    if soils is not None:
+        return type(base)({t: _fitted(s, p) for t, s in soils.items()})
+    return base.replace(P=p["k_lb_in"], c_s=p["c_lb_s_in"], R=max(base.R, p["k_lb_in"]))

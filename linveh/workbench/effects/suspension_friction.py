@@ -82,7 +82,6 @@ class SuspensionFriction(Effect):
 
     name = "suspension_friction"
     reveals = ("psd", "ride", "rms", "shake")
-    vehicles = ("trailer", "truck")
     summary = "Coulomb friction in the suspension (equivalent viscous damping at the response level)"
 
     def params(self):

@@ -35,7 +35,6 @@ class TireEnvelopment(Effect):
 
     name = "tire_envelopment"
     reveals = ("psd", "ride", "rms")
-    vehicles = ("trailer", "truck")
     summary = "tire footprint averages the profile over its length (sinc filter in wavenumber)"
 
     def params(self):
