@@ -72,7 +72,7 @@ def test_diagnose_json_paths(tmp_path, capsys, no_diagnosis):
 def test_diagnose_report_rerun_keeps_the_users_files(tmp_path, monkeypatch, capsys):
     import linveh.workbench.diagnosis_files as df
     once = df.diagnose(SEED_TRAILER, candidates=["input_scale"], progress=False)     # one cheap diagnosis
-    monkeypatch.setattr(df, "diagnose", lambda path, candidates=None, progress=True: once)
+    monkeypatch.setattr(df, "diagnose", lambda path, candidates=None, progress=True, **kw: once)
     out, js = tmp_path / "diag", tmp_path / "d.json"
     assert main(["diagnose", str(SEED_TRAILER), "--report", str(out), "--json", str(js)]) == 0
     assert json.loads(js.read_text()) == json.loads(once.to_json())
