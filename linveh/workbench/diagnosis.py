@@ -405,7 +405,7 @@ class Diagnosis:
         L.append("selected: " + (", ".join(self.selected) if self.selected else "nothing")
                  + f" — verdict: {self.verdict}")
         L.append(f"final discrepancy {self.final_error:.3f} dB in-sample, {self.final_heldout_error:.3f} dB held-out "
-                 f"(baseline {self.baseline_error:.3f} dB); {self.time_s:.1f} s")
+                 f"(baseline {self.baseline_error:.3f} dB)")     # its run time is in the JSON (time_s), not the words
         for n in self.notes:
             L.append("note: " + n)
         return "\n".join(L)
@@ -869,12 +869,16 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
                   "why": "the baseline already passes the residual test against the noise: nothing to explain",
                   "trials": [{"hypothesis": r.new, "set": list(r.effects), "heldout_error": r.heldout_error,
                               "score": r.score, "error": r.error} for r in ranking]}]
-    cur_model = current.model if current is not None else base
-    final_comp = compare(mset, cur_model, processing=processing) if selected else comp0
-    final_tests = _final_tests(final_comp, current, sigma, selected, base_tests)
-    Df = final_comp.overall
-    D_ho_final = current.heldout_error if current is not None else D0
-    verdict, frac = decide(base_tests, final_tests, selected, D0, Df, nf)
+    def settle(current, selected):
+        """The selection's model, comparison, residual tests, D in-sample and held-out, and verdict."""
+        cur_model = current.model if current is not None else base
+        final_comp = compare(mset, cur_model, processing=processing) if selected else comp0
+        final_tests = _final_tests(final_comp, current, sigma, selected, base_tests)
+        D_ho = current.heldout_error if current is not None else D0
+        verdict, frac = decide(base_tests, final_tests, selected, D0, final_comp.overall, nf)
+        return cur_model, final_comp, final_tests, final_comp.overall, D_ho, verdict, frac
+
+    cur_model, final_comp, final_tests, Df, D_ho_final, verdict, frac = settle(current, selected)
 
     # time-domain check of amplitude-dependent selections
     tcheck = None
@@ -896,12 +900,7 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
         if tcheck.get("keep") is not None and list(tcheck["keep"]) != list(selected):
             selected = list(tcheck["keep"])
             current = confirm(fit_set(selected)) if selected else None
-            cur_model = current.model if current is not None else base
-            final_comp = compare(mset, cur_model, processing=processing) if selected else comp0
-            final_tests = _final_tests(final_comp, current, sigma, selected, base_tests)
-            Df = final_comp.overall
-            D_ho_final = current.heldout_error if current is not None else D0
-            verdict, frac = decide(base_tests, final_tests, selected, D0, Df, nf)
+            cur_model, final_comp, final_tests, Df, D_ho_final, verdict, frac = settle(current, selected)
         if tcheck.get("model") is not None:    # refitted in the time domain: its values, comparison and tests
             cur_model, final_comp, final_tests = tcheck.pop("model"), tcheck.pop("comparison"), tcheck.pop("tests")
             Df, D_ho_final = final_comp.overall, tcheck["refit"]["heldout_score_db"]
