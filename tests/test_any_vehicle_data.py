@@ -78,6 +78,14 @@ def null_set(vehicle):
     return make_set(vehicle, runs=RUNS, duration_s=60.0, seed=11)
 
 
+def _edit_manifest(root, **changes):
+    """Set top-level keys of ``root/manifest.json`` (``vehicle=...``, ``surfaces=...``); returns the manifest."""
+    man = json.loads((root / "manifest.json").read_text())
+    man.update(changes)
+    (root / "manifest.json").write_text(json.dumps(man, indent=1))
+    return man
+
+
 def _description_set(root, null_set, name=DESC_NAME):
     """The null set written to ``root`` with its manifest naming a TOML description inside the folder."""
     null_set.save(root)
@@ -85,8 +93,7 @@ def _description_set(root, null_set, name=DESC_NAME):
     assert man["vehicle"] == "vehicle.json"          # how save writes a non-shipped vehicle
     (root / "vehicle.json").unlink()
     _builder().save(root / name)
-    man["vehicle"] = name
-    (root / "manifest.json").write_text(json.dumps(man, indent=1))
+    _edit_manifest(root, vehicle=name)
     return root
 
 
@@ -127,9 +134,8 @@ def test_profile_surface_of_a_one_track_vehicle(tmp_path, null_set):
     x = np.arange(400) * 0.5
     z = 0.01 * np.sin(x / 3.0)
     (root / "course.csv").write_text("x_ft,z_ft\n" + "\n".join(f"{a:.10g},{b:.10g}" for a, b in zip(x, z)) + "\n")
-    man = json.loads((root / "manifest.json").read_text())
-    man["surfaces"]["course"] = {"profile_csv": "course.csv", "soil": "seed"}
-    (root / "manifest.json").write_text(json.dumps(man))
+    surfaces = json.loads((root / "manifest.json").read_text())["surfaces"]
+    _edit_manifest(root, surfaces=dict(surfaces, course={"profile_csv": "course.csv", "soil": "seed"}))
     ms = load_measurements(root)
     prof = ms.surfaces["course"].profile
     assert not isinstance(prof, tuple) and prof.lane == "center"
@@ -153,9 +159,7 @@ def test_description_outside_the_set_is_refused(tmp_path, null_set, where):
             "backslash": f"..\\outside\\{DESC_NAME}"}[where]
     if where == "link":
         os.symlink(outside / DESC_NAME, root / "linked.toml")
-    man = json.loads((root / "manifest.json").read_text())
-    man["vehicle"] = name
-    (root / "manifest.json").write_text(json.dumps(man))
+    _edit_manifest(root, vehicle=name)
     with pytest.raises(MeasurementError) as err:
         load_measurements(root)
     msg = str(err.value)
@@ -205,9 +209,7 @@ def test_hostile_description_files_are_refused_named(tmp_path, null_set, case):
         text = json.dumps(d)
         (root / name).write_text(text[:-1] + ', "name": "other"}')
         expect = "name"
-        man = json.loads((root / "manifest.json").read_text())
-        man["vehicle"] = name
-        (root / "manifest.json").write_text(json.dumps(man))
+        _edit_manifest(root, vehicle=name)
     with pytest.raises(MeasurementError) as err:
         load_measurements(root)
     msg = str(err.value)
@@ -219,18 +221,14 @@ def test_json_description_in_the_set(tmp_path, null_set, vehicle):
     (root / DESC_NAME).unlink()
     (root / "desc").mkdir()
     _builder().save(root / "desc" / "v.json")
-    man = json.loads((root / "manifest.json").read_text())
-    man["vehicle"] = "desc/v.json"
-    (root / "manifest.json").write_text(json.dumps(man))
+    _edit_manifest(root, vehicle="desc/v.json")
     ms = load_measurements(root)
     assert ms.spec.key == vehicle.key and ms.vehicle_file == "desc/v.json"
 
 
 def test_unknown_vehicle_names_the_alternatives(tmp_path, null_set):
     root = _description_set(tmp_path / "set", null_set)
-    man = json.loads((root / "manifest.json").read_text())
-    man["vehicle"] = "my_truck"
-    (root / "manifest.json").write_text(json.dumps(man))
+    _edit_manifest(root, vehicle="my_truck")
     with pytest.raises(MeasurementError) as err:
         load_measurements(root)
     msg = str(err.value)

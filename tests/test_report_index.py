@@ -9,6 +9,8 @@ import pytest
 import linveh.report as rep
 from linveh.report.core import Section, Table
 
+from _report_sections import install_sections, snapshot
+
 
 def _fake_module(monkeypatch, name, build):
     mod = types.ModuleType(f"linveh.report.{name}")
@@ -115,19 +117,10 @@ def build(ctx):
 @pytest.fixture
 def fake_sections(tmp_path, monkeypatch):
     """Importable section modules ``fakesec.a``, ``fakesec.b`` (also in spawned workers) and ``fakesec.bad``."""
-    pkg = tmp_path / "mods" / "fakesec"
-    pkg.mkdir(parents=True)
-    (pkg / "__init__.py").write_text("")
-    for name, k, fail in (("a", 1, False), ("b", 2, False), ("bad", 3, True)):
-        (pkg / f"{name}.py").write_text(_FAKE_SECTION.format(k=k, fail=fail))
-    monkeypatch.syspath_prepend(str(tmp_path / "mods"))
-    monkeypatch.setattr(rep, "SECTIONS", list(rep.SECTIONS) + ["fakesec.a", "fakesec.b", "fakesec.bad"])
-    return ["fakesec.a", "fakesec.b"]
-
-
-def _snapshot(root, skip=(rep.RUN_LOG,)):
-    return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*"))
-            if p.is_file() and p.name not in skip}
+    names = install_sections(tmp_path, monkeypatch, "fakesec",
+                             {name: _FAKE_SECTION.format(k=k, fail=fail)
+                              for name, k, fail in (("a", 1, False), ("b", 2, False), ("bad", 3, True))})
+    return names[:2]
 
 
 def test_report_rerun_leaves_the_users_files_byte_identical(tmp_path, fake_sections, capsys):
@@ -145,27 +138,27 @@ def test_report_rerun_leaves_the_users_files_byte_identical(tmp_path, fake_secti
     assert main(args) == 0                                 # the issue's second, plain run
     err = capsys.readouterr().err
     assert "left alone 3 file(s)" in err
-    snap = _snapshot(u)
+    snap = snapshot(u)
     assert {k: snap[k] for k in user} == user
     assert "figures/fake_1.png" in snap and "tables/fake_1.csv" in snap
-    before = _snapshot(u)
+    before = snapshot(u)
     assert main(["report", "--out", str(u), "--sections", "nosuch"]) == 2     # bad --sections: nothing touched
     assert main(["report", "--out", str(u), "--sections", "fakesec.bad", "--jobs", "1"]) == 1  # fails running
     err = capsys.readouterr().err
     assert "section fakesec.bad failed: RuntimeError: this section fails" in err
-    assert _snapshot(u) == before
+    assert snapshot(u) == before
     assert not [p for p in u.iterdir() if p.name.startswith(".linveh-tmp-")]
 
 
 def test_report_is_reproducible_serial_or_parallel(tmp_path, fake_sections):
     a, b = tmp_path / "a", tmp_path / "b"
     rep.write_report(a, sections=fake_sections, jobs=2)             # two spawned worker processes
-    first = _snapshot(a)
+    first = snapshot(a)
     log = json.loads((a / rep.RUN_LOG).read_text())
     rep.write_report(a, sections=fake_sections, jobs=1)             # a re-run: byte-identical files
-    assert _snapshot(a) == first
+    assert snapshot(a) == first
     rep.write_report(b, sections=fake_sections, jobs=1)
-    assert _snapshot(b) == first
+    assert snapshot(b) == first
     md = first["index.md"].decode()
     assert md.index("## Fake section 1") < md.index("## Fake section 2")       # report order, not finish order
     png = first["figures/fake_1.png"]
@@ -182,10 +175,10 @@ def test_report_is_reproducible_serial_or_parallel(tmp_path, fake_sections):
 def test_a_failing_worker_leaves_the_previous_report_whole(tmp_path, fake_sections):
     a = tmp_path / "a"
     rep.write_report(a, sections=fake_sections, jobs=1)
-    first = _snapshot(a)
+    first = snapshot(a)
     with pytest.raises(rep.SectionError, match="section fakesec.bad failed"):
         rep.write_report(a, sections=["fakesec.bad", "fakesec.a"], jobs=2)
-    assert _snapshot(a) == first
+    assert snapshot(a) == first
     assert not [p for p in a.iterdir() if p.name.startswith(".linveh-tmp-")]
 
 

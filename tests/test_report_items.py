@@ -9,6 +9,8 @@ import pytest
 import linveh.report as rep
 from linveh.report.core import Part
 
+from _report_sections import install_sections, snapshot
+
 _ITEM_SECTION = '''
 import matplotlib
 matplotlib.use("Agg")
@@ -53,26 +55,16 @@ def build(ctx, parts=None):
 @pytest.fixture
 def item_sections(tmp_path, monkeypatch):
     """Importable section modules with work items: ``itemsec.ok`` and ``itemsec.bad`` (an item fails)."""
-    pkg = tmp_path / "mods" / "itemsec"
-    pkg.mkdir(parents=True)
-    (pkg / "__init__.py").write_text("")
-    for name, fail in (("ok", False), ("bad", True)):
-        (pkg / f"{name}.py").write_text(_ITEM_SECTION.format(fail=fail))
-    monkeypatch.syspath_prepend(str(tmp_path / "mods"))
-    monkeypatch.setattr(rep, "SECTIONS", list(rep.SECTIONS) + ["itemsec.ok", "itemsec.bad"])
-    return ["itemsec.ok"]
-
-
-def _snapshot(root):
-    return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*"))
-            if p.is_file() and p.name != rep.RUN_LOG}
+    names = install_sections(tmp_path, monkeypatch, "itemsec",
+                             {name: _ITEM_SECTION.format(fail=fail) for name, fail in (("ok", False), ("bad", True))})
+    return names[:1]
 
 
 def test_work_items_serial_and_parallel_write_the_same_files(tmp_path, item_sections):
     a, b = tmp_path / "a", tmp_path / "b"
     rep.write_report(a, sections=item_sections + ["terrain"], jobs=1, quick=True)
     rep.write_report(b, sections=item_sections + ["terrain"], jobs=2, quick=True)
-    assert _snapshot(a) == _snapshot(b)
+    assert snapshot(a) == snapshot(b)
     md = (b / "index.md").read_text()
     # the parts stand in work-item order inside their section, whatever order they finished in
     assert md.index("Before the items.") < md.index("Table one") < md.index("Table two") < md.index("Total 6.")
