@@ -255,11 +255,10 @@ def point_psd(C, speed, vehicle="trailer", x_in=0.0, y_in=0.0, params=None, stru
         The vehicle's channels plus ``point`` (g²/Hz), e.g. ``.weighted_rms("point", "Wk")``.
     """
     from .frequency import predict_psd
-    from .models import VehicleStructure
-    from .vehicles import get_vehicle
+    from .models import VehicleStructure, structure as models_structure
     if structure is None and isinstance(vehicle, VehicleStructure):
         structure = vehicle
-    st = structure if structure is not None else get_vehicle(vehicle).structure(params)
+    st = structure if structure is not None else models_structure(vehicle, params)
     out = predict_psd(C, speed, structure=point_structure(st, x_in, y_in), **kw)
     out.vehicle = st.vehicle
     out.notes["point_in"] = (float(x_in), float(y_in))

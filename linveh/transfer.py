@@ -29,7 +29,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validate import positive
-from .vehicles import get_vehicle
 
 __all__ = ["elevation_response", "road_tf", "road_tfs", "bode", "coupling_check", "CouplingRow", "BodeData", "symmetric_tire_groups", "as_system", "acceleration_output_names"]
 
@@ -38,10 +37,8 @@ _CHUNK = 4096
 
 def _structure_of(vehicle):
     """The VehicleStructure of a structure, a vehicle name, a description path or a Vehicle."""
-    from .models import VehicleStructure
-    if isinstance(vehicle, VehicleStructure):
-        return vehicle
-    return get_vehicle(vehicle).structure()
+    from .models import structure
+    return structure(vehicle)
 
 
 def as_system(sys_or_struct):

@@ -32,10 +32,6 @@ DESCRIPTION = shipped_description("truck")
 #: Parameter symbols by name (with ``g``), as the description declares them (positive).
 P = parameter_symbols(DESCRIPTION)
 
-#: (name, axle, side sign) of the four corners, in linveh's order.
-CORNERS = (("fl", "front", +1), ("fr", "front", -1), ("rl", "rear", +1), ("rr", "rear", -1))
-
-
 def build_truck(name="truck"):
     """The truck as a :class:`symbolic.elements.System` (not yet derived), built from its description.
 

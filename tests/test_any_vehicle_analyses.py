@@ -401,3 +401,13 @@ def test_shipped_three_axle_truck_runs_every_analysis():
     assert seq.inputs == v.shake_inputs and seq.freqs_hz[0] == 0.5
     res = shake_test("three_axle_truck", seq.freqs_hz[:4], list(seq.levels)[:1], list(seq.inputs))
     assert set(res.inputs()) == set(v.shake_inputs) and set(res.channels()) == set(v.channels)
+
+
+def test_shake_plot_labels_a_non_seed_channel_in_its_own_unit():
+    import matplotlib
+    matplotlib.use("Agg")
+    from linveh.shake.plot import plot_shake
+    from linveh.shake.simulate import shake_test
+    fig = plot_shake(shake_test("three_axle_truck", [1.0, 5.0], ["0.1g"], input="front"))
+    labels = [a.get_ylabel() for a in fig.axes if a.get_ylabel().startswith("gain")]
+    assert "gain seat, g/g" in labels and "gain pitch, (rad/s²)/g" in labels, labels

@@ -70,6 +70,16 @@ def _model_curves(model, measured, vehicle, n_dense=200):
     return [("linear model", lin, "k-")]
 
 
+def _gain_unit(ch, measured, vehicle):
+    """Unit of a shake gain of ``ch`` (the channel's unit per g of input acceleration): the seed's channels
+    from :data:`CHANNEL_UNITS`, any other from the vehicle's own channel units."""
+    if ch in CHANNEL_UNITS:
+        return CHANNEL_UNITS[ch]
+    from linveh.vehicles import get_vehicle
+    u = get_vehicle(vehicle or measured.meta.get("vehicle") or _vehicle_of(measured)).channel_units[ch]
+    return "g/g" if u == "g" else f"({u})/g"
+
+
 def plot_shake(measured, model=None, *, vehicle=None, channels=None, inputs=None, title=None,
                phase=True, figsize_per_panel=(4.2, 3.0)):
     """Measured (or simulated) shake gains as points, model results as curves.
@@ -148,7 +158,7 @@ def plot_shake(measured, model=None, *, vehicle=None, channels=None, inputs=None
             axm.set_yscale("log")
             axm.grid(True, which="both", alpha=0.3)
             axm.set_title(f"input {inp} -> {ch}")
-            axm.set_ylabel(f"gain {ch}, {unit_label(CHANNEL_UNITS[ch])}")
+            axm.set_ylabel(f"gain {ch}, {unit_label(_gain_unit(ch, measured, vehicle))}")
             decade_labels(axm)
             if axp is not None:
                 axp.set_xscale("log")

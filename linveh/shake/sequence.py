@@ -270,9 +270,9 @@ def default_test_sequence(vehicle) -> ShakeSequence:
     vehicle : str, path, Vehicle or VehicleStructure
     """
     from linveh.vehicles import get_vehicle
-    from linveh.models import VehicleStructure
+    from linveh.models import structure
     v = get_vehicle(vehicle)
-    st = vehicle if isinstance(vehicle, VehicleStructure) else v.structure()
+    st = structure(vehicle)
     w2 = np.linalg.eigvals(np.linalg.solve(np.asarray(st.M, float), np.asarray(st.K, float))).real
     f_max = float(np.sqrt(max(w2.max(), 0.0)) / (2 * np.pi))
     f = list(DEFAULT_FREQS_HZ)

@@ -146,13 +146,9 @@ def _channels(struct, channels):
 def _as_struct(vehicle, model, params):
     """The VehicleStructure for ``model`` (None -> default structure of ``vehicle``, any vehicle of
     :func:`linveh.vehicles.get_vehicle`)."""
-    from linveh.models import VehicleStructure
+    from linveh import models
     if model is None:
-        if isinstance(vehicle, VehicleStructure):
-            if params is not None:
-                raise check.ArgumentError("params: must be None when vehicle is a VehicleStructure")
-            return vehicle
-        return get_vehicle(vehicle).structure(params)
+        return models.structure(vehicle, params)
     if hasattr(model, "M") and hasattr(model, "tires") and hasattr(model, "outputs"):
         return model
     raise check.ArgumentError(f"model: expected None, a control.StateSpace, a VehicleStructure or an object with "
@@ -501,6 +497,7 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
     t0 = time.perf_counter()
     cols = _new_cols()
     lifted = []
+    csv = {tire: _csv_name(tire, struct) for tire in tires}        # shake-CSV input names, looked up once
     for tire in tires:
         for lev in levels:
             amps = lev.amplitude_in(f)
@@ -509,11 +506,11 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
                 Y, info = steady_sine(struct, tire, fi, a, chans, start=start, decay_s=decay, return_info=True,
                                       **run_kw, **sim_kw)
                 if info["separation_fraction"] > 0:
-                    lifted.append((_csv_name(tire, struct), lev.label, float(fi), info["separation_fraction"]))
+                    lifted.append((csv[tire], lev.label, float(fi), info["separation_fraction"]))
                 T[:, j] = Y / (1j * a * (2 * np.pi * fi) ** 2 / G_IN_S2)   # over the input acceleration phasor, g
-            _rows_from_complex(T, [lev], f, chans, _csv_name(tire, struct), cols)
+            _rows_from_complex(T, [lev], f, chans, csv[tire], cols)
             if progress:
-                print(f"[shake] {struct.vehicle} {_csv_name(tire, struct)} {lev.label}: {len(f)} dwells, "
+                print(f"[shake] {struct.vehicle} {csv[tire]} {lev.label}: {len(f)} dwells, "
                       f"{time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
     res = ShakeResult(**cols, level_order=tuple(l.label for l in levels))
     res.meta.update(vehicle=struct.vehicle, method="sine simulation", start=start, lift_off_dwells=lifted,

@@ -74,6 +74,7 @@ deflection is wheel side minus body side (compression positive); a tire's
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import keyword
@@ -383,7 +384,7 @@ class VehicleDescription:
             e = {"name": b.name, "mass": b.mass.source}
             for k in ("z", "pitch", "roll", "I_pitch", "I_roll"):
                 x = getattr(b, k)
-                if not (x.source == 0 and not isinstance(x.source, bool)):
+                if x.source != 0:
                     e[k] = x.source
             bs.append(e)
         d["bodies"] = bs
@@ -421,18 +422,24 @@ class VehicleDescription:
         return d
 
     def content_key(self) -> str:
-        """SHA-256 of the canonical JSON of :meth:`to_dict`, first 16 hex digits."""
-        return _key(self.to_dict())
+        """SHA-256 of the canonical JSON of :meth:`to_dict`, first 16 hex digits (computed once)."""
+        return self._keys[0]
 
     def derivation_key(self) -> str:
         """Key of what the derived code depends on (the description without parameter values,
-        bounds, sources, texts, modes and soil): first 16 hex digits of a SHA-256."""
+        bounds, sources, texts, modes and soil): first 16 hex digits of a SHA-256 (computed once)."""
+        return self._keys[1]
+
+    @functools.cached_property
+    def _keys(self):
+        """(content key, derivation key): a description is immutable, so both are hashed once."""
         d = self.to_dict()
+        content = _key(d)
         for k in ("title", "notes", "features", "soil"):
             d.pop(k, None)
         d["parameters"] = [{"name": p.name, "nonnegative": p.min >= 0 or p.positive} for p in self.parameters]
         d["coordinates"] = [{"name": c.name, "unit": c.unit} for c in self.coordinates]
-        return _key(d)
+        return content, _key(d)
 
     # ------------------------------------------------------------------ views
     def parameter(self, name) -> ParameterSpec:

@@ -187,7 +187,7 @@ class Vehicle:
         ps = self.resolve_params(params)
         try:
             with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-                mats = self._model_function()(ps.values())
+                mats = self.matrices(ps.values())
         except KeyError as e:
             raise ArgumentError(f"params: missing parameter {e.args[0]!r} for {self._name!r}") from None
         except ZeroDivisionError:

@@ -121,9 +121,7 @@ def seed_soil(vehicle) -> dict:
     if vehicle_of(vehicle).soil_tire is not None or not (isinstance(vehicle, str) and vehicle in TABLE_2):
         sp = SoilParams.from_seed(vehicle)          # any vehicle with soil tire data (named error otherwise)
         return {"k_lb_in": float(sp.P), "c_lb_s_in": float(sp.c_s), "m_e_lb_s2_in": float(sp.m_e)}
-    if vehicle not in TABLE_2:
-        raise ValueError(f"soil 'seed': no seed soil values for vehicle {vehicle!r} (known: {sorted(TABLE_2)})")
-    t = TABLE_2[vehicle]
+    t = TABLE_2[vehicle]                            # a seed vehicle without tire data: Table 2 as printed
     return {"k_lb_in": float(t["consolidation_lb_in"]), "c_lb_s_in": float(t["damping_lb_s_in"]),
             "m_e_lb_s2_in": float(t["effective_mass_lb_s2_in"])}
 

@@ -176,10 +176,10 @@ def linearization_gap(model, surface, speed_mph, bands, seed=0):
     return gap, time.perf_counter() - t0
 
 
-def _cell_gaps(mset, comp, model, bands_c, sims):
+def _cell_gaps(level, comp, model, bands_c, sims):
     """Gap (dB) per cell of ``comp`` (0 where none applies), interpolated in log(C·V) between simulated
-    conditions; ``sims``: {(surface, speed): gap dict}."""
-    order, level = _conditions(mset)
+    conditions; ``level``: {(surface, speed): C·V} of the set (:func:`_conditions`); ``sims``:
+    {(surface, speed): gap dict}."""
     known = sorted(sims, key=lambda k: level[k])
     x = np.log([level[k] for k in known])
     g = np.zeros(len(comp.cells))
@@ -267,7 +267,7 @@ class _Setup:
         """(time-domain corrected Comparison of ``m``, its gap per cell, the simulated gaps)."""
         cmp_ = compare(self.mset, m, processing=self.processing) if cmp_ is None else cmp_
         sims = self.gaps(m)
-        g = _cell_gaps(self.mset, cmp_, m, self.bands[:, 1], sims)
+        g = _cell_gaps(self.level, cmp_, m, self.bands[:, 1], sims)
         return corrected_comparison(cmp_, g), g, sims
 
     def score(self, m, cmp_=None):
@@ -487,12 +487,11 @@ def time_domain_check(mset, model, comp, sigma, processing=None, refit=None, sel
         tests, in-sample and held-out) and ``uncertainty`` (intervals of the refitted parameters).
     """
     t0 = time.perf_counter()
-    order, level = _conditions(mset)
-    if not order:
+    st = _Setup(mset, comp, processing)
+    if not st.picks:
         return {"conditions": [], "exceeds_noise": False, "time_s": 0.0, "keep": list(selected),
                 "summary": "time-domain check: no road condition with a roughness C to simulate"}
-    st = _Setup(mset, comp, processing)
-    picks, bands, edges = st.picks, st.bands, st.edges
+    picks, edges = st.picks, st.edges
     corr, g, sims = st.corrected(model, comp)
     gap_table = []
     for k in picks:
