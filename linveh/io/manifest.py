@@ -5,7 +5,8 @@ A measurement set is a folder holding ``manifest.json`` and the files it names::
     {"vehicle": "trailer",                         # or "my_car.toml": a description in the folder
      "surfaces": {"hard": {"roughness_C_ft": 1.4e-5},
                   "soft": {"roughness_C_ft": 2.32e-4, "soil": "seed"},
-                  "course": {"profile_csv": "course.csv"}},
+                  "course": {"profile_csv": "course.csv"},
+                  "belgian": {"crg": "road.crg", "crg_offset_m": 0.0}},
      "runs": [{"id": "hard-3", "kind": "ride", "surface": "hard", "speed_mph": 3.0, "csv": "hard-3.csv"},
               {"id": "hard-3-psd", "kind": "psd", "surface": "hard", "speed_mph": 3.0, "csv": "hard-3-psd.csv"},
               {"id": "lab", "kind": "shake", "csv": "shake.csv"},
@@ -25,7 +26,11 @@ Manifest rules
   description's own error (file and place in it). Every column, input and channel
   below is the vehicle's (:class:`linveh.vehicles.Vehicle`): no vehicle is named in
   this module.
-* A surface has exactly one of ``roughness_C_ft`` (the seed's C, ft, > 0) or
+* A surface has exactly one of ``roughness_C_ft`` (the seed's C, ft, > 0),
+  ``crg`` (an ASAM OpenCRG road surface file, :func:`linveh.terrain.read_crg`; the tracks
+  under the vehicle's tires are taken from it, :meth:`~linveh.terrain.RoadSurface.profiles`,
+  with the vehicle's centreline ``crg_offset_m`` (m, left positive, default 0) from the
+  file's reference line; ``crg_offset_m`` only with ``crg``) or
   ``profile_csv`` (columns ``x_ft`` then the vehicle's
   :attr:`~linveh.vehicles.Vehicle.profile_columns`: ``z_ft`` for a one-track vehicle
   such as the trailer, ``<track>_ft`` per track otherwise, the truck's
@@ -61,7 +66,7 @@ JSON location such as ``runs[2] (id 'hard-3')``) and the column or key.
 Files and paths
 ---------------
 * Every file of a set (``manifest.json``, a ``vehicle`` description, each ``csv``,
-  each ``profile_csv``) lies inside the set's folder **after resolving symbolic links**: an absolute
+  each ``profile_csv``, each ``crg``) lies inside the set's folder **after resolving symbolic links**: an absolute
   path, a ``..`` component, a backslash, a link that leads out of the folder, a
   path over 255 characters (or a component over 255 bytes) and anything but a
   regular file are refused naming the manifest key, before anything is opened;
@@ -91,6 +96,7 @@ vehicle description            1 MiB (:data:`MAX_DESCRIPTION_BYTES`), JSON
 runs, surfaces                 1000 runs (:data:`MAX_RUNS`), 100 surfaces
 one CSV file                   64 MiB, 2,000,000 data rows, cells of 100
                                characters (:mod:`linveh.io.csvread`)
+one CRG file                   256 MiB (:data:`linveh.terrain.crg.MAX_CRG_BYTES`)
 all files of a set             512 MiB (:data:`MAX_SET_BYTES`)
 ids, surface names             100 characters, no control characters
 =============================  ==============================================
@@ -117,6 +123,7 @@ psd rows                               >= 2 with f_hz > 0       a spectrum
 profile ``x_ft``                       abs <= 1e7 ft            1,900 miles of road
 profile heights ``*_ft``               abs <= 30,000 ft         elevations on Earth
 profile spacing                        0.001 to 100 ft          profilometers, the seed's 5 and 15 in
+``crg_offset_m``                       abs <= 100 m             wider than any road
 soil ``k_lb_in`` (and aliases)         1 to 1e7 lb/in           seed 715 and 995; 1e7 is rigid
 soil ``c_lb_s_in``                     0 to 1e5 lb·s/in         seed 29 and 37
 soil ``m_e_lb_s2_in``                  1e-6 to 100 lb·s²/in     seed 0.007 and 0.010
@@ -166,7 +173,7 @@ DESCRIPTION_SUFFIXES = (".toml", ".json")
 KINDS = ("ride", "psd", "shake", "rms")
 
 _TOP_KEYS = {"vehicle", "surfaces", "runs", "notes"}
-_SURFACE_KEYS = {"roughness_C_ft", "profile_csv", "soil", "notes"}
+_SURFACE_KEYS = {"roughness_C_ft", "profile_csv", "crg", "crg_offset_m", "soil", "notes"}
 _RUN_KEYS = {"id", "kind", "surface", "speed_mph", "csv", "notes"}
 
 #: Soil parameters of a surface's ``soil`` object: quantity -> accepted key names
@@ -213,6 +220,7 @@ LIMITS = {
     "x_ft": Limit(-1e7, 1e7, "ft", "1,900 miles of road"),
     "height_ft": Limit(-3e4, 3e4, "ft", "elevations on Earth (Everest is 29,032 ft)"),
     "spacing_ft": Limit(1e-3, 100.0, "ft", "profilometers sample every 0.01 to 1 ft, the seed every 5 and 15 in"),
+    "crg_offset_m": Limit(-100.0, 100.0, "m", "wider than any road"),
     "k_lb_in": Limit(1.0, 1e7, "lb/in", "the seed's soils are 715 and 995 lb/in; 1e7 lb/in is rigid for a tire"),
     "c_lb_s_in": Limit(0.0, 1e5, "lb*s/in", "the seed's soils are 29 and 37 lb*s/in"),
     "m_e_lb_s2_in": Limit(1e-6, 100.0, "lb*s^2/in", "the seed's soils are 0.007 and 0.010 lb*s^2/in; "
@@ -243,6 +251,13 @@ class Surface:
     profile_csv : str or None
         File name of the profile inside the set (used when saving).
     notes : object
+    crg : str or None
+        File name of an OpenCRG road surface inside the set (the manifest's ``crg``); then
+        ``profile`` holds its tracks under the vehicle and ``road`` the surface.
+    crg_offset_m : float or None
+        Lateral offset of the vehicle's centreline from the CRG reference line, m, left positive.
+    road : linveh.terrain.RoadSurface or None
+        The CRG surface (written to ``crg`` when saving).
     """
 
     name: str
@@ -251,6 +266,17 @@ class Surface:
     soil: object = None
     profile_csv: str | None = None
     notes: object = None
+    crg: str | None = None
+    crg_offset_m: float | None = None
+    road: object = None
+
+    @classmethod
+    def from_crg(cls, name, road, vehicle, offset_m=0.0, crg="road.crg", soil=None, notes=None):
+        """A surface from an OpenCRG :class:`~linveh.terrain.RoadSurface`: its tracks under ``vehicle``
+        with the centreline ``offset_m`` (m, left positive) from the reference line; saved as the file
+        ``crg`` of the set."""
+        prof = _crg_tracks(road, vehicle, name, offset_m)
+        return cls(name, profile=prof, soil=soil, notes=notes, crg=crg, crg_offset_m=float(offset_m), road=road)
 
     def __post_init__(self):
         if (self.C_ft is None) == (self.profile is None):
@@ -260,6 +286,17 @@ class Surface:
             if not math.isfinite(c) or c <= 0:
                 raise ValueError(f"surface {self.name!r}: C_ft must be a finite number > 0 (ft), got {self.C_ft!r}")
             self.C_ft = c
+        if self.crg is not None and self.road is None:
+            raise ValueError(f"surface {self.name!r}: crg {self.crg!r} needs its road (a RoadSurface)")
+
+
+def _crg_tracks(road, vehicle, surface_name, offset_m):
+    """A CRG surface's tracks under ``vehicle`` (one Profile, or one per track), named after the surface."""
+    from dataclasses import replace
+    prs = road.profiles(vehicle, offset_m=offset_m)
+    if not isinstance(prs, tuple):
+        return replace(prs, surface=surface_name, name=surface_name)
+    return tuple(replace(p, surface=surface_name, name=f"{surface_name}_{p.lane}") for p in prs)
 
 
 @dataclass
@@ -727,6 +764,19 @@ def _load_profile(files, fname, vehicle, surface_name, mfile, where):
         raise MeasurementError(str(exc), label) from None
 
 
+def _load_crg(files, fname, offset_m, vehicle, surface_name, mfile, where):
+    """(RoadSurface, tracks) of a surface's ``crg`` file, confined to the set folder like every set file."""
+    from linveh.terrain.crg import read_crg
+    path, label = files.resolve(fname, mfile, where, "crg")
+    road = read_crg(path, label=label, follow_links=False)          # CrgError names the file, line, key
+    try:
+        prof = _crg_tracks(road, vehicle, surface_name, offset_m)
+    except ArgumentError as exc:
+        raise MeasurementError(f"the {_vehicle(vehicle).name}'s tracks do not fit on {fname}: {exc}", mfile,
+                               where, key="crg_offset_m") from None
+    return road, prof
+
+
 def _load_soil(soil, mfile, where):
     if soil is None or soil == "seed":
         return soil
@@ -911,13 +961,22 @@ def load_measurements(path) -> MeasurementSet:
         _name(name, mfile, "top level", "surfaces", "a surface name")
         where = f"surfaces.{name}"
         _check_keys(s, _SURFACE_KEYS, (), mfile, where)
-        has_c, has_p = "roughness_C_ft" in s, "profile_csv" in s
-        if has_c == has_p:
-            raise MeasurementError("a surface needs exactly one of roughness_C_ft or profile_csv, got "
-                                   + ("both" if has_c else "neither"), mfile, where,
-                                   key="roughness_C_ft/profile_csv")
+        given = [k for k in ("roughness_C_ft", "profile_csv", "crg") if k in s]
+        if len(given) != 1:
+            raise MeasurementError("a surface needs exactly one of roughness_C_ft, profile_csv or crg, got "
+                                   + (" and ".join(given) if given else "none"), mfile, where,
+                                   key="/".join(given) if given else "roughness_C_ft/profile_csv/crg")
+        if "crg_offset_m" in s and "crg" not in s:
+            raise MeasurementError("applies to a crg surface (the vehicle's lateral offset on the CRG road); "
+                                   "give crg too or remove it", mfile, where, key="crg_offset_m")
         soil = _load_soil(s.get("soil"), mfile, where)
-        if has_c:
+        if "crg" in s:
+            off = _number(s.get("crg_offset_m", 0.0), mfile, where, "crg_offset_m", positive=False,
+                          limit=LIMITS["crg_offset_m"])
+            road, prof = _load_crg(files, s["crg"], off, vehicle, name, mfile, where)
+            surfaces[name] = Surface(name, profile=prof, soil=soil, notes=s.get("notes"), crg=s["crg"],
+                                     crg_offset_m=off, road=road)
+        elif given == ["roughness_C_ft"]:
             C = _number(s["roughness_C_ft"], mfile, where, "roughness_C_ft", limit=LIMITS["roughness_C_ft"])
             surfaces[name] = Surface(name, C_ft=C, soil=soil, notes=s.get("notes"))
         else:

@@ -1,7 +1,7 @@
 """Write a :class:`~linveh.io.manifest.MeasurementSet` to a folder in the set format.
 
 Nothing existing is replaced unless ``overwrite=True``: before writing, every
-target file (manifest.json, the vehicle description, run CSVs, profile CSVs) is checked, and if any exists
+target file (manifest.json, the vehicle description, run CSVs, profile CSVs, CRG files) is checked, and if any exists
 a ``FileExistsError`` names it. Numbers are written with 10 significant digits
 (``%.10g``): relative rounding ≤ 5e-11, far inside the uniform-sampling
 tolerance of the reader.
@@ -91,6 +91,13 @@ def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
         entry = {}
         if s.C_ft is not None:
             entry["roughness_C_ft"] = s.C_ft
+        elif s.crg is not None:
+            from linveh.terrain.crg import write_crg
+            entry["crg"] = s.crg
+            entry["crg_offset_m"] = float(s.crg_offset_m or 0.0)
+            # a road read from KRBI holds float32 values: KRBI is exact for it; anything else as KDBI (float64)
+            cfmt = "KRBI" if getattr(s.road, "fmt", "") == "KRBI" else "KDBI"
+            claim(s.crg, f"surface {name}", lambda fp, r=s.road, f=cfmt: write_crg(r, fp, fmt=f, overwrite=True))
         else:
             fname = s.profile_csv or f"profile_{_safe_name(name)}.csv"
             entry["profile_csv"] = fname
