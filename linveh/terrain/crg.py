@@ -96,7 +96,7 @@ import numpy as np
 from linveh._validate import ArgumentError, fmt
 from linveh.io.csvread import MeasurementError, read_bytes
 
-from .profile import MIN_POINTS, Profile
+from .profile import MIN_POINTS, Profile, periodic_extension
 
 __all__ = ["CrgError", "RoadSurface", "read_crg", "write_crg", "belgian_block", "BELGIAN_BLOCK",
            "MAX_CRG_BYTES", "FORMATS", "M_PER_FT"]
@@ -318,15 +318,9 @@ class RoadSurface:
             if bad.any():
                 src += f"; {int(bad.sum())} NaN cells interpolated along u"
             z_ft = zz / M_PER_FT
-            if repeat > 1:
-                ramp = z_ft[0] + (z_ft[-1] - z_ft[0]) * np.arange(z_ft.size) / (z_ft.size - 1)
-                base = (z_ft - ramp)[:-1]
-                z_ft = np.concatenate([np.tile(base, repeat), base[:1]])
-                flags = tuple(flags[:-1]) * repeat + flags[:1]
-                src += (f"; repeated {repeat} times (periodic extension, period {_g((u.size - 1) * spacing_ft)} ft; "
-                        f"the end-to-end line, {_g((zz[-1] - zz[0]) * 1000, 4)} mm, removed)")
-            out.append(Profile(z_ft=z_ft, spacing_ft=spacing_ft, surface=self.name, lane=nm, source=src,
-                               flags=flags, name=f"{self.name}_{nm}", x0_ft=float(u[0]) / M_PER_FT))
+            pr = Profile(z_ft=z_ft, spacing_ft=spacing_ft, surface=self.name, lane=nm, source=src,
+                         flags=flags, name=f"{self.name}_{nm}", x0_ft=float(u[0]) / M_PER_FT)
+            out.append(periodic_extension(pr, repeat) if repeat > 1 else pr)
         return out
 
     def profile(self, offset_m=0.0, along="track", nan="interpolate", repeat=1, lane=None) -> Profile:

@@ -42,7 +42,8 @@ import scipy.signal
 
 from linveh._validate import positive
 
-__all__ = ["iri", "Iri", "golden_car", "GOLDEN_CAR", "IRI_SPEED_M_S", "BASE_LENGTH_M", "IN_MI_PER_M_KM"]
+__all__ = ["iri", "Iri", "golden_car", "GOLDEN_CAR", "IRI_SPEED_M_S", "BASE_LENGTH_M", "IN_MI_PER_M_KM",
+           "SETTLE_M"]
 
 #: The standard quarter car per unit sprung mass: k1 (tire), k2 (suspension) s⁻², c s⁻¹, mu.
 GOLDEN_CAR = {"k1": 653.0, "k2": 63.3, "c": 6.0, "mu": 0.15}
@@ -140,7 +141,12 @@ def _rectified_slope(y_m, dx_m, speed_m_s=IRI_SPEED_M_S):
     return rs, k
 
 
-def iri(profile, segment_ft=None, speed_m_s=IRI_SPEED_M_S):
+#: Distance the quarter car runs on a periodic extension before the period averaged (m): its slowest
+#: mode decays with e^(−ζω·t), ζω ≈ 3 s⁻¹, i.e. by e^(−15) over 110 m at 80 km/h.
+SETTLE_M = 110.0
+
+
+def iri(profile, segment_ft=None, speed_m_s=IRI_SPEED_M_S, periodic=False):
     """International Roughness Index (ASTM E1926) of a profile.
 
     Parameters
@@ -155,6 +161,14 @@ def iri(profile, segment_ft=None, speed_m_s=IRI_SPEED_M_S):
     speed_m_s : float
         Quarter-car speed (m/s); the standard's 80 km/h by default (other speeds
         give no IRI, only the same statistic at that speed).
+    periodic : bool
+        For records too short for the standard (an OpenCRG patch of a few metres): the
+        quarter car runs on the record's periodic extension
+        (:func:`linveh.terrain.periodic_extension`, end-to-end line removed) for 11 m plus
+        :data:`SETTLE_M` and the IRI is the mean rectified slope over the last period (the
+        periodic steady state; the period before it is reported in the notes). Not the
+        standard's IRI of the record (which needs more than 11 m): an IRI of the road that
+        repeats the record.
 
     Returns
     -------
@@ -164,6 +178,8 @@ def iri(profile, segment_ft=None, speed_m_s=IRI_SPEED_M_S):
     y, dx = _heights_m(profile)
     v = positive(speed_m_s, "speed_m_s", "m/s")
     length = dx * (y.size - 1)
+    if periodic:
+        return _periodic_iri(profile, y, dx, v, length)
     if length <= INIT_LENGTH_M + BASE_LENGTH_M:
         raise ValueError(f"profile: {length / _M_PER_FT:.2f} ft long; the IRI needs more than "
                          f"{(INIT_LENGTH_M + BASE_LENGTH_M) / _M_PER_FT:.2f} ft (11 m + the 250 mm base)")
@@ -191,3 +207,23 @@ def iri(profile, segment_ft=None, speed_m_s=IRI_SPEED_M_S):
                              m_km=m_km, in_mi=m_km * IN_MI_PER_M_KM))
     return Iri(m_km=value, in_mi=value * IN_MI_PER_M_KM, dx_m=dx, k=k, interval_ok=ok, segments=segs,
                notes=notes, name=getattr(profile, "name", ""))
+
+
+def _periodic_iri(profile, y, dx, v, length):
+    from .profile import periodic_extension
+    n = y.size - 1                                   # samples per period
+    reps = int(np.ceil((INIT_LENGTH_M + BASE_LENGTH_M + SETTLE_M) / length)) + 2
+    ext = periodic_extension(profile, reps)
+    ye = np.asarray(ext.z_ft, float) * _M_PER_FT
+    rs, k = _rectified_slope(ye, dx, v)
+    last, before = float(rs[-n:].mean()) * 1000.0, float(rs[-2 * n:-n].mean()) * 1000.0
+    notes = [f"sample interval {dx * 1000:.1f} mm, moving average over {k} interval(s) = {k * dx * 1000:.1f} mm",
+             f"periodic: the {length:.4g} m record repeated {reps} times (end-to-end line removed); IRI over the "
+             f"last period, {last:.6g} m/km (the period before: {before:.6g} m/km)"]
+    ok = dx <= MAX_INTERVAL_M + 1e-12
+    if not ok:
+        notes.append(f"sample interval {dx * 1000:.1f} mm exceeds the standard's {MAX_INTERVAL_M * 1000:.0f} mm")
+    if abs(v - IRI_SPEED_M_S) > 1e-9:
+        notes.append(f"speed {v:.3f} m/s, not the standard's 80 km/h: not an IRI")
+    return Iri(m_km=last, in_mi=last * IN_MI_PER_M_KM, dx_m=dx, k=k, interval_ok=ok, notes=notes,
+               name=getattr(profile, "name", ""))

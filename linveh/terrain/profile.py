@@ -20,7 +20,7 @@ from linveh._validate import finite_1d, positive
 from linveh.io.csvread import MAX_FILE_BYTES, MeasurementError, csv_rows, number_cell
 from linveh.io.manifest import LIMITS
 
-__all__ = ["Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS"]
+__all__ = ["Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS", "periodic_extension"]
 
 #: Fewest points a profile may have (statistics of fewer points are meaningless).
 MIN_POINTS = 4
@@ -334,3 +334,31 @@ def seed_profile(surface, lane) -> Profile:
 def seed_profiles():
     """The (surface, lane) pairs accepted by :func:`seed_profile`, in the seed's table order."""
     return list(SEED_LANES)
+
+
+def periodic_extension(profile, repeat) -> Profile:
+    """``profile`` tiled ``repeat`` times end to end: a periodic extension with the period
+    ``(n − 1)·spacing_ft``, for runs longer than a short record (an OpenCRG patch of a few metres).
+
+    The straight line from the first to the last height is removed first, so that the last height
+    equals the first and the joints have no step (a step would add short-wave content the record
+    does not have). The result has ``repeat·(n − 1) + 1`` points; flags are tiled with the heights.
+
+    Parameters
+    ----------
+    profile : Profile
+    repeat : int
+        Number of periods, >= 1 (1: the record with its end-to-end line removed).
+    """
+    if not isinstance(profile, Profile):
+        raise ValueError(f"profile: expected a linveh.terrain.Profile, got {type(profile).__name__}")
+    if isinstance(repeat, bool) or not isinstance(repeat, (int, np.integer)) or repeat < 1:
+        raise ValueError(f"repeat: expected a whole number >= 1, got {repeat!r}")
+    z = np.asarray(profile.z_ft, float)
+    n = z.size
+    base = (z - (z[0] + (z[-1] - z[0]) * np.arange(n) / (n - 1)))[:-1]
+    flags = tuple(profile.flags[:-1]) * int(repeat) + tuple(profile.flags[:1])
+    return replace(profile, z_ft=np.concatenate([np.tile(base, int(repeat)), base[:1]]), flags=flags,
+                   source=profile.source + f"; repeated {int(repeat)} times (periodic extension, period "
+                   f"{(n - 1) * profile.spacing_ft:.6g} ft; the end-to-end line, {(z[-1] - z[0]) * 304.8:.4g} mm, "
+                   f"removed)")
