@@ -6,6 +6,7 @@ report    write the reproduction of the seed (Markdown, PNG, CSV) into a folder 
 predict   linear random-response RMS (Appendix D) for a roughness C and a speed
 modes     modal table of a vehicle model beside the seed's Tables D-2 / D-4
 simulate  nonlinear time-domain run (Appendix E) on a random or surveyed profile
+road      a road's tracks: IRI, ISO 8608 class and Gd(n0) of an OpenCRG file or a seed trace
 diagnose  compare a measurement set with the model and rank the missing physical effects
 study     run a study (parameter sweep, Monte Carlo) from a JSON spec, locally or on Dask
 campaign  diagnose many measurement sets and summarize the campaign
@@ -175,14 +176,24 @@ def _get_vehicle(args):
 
 def _cmd_predict(args):
     from linveh.frequency import predict_rms
-    if (args.C is None) == (args.profile is None):
-        raise UsageError("give exactly one of --C (roughness, ft) or --profile SURFACE:LANE")
+    if sum(a is not None for a in (args.C, args.profile, args.road)) != 1:
+        raise UsageError("give exactly one of --C (roughness, ft), --profile SURFACE:LANE or --road FILE.crg")
     veh = _get_vehicle(args)
     if args.coherence != 0.0 and veh.n_tracks == 1:
         raise UsageError(f"--coherence: the {veh.name} runs on one track; coherence between tracks applies to a "
                          f"vehicle with several (e.g. --vehicle truck)")
-    if args.profile is not None and args.coherence != 0.0:
-        raise UsageError("--coherence does not apply to --profile (a left,right pair carries its own)")
+    if (args.profile is not None or args.road is not None) and args.coherence != 0.0:
+        raise UsageError("--coherence does not apply to --profile or --road (a pair of tracks carries its own)")
+    if args.road is not None:
+        road, road_text = _crg_tracks(args, veh)
+        rms = predict_rms(road, args.speed, vehicle=veh)
+        if args.json:
+            print(json.dumps({k: _round(v) for k, v in rms.items()}))
+            return 0
+        print(f"{veh.name}, {road_text} (their own spectra and coherence), {plain(args.speed)} mph")
+        _print_rms(rms, veh.channel_units)
+        return 0
+    _no_road_options(args)
     road = args.C if args.C is not None else _seed_profiles(args.profile)
     if isinstance(road, tuple) and veh.n_tracks != 2:
         raise UsageError(f"--profile: the {veh.name} runs on {_tracks_text(veh)}; give one SURFACE:LANE"
@@ -224,11 +235,17 @@ def _check_simulate_outputs(args):
 
 
 def _cmd_simulate(args):
-    if (args.C is None) == (args.profile is None):
-        raise UsageError("give exactly one of --C (random profile) or --profile SURFACE:LANE")
+    if sum(a is not None for a in (args.C, args.profile, args.road)) != 1:
+        raise UsageError("give exactly one of --C (random profile), --profile SURFACE:LANE or --road FILE.crg")
     veh = _get_vehicle(args)
     note = None
-    if args.C is not None:
+    if args.road is not None:
+        if args.same_trace_both_tracks:
+            raise UsageError("--same-trace-both-tracks applies to --profile (--road gives every track its own)")
+        surface, road = _crg_tracks(args, veh, repeat=args.road_repeat, duration_s=args.duration)
+        if isinstance(surface, tuple):
+            surface = list(surface)
+    elif args.C is not None:
         if args.same_trace_both_tracks:
             raise UsageError("--same-trace-both-tracks applies to --profile (a random road has two tracks)")
         surface, road = args.C, f"random road C = {plain(args.C)} ft ({args.generator}, seed {args.seed})"
@@ -251,6 +268,8 @@ def _cmd_simulate(args):
         elif args.same_trace_both_tracks:
             raise UsageError(f"--same-trace-both-tracks applies to a vehicle with several tracks (the {veh.name} "
                              "has one track)")
+    if args.road is None:
+        _no_road_options(args)
     _check_simulate_outputs(args)
     from linveh.nonlinear import simulate
     resp = simulate(veh, args.speed, surface, soil=_SOILS[args.soil], duration_s=args.duration,
@@ -287,6 +306,125 @@ def _cmd_simulate(args):
         print(f"time history written: {written['time_history_csv']}")
     if "run_id" in written:
         print(f"run {written['run_id']} added to the measurement set {written['set_dir']}")
+    return 0
+
+
+def _no_road_options(args):
+    """--road-offset-m / --road-repeat without --road is a usage error."""
+    for opt, attr, default in (("--road-offset-m", "road_offset_m", 0.0), ("--road-repeat", "road_repeat", 1)):
+        if getattr(args, attr, default) != default:
+            raise UsageError(f"{opt} applies to --road FILE.crg")
+
+
+def _read_road(path, option):
+    from linveh.terrain import read_crg
+    from linveh.io import MeasurementError
+    try:
+        return read_crg(path)
+    except MeasurementError as err:
+        raise UsageError(f"{option}: {_one_line(err)}") from None
+
+
+def _crg_tracks(args, veh, repeat=1, duration_s=None):
+    """(the vehicle's tracks on ``--road``, a text naming the file and the tracks' lateral offsets)."""
+    road = _read_road(args.road, "--road")
+    try:
+        offs = road.track_offsets(veh, args.road_offset_m)
+        prs = road.profiles(veh, offset_m=args.road_offset_m, repeat=repeat)
+    except ValueError as err:
+        raise UsageError(f"--road-offset-m: {_one_line(err)}") from None
+    first = prs[0] if isinstance(prs, tuple) else prs
+    if duration_s is not None:
+        from linveh.units import mph_to_ft_s
+        s = veh.structure()
+        need_ft = mph_to_ft_s(args.speed) * duration_s + float(max(s.tire_x_in) - min(s.tire_x_in)) / 12.0
+        if need_ft > first.length_ft:
+            period_ft = first.length_ft / repeat
+            k = int(need_ft // period_ft) + 1
+            raise UsageError(f"--road: {args.road} gives {plain(first.length_ft)} ft of track ({repeat} period(s) of "
+                             f"{plain(period_ft)} ft); {plain(duration_s)} s at {plain(args.speed)} mph need "
+                             f"{plain(need_ft)} ft: pass --road-repeat {k} (or more) to repeat the record")
+    where = ", ".join(f"{t} v = {v:+.4f} m" for t, v in offs.items())
+    text = (f"OpenCRG road {args.road} (centreline {args.road_offset_m:+.4g} m from the reference line; tracks {where}"
+            + (f"; repeated {repeat} times" if repeat > 1 else "") + ")")
+    return prs, text
+
+
+def _cmd_road(args):
+    from linveh.terrain import iri, iso8608_fit
+    if args.road.lower().endswith(".crg"):
+        road = _read_road(args.road, "ROAD")
+        if args.offsets is not None:
+            try:
+                offs = {f"v{float(x):+g}m": float(x) for x in args.offsets.split(",")}
+            except ValueError:
+                raise UsageError(f"--offsets: expected comma-separated offsets in m, e.g. -0.79,0,0.79, got "
+                                 f"{args.offsets!r}") from None
+            if args.road_offset_m != 0.0:
+                raise UsageError("--road-offset-m places a vehicle (--vehicle); --offsets gives the tracks directly")
+            label = "tracks at the given offsets"
+        else:
+            veh = _get_vehicle(args)
+            try:
+                offs = road.track_offsets(veh, args.road_offset_m)
+            except ValueError as err:
+                raise UsageError(f"--road-offset-m: {_one_line(err)}") from None
+            label = f"the {veh.name}'s tracks, centreline {args.road_offset_m:+.4g} m from the reference line"
+        try:
+            for t, v in offs.items():
+                road._check_offset(v, f"offset of track {t}")
+            tracks = {t: road.profile(v, lane=t) for t, v in offs.items()}
+        except ValueError as err:
+            raise UsageError(f"--offsets: {_one_line(err)}" if args.offsets else
+                             f"--road-offset-m: {_one_line(err)}") from None
+        bend = "straight" if road.straight else (
+            f"curved, mean radius {plain(1 / abs(road.mean_curvature_per_m))} m to the "
+            f"{'left' if road.mean_curvature_per_m > 0 else 'right'}" if road.mean_curvature_per_m else "curved")
+        head = (f"{args.road}: OpenCRG {road.fmt}, {road.u_m.size} x {road.v_m.size} cells, u = {plain(road.u_m[0])} to "
+                f"{plain(road.u_m[-1])} m every {plain(road.du_m)} m, v = {plain(road.v_m[0])} to "
+                f"{plain(road.v_m[-1])} m (left positive), reference line {bend}; {label}")
+    else:
+        if args.offsets is not None or args.road_offset_m != 0.0:
+            raise UsageError("--offsets and --road-offset-m apply to an OpenCRG file (ROAD ending in .crg)")
+        pr = _seed_profiles(args.road, option="ROAD")
+        if isinstance(pr, tuple):
+            raise UsageError(f"ROAD: expected one SURFACE:LANE or a .crg file, got a pair {args.road!r}")
+        offs, tracks = {pr.lane: None}, {pr.lane: pr}
+        head = f"{args.road}: {pr.source}"
+    rows = []
+    for t, pr in tracks.items():
+        short = pr.length_ft * 0.3048 <= 11.25
+        r = iri(pr, periodic=short)
+        f = iso8608_fit(pr)
+        rows.append(dict(track=t, offset_m=offs[t], n=pr.n, length_m=pr.length_ft * 0.3048, iri_m_km=r.m_km,
+                         iri_periodic=short, iso=f))
+    if args.json:
+        print(json.dumps(dict(road=args.road, header=head, tracks=[
+            dict(track=r["track"], offset_m=r["offset_m"], points=r["n"], length_m=_round(r["length_m"]),
+                 iri_m_km=_round(r["iri_m_km"]), iri_periodic=r["iri_periodic"],
+                 iso8608={k: (_round(v) if isinstance(v, float) else [_round(x) if isinstance(x, float) else x
+                                                                        for x in v] if isinstance(v, list) else v)
+                          for k, v in r["iso"].to_dict().items()}) for r in rows]), indent=2))
+        return 0
+    print(head)
+    print(f"  {'track':<10} {'v (m)':>8} {'length (m)':>10} {'IRI (m/km)':>10}  ISO 8608: class, Gd(n0) at w = 2 "
+          f"(1e-6 m^3) [95 % interval]; free fit w [95 %]")
+    for r in rows:
+        f = r["iso"]
+        v = "" if r["offset_m"] is None else f"{r['offset_m']:+.4f}"
+        rng = f.class_range[0] if f.class_range[0] == f.class_range[1] else "-".join(f.class_range)
+        print(f"  {r['track']:<10} {v:>8} {plain(r['length_m']):>10} {plain(r['iri_m_km']):>10}"
+              f"{'*' if r['iri_periodic'] else ' '} {f.iso_class} ({rng}), {plain(f.Gd_n0_m3 * 1e6)} "
+              f"[{plain(f.Gd_n0_interval_m3[0] * 1e6)}, {plain(f.Gd_n0_interval_m3[1] * 1e6)}]; "
+              f"w = {plain(f.w, 3)} [{plain(f.w_interval[0], 3)}, {plain(f.w_interval[1], 3)}]")
+    bands = "; ".join(dict.fromkeys(f"{plain(r['iso'].band_cyc_m[0], 3)}-{plain(r['iso'].band_cyc_m[1], 3)} cycle/m "
+                                    f"({r['iso'].band_centres_cyc_m.size} 1/3-octave bands)" for r in rows))
+    print(f"  band fitted: {bands}; interval: t interval from the bands' scatter about the fitted line")
+    if any(r["iso"].extrapolated for r in rows):
+        print("  note: n0 = 0.1 cycle/m lies below the band the record resolves: Gd(n0) extrapolates the fitted line")
+    if any(r["iri_periodic"] for r in rows):
+        print("  * record shorter than the IRI's 11 m: IRI of its periodic extension (end-to-end line removed), "
+              "last period")
     return 0
 
 
@@ -367,6 +505,16 @@ def _vehicle(c):
                         "file of the vehicle model")
 
 
+def _road_options(c):
+    c.add_argument("--road", default=None, metavar="FILE.crg",
+                   help="an OpenCRG road surface: the tracks under the vehicle's tires (their own spectra and "
+                        "measured coherence)")
+    c.add_argument("--road-offset-m", type=_number("--road-offset-m", lo=-100.0, hi=100.0), default=0.0,
+                   metavar="M", help="with --road: lateral offset of the vehicle's centreline from the CRG reference "
+                                     "line, m, left positive; each track lies at this plus its tire y position "
+                                     "(the truck's at +-31 in = +-0.7874 m) (default: %(default)s)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from linveh.report import SECTIONS
     p = _Parser(
@@ -398,6 +546,7 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--coherence", type=_number("--coherence", lo=-1.0, hi=1.0), default=0.0,
                    help="coherence between the tracks of a random road, in [-1, 1] (vehicles with several "
                         "tracks)")
+    _road_options(q)
     q.add_argument("--json", action="store_true", help="print JSON")
     q.set_defaults(func=_cmd_predict)
 
@@ -412,6 +561,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--profile", default=None,
                    help="surveyed seed profile SURFACE:LANE, e.g. soft:center, or LEFT,RIGHT for a two-track "
                         "vehicle's tracks")
+    _road_options(s)
+    s.add_argument("--road-repeat", type=_whole("--road-repeat", lo=1), default=1, metavar="N",
+                   help="with --road: run on the record repeated N times (a periodic extension, end-to-end line "
+                        "removed), for a record shorter than the run")
     s.add_argument("--same-trace-both-tracks", action="store_true",
                    help="a vehicle with several tracks and one SURFACE:LANE: run that trace under every track "
                         "(no roll input)")
@@ -464,6 +617,23 @@ def build_parser() -> argparse.ArgumentParser:
     ca.add_argument("--json", default=None, metavar="FILE", help="write the campaign (summary and diagnoses) as JSON")
     ca.add_argument("--force", action="store_true", help="overwrite an existing --json file")
     ca.set_defaults(func=_cmd_campaign)
+
+    rd = _command(sub, "road", help="a road's tracks: IRI (m/km), ISO 8608 class, Gd(n0) and waviness",
+                  description="IRI (ASTM E1926) and ISO 8608 (Gd(n0) at n0 = 0.1 cycle/m, waviness w, class, 95 % "
+                              "intervals, band fitted) of each track of an OpenCRG file under a vehicle's tires "
+                              "(or at --offsets), or of a seed trace SURFACE:LANE.")
+    rd.add_argument("road", metavar="FILE.crg|SURFACE:LANE",
+                    help="an OpenCRG road surface file, or a seed trace such as soft:center")
+    _vehicle(rd)
+    rd.add_argument("--road-offset-m", type=_number("--road-offset-m", lo=-100.0, hi=100.0), default=0.0,
+                    metavar="M", help="lateral offset of the vehicle's centreline from the CRG reference line, m, "
+                                      "left positive; its tracks lie at this plus their tire y positions "
+                                      "(default: %(default)s)")
+    rd.add_argument("--offsets", default=None, metavar="V,V,...",
+                    help="tracks at these lateral offsets from the reference line instead, m, left positive, "
+                         "e.g. --offsets=-0.79,0,0.79 (with '=' when the first is negative)")
+    rd.add_argument("--json", action="store_true", help="print JSON")
+    rd.set_defaults(func=_cmd_road)
 
     ir = _command(sub, "iri", help="International Roughness Index (ASTM E1926) of a profile, m/km and in/mi")
     ir.add_argument("profile", metavar="PROFILE", help="surveyed seed profile SURFACE:LANE, e.g. soft:center")

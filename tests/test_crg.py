@@ -454,3 +454,49 @@ def test_length_of_the_truck_tracks_on_a_straight_road():
     s = hand("straight")
     left, right = s.profiles("truck")
     assert left.length_ft * M_PER_FT == pytest.approx(22.0) and math.isclose(left.spacing_ft * M_PER_FT, 1.0)
+
+
+# ----------------------------------------------------------------------------- the truck on the Belgian block
+def _in_band_rms(resp, band=(0.318, 31.8)):
+    import scipy.signal
+    dt = float(resp.time[1] - resp.time[0])
+    y = np.atleast_2d(np.asarray(resp.outputs))
+    out = {}
+    for i, ch in enumerate(resp.output_labels):
+        f, p = scipy.signal.periodogram(y[i], fs=1.0 / dt, window="hann")
+        m = (f >= band[0]) & (f <= band[1])
+        out[ch] = float(np.sqrt(np.sum(p[m]) * (f[1] - f[0])))
+    return out
+
+
+@pytest.mark.parametrize("mph", [2.0, 10.0])
+def test_truck_on_the_belgian_block_simulation_equals_the_periodic_linear_response(bb, mph):
+    """simulate on the truck's two tracks, repeated (a periodic road, no lift-off), in the seed's band,
+    equals the exact linear response to that periodic road (linveh.periodic: its Fourier lines
+    through the transfer functions) within 3 % (measured 0.3-2 %)."""
+    from linveh.nonlinear import simulate
+    from linveh.periodic import periodic_rms
+    from linveh.units import mph_to_ft_s
+    pair = bb.profiles("truck")
+    reps = int((mph_to_ft_s(mph) * 40.0 + 10.0) // pair[0].length_ft) + 2
+    resp = simulate("truck", mph, list(bb.profiles("truck", repeat=reps)), duration_s=40.0, discard_s=5.0,
+                    lift_off=False)
+    sim = _in_band_rms(resp)
+    exact = periodic_rms(pair, mph, vehicle="truck")
+    for ch in exact:
+        assert sim[ch] == pytest.approx(exact[ch], rel=0.03), ch
+
+
+def test_truck_prediction_on_the_tracks_approaches_the_periodic_road_at_low_speed(bb):
+    """predict_rms on the two tracks (their Welch spectra and measured coherence) vs the periodic road:
+    at 2 mph the lines (every 0.09 Hz) are dense against the truck's resonances: within 10 %
+    (measured 0.93-1.07); at 10 mph (every 0.45 Hz) they are not: the ratios spread (0.8-1.4)."""
+    from linveh.frequency import predict_rms
+    from linveh.periodic import periodic_rms
+    pair = bb.profiles("truck")
+    pred = predict_rms(pair, 2.0, vehicle="truck")
+    exact = periodic_rms(pair, 2.0, vehicle="truck")
+    for ch in pred:
+        assert pred[ch] == pytest.approx(exact[ch], rel=0.10), ch
+    with pytest.raises(ValueError, match="expected one Profile per track"):
+        periodic_rms(pair[0], 2.0, vehicle="truck")
