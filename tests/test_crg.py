@@ -500,3 +500,45 @@ def test_truck_prediction_on_the_tracks_approaches_the_periodic_road_at_low_spee
         assert pred[ch] == pytest.approx(exact[ch], rel=0.10), ch
     with pytest.raises(ValueError, match="expected one Profile per track"):
         periodic_rms(pair[0], 2.0, vehicle="truck")
+
+
+def test_mutated_files_raise_only_named_errors(tmp_path):
+    """3 x 150 random mutations (bytes changed, cut, inserted) of a text, a binary and a hand-made file:
+    each reads or raises a MeasurementError (CrgError) -- never another exception."""
+    import random
+    good_bin = write_crg(hand("sloped"), tmp_path / "g.crg", fmt="KRBI").read_bytes()
+    seeds = [_GOOD.encode(), good_bin, (DATA / "handmade_curved.crg").read_bytes()]
+    rnd = random.Random(20)
+    p = tmp_path / "f.crg"
+    for seed in seeds:
+        for _ in range(150):
+            b = bytearray(seed)
+            for _ in range(rnd.randint(1, 6)):
+                i = rnd.randrange(len(b)) if b else 0
+                op = rnd.random()
+                if op < 0.4 and b:
+                    b[i] = rnd.randrange(256)
+                elif op < 0.6:
+                    del b[i:i + rnd.randint(1, 20)]
+                elif op < 0.8:
+                    b[i:i] = rnd.choice([b"\n", b"$", b"=", b"*", b"!", b"e999", b"-", b"nan", b"1e308", b"\r\n",
+                                         b"D:long section 9,m\n", b"#:KDBI\n", b"REFERENCE_LINE_END_U = 1e300\n"])
+                else:
+                    b = b[:i]
+            p.write_bytes(bytes(b))
+            try:
+                read_crg(p)
+            except MeasurementError:
+                pass
+
+
+def test_extreme_header_values_named(tmp_path):
+    for extra, key in [("REFERENCE_LINE_START_U = -1e308\nREFERENCE_LINE_END_U = 1e308", "REFERENCE_LINE_END_U"),
+                       ("LONG_SECTION_V_RIGHT = 1e308", "LONG_SECTION_V_RIGHT/LEFT/INCREMENT"),
+                       ("REFERENCE_LINE_START_U = 1e300", "REFERENCE_LINE_START_U/INCREMENT")]:
+        text = _GOOD.replace("REFERENCE_LINE_INCREMENT = 1.0", "REFERENCE_LINE_INCREMENT = 1.0\n" + extra)
+        with pytest.raises(CrgError, match=f"key {key!r}"):
+            read_crg(_write(tmp_path, text))
+    with pytest.raises(CrgError, match=r"elevation 1e\+06 m at cross section 2 .* outside the accepted range"):
+        read_crg(_write(tmp_path, _GOOD.replace(" 0.0000000 0.0100000 0.0200000\n 0.0000000",
+                                                " 0.0000000 0.0100000 0.0200000\n 1000000.0", 1)))

@@ -104,6 +104,8 @@ __all__ = ["CrgError", "RoadSurface", "read_crg", "write_crg", "belgian_block", 
 M_PER_FT = 0.3048
 #: Largest CRG file read (bytes): 256 MiB (e.g. 1 km at 1 cm × 4 m at 1 cm in KRBI is 160 MB).
 MAX_CRG_BYTES = 256 * 1024 * 1024
+#: Largest |elevation| of a grid cell (m): 30,000 ft, the height limit of linveh's profiles.
+MAX_ABS_Z_M = 30000 * 0.3048
 #: The data formats of the user manual.
 FORMATS = ("LRFI", "LDFI", "KRBI", "KDBI")
 #: Package-data file of the Belgian-block survey (see ``linveh/data/opencrg/PROVENANCE.md``).
@@ -749,6 +751,11 @@ def read_crg(path, label=None, follow_links=True) -> RoadSurface:
     nu_end = None
     if "reference_line_end_u" in road:
         span = (road["reference_line_end_u"] - u0) / du
+        if not math.isfinite(span) or span > MAX_CRG_BYTES:
+            raise CrgError(f"{_g(road['reference_line_end_u'])} m: {_g(span)} increments of {_g(du)} m from "
+                           f"START_U {_g(u0)} m; expected at most {MAX_CRG_BYTES} cross sections (what a file of "
+                           f"the stated size limit can hold)", label, h["road_lines"]["reference_line_end_u"],
+                           "REFERENCE_LINE_END_U")
         nu_end = int(round(span)) + 1
         if nu_end < 2 or abs(span - round(span)) > 1e-6 * max(1.0, abs(span)):
             raise CrgError(f"{_g(road['reference_line_end_u'])} m is not START_U + a whole number (>= 1) of "
@@ -771,6 +778,17 @@ def read_crg(path, label=None, follow_links=True) -> RoadSurface:
     zcols = np.flatnonzero(kinds_a == "z")
     z = arr[:, zcols][:, order]
     u = u0 + du * np.arange(nu)
+    big = np.abs(np.nan_to_num(z, nan=0.0)) > MAX_ABS_Z_M
+    if big.any():
+        i, j = (int(x) for x in np.argwhere(big)[0])
+        raise CrgError(f"elevation {_g(z[i, j])} m at cross section {i + 1} (u = {_g(u0 + du * i)} m), long section "
+                       f"v = {_g(v[j])} m: outside the accepted range ±{_g(MAX_ABS_Z_M)} m (elevations on Earth; "
+                       f"linveh's profile height limit)", label, None, "road data")
+    for name, a, key in (("cross sections", u, "REFERENCE_LINE_START_U/INCREMENT"),
+                         ("long sections", v, "LONG_SECTION_V_RIGHT/LEFT/INCREMENT")):
+        if not (np.all(np.isfinite(a)) and np.all(np.diff(a) > 0)):
+            raise CrgError(f"the {name}' positions ({_g(a[0])} to {_g(a[-1])} m) are not finite and distinct in "
+                           f"double precision; expected increasing positions in m", label, None, key)
 
     def channel(name):
         idx = np.flatnonzero(kinds_a == name)

@@ -182,7 +182,8 @@ def iri(profile, segment_ft=None, speed_m_s=IRI_SPEED_M_S, periodic=False):
         return _periodic_iri(profile, y, dx, v, length)
     if length <= INIT_LENGTH_M + BASE_LENGTH_M:
         raise ValueError(f"profile: {length / _M_PER_FT:.2f} ft long; the IRI needs more than "
-                         f"{(INIT_LENGTH_M + BASE_LENGTH_M) / _M_PER_FT:.2f} ft (11 m + the 250 mm base)")
+                         f"{(INIT_LENGTH_M + BASE_LENGTH_M) / _M_PER_FT:.2f} ft (11 m + the 250 mm base); for a "
+                         f"shorter record (an OpenCRG patch) pass periodic=True (its periodic extension)")
     rs, k = _rectified_slope(y, dx, v)
     value = float(rs.mean()) * 1000.0
     notes = [f"sample interval {dx * 1000:.1f} mm, moving average over {k} interval(s) = {k * dx * 1000:.1f} mm"]
