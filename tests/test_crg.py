@@ -542,3 +542,19 @@ def test_extreme_header_values_named(tmp_path):
     with pytest.raises(CrgError, match=r"elevation 1e\+06 m at cross section 2 .* outside the accepted range"):
         read_crg(_write(tmp_path, _GOOD.replace(" 0.0000000 0.0100000 0.0200000\n 0.0000000",
                                                 " 0.0000000 0.0100000 0.0200000\n 1000000.0", 1)))
+
+
+def test_a_simulated_run_joins_a_set_with_the_crg_surface(tmp_path, bb):
+    """save_run adds a run driven on the surface's own tracks to a set whose surface is the CRG file;
+    a run on other heights is refused naming the file."""
+    from linveh.io import save_run
+    from linveh.nonlinear import simulate
+    d = _set(tmp_path / "set", {"crg": "bb.crg"}, vehicle="trailer")
+    (d / "bb.crg").write_bytes(PACKAGE.read_bytes())
+    track = load_measurements(d).surfaces["bb"].profile
+    res = simulate("trailer", 2.0, track, duration_s=9.0, discard_s=1.0)
+    assert save_run(res, d, surface="bb", id="sim") == "sim"
+    assert [r.id for r in load_measurements(d).runs] == ["r", "sim"]
+    other = simulate("trailer", 2.0, bb.profile(0.5, along="reference"), duration_s=9.0, discard_s=1.0)
+    with pytest.raises(ValueError, match="the set's profile bb.crg is not the run's profile"):
+        save_run(other, d, surface="bb", id="sim2")

@@ -191,7 +191,7 @@ def _same_surface(entry, surface, folder):
             have = f"C = {c} ft" if c is not None else f"profile {entry.get('profile_csv')}"
             return f"the set has {have}, the run C = {surface.C_ft:g} ft"
     else:
-        if "profile_csv" not in entry:
+        if "profile_csv" not in entry and "crg" not in entry:
             return f"the set has C = {entry.get('roughness_C_ft')} ft, the run a measured profile"
         ms = load_measurements(folder)
         have = ms.surfaces[surface.name].profile
@@ -201,7 +201,7 @@ def _same_surface(entry, surface, folder):
             za, zb = np.asarray(a.z_ft, float), np.asarray(b.z_ft, float)
             if za.shape != zb.shape or not np.allclose(za, zb, rtol=1e-8, atol=1e-12) or \
                     not math.isclose(a.spacing_ft, b.spacing_ft, rel_tol=1e-8):
-                return f"the set's profile {entry['profile_csv']} is not the run's profile"
+                return f"the set's profile {entry.get('profile_csv') or entry.get('crg')} is not the run's profile"
     if entry.get("soil") != surface.soil:
         return f"the set's soil is {entry.get('soil')!r}, the run's {surface.soil!r}"
     return ""
