@@ -58,7 +58,8 @@ one cross section, see the heights of that cross section. Decisions:
   line; a line at offset v is longer by the factor (1 − κ·v) (κ = dφ/du, left turns
   positive). A :class:`~linveh.terrain.Profile` is evenly spaced, so the spacing is the
   *mean* arc length per cross section of the line the vehicle's centre follows,
-  ``du·(1 − κ̄·v_c)`` with κ̄ = (φ_last − φ_first)/(u_last − u_first) (φ unwrapped);
+  ``du·(1 − κ̄·v_c)`` with κ̄ = (φ_last − φ_first)/(u_last − u_first) over the cross sections
+  used (φ unwrapped);
   ``profile(v)`` alone takes the track's own line (v_c = v); ``along="reference"``
   keeps du. On the Belgian block (φ from 2.6528 to 2.3053 rad over 10 m, a right
   bend of radius ≈ 29 m) a track at +0.79 m is 2.7 % longer than u. The local
@@ -294,7 +295,9 @@ class RoadSurface:
             raise ArgumentError(f"offset_m: the tracks at v = {', '.join(_g(v) for v in offsets)} m share "
                                 f"{max(0, i1 - i0 + 1)} finite cross sections; expected at least {MIN_POINTS}")
         c = float(centre_m)
-        kbar = self.mean_curvature_per_m
+        ph = np.unwrap(self.phi_rad[i0:i1 + 1])
+        kbar = float((ph[-1] - ph[0]) / (self.u_m[i1] - self.u_m[i0]))     # over the cross sections used
+        kloc = np.diff(ph) / self.du_m
         du_ft = self.du_m / M_PER_FT
         scale = 1.0 if along == "reference" else 1.0 - kbar * c
         if scale <= 0:
@@ -315,8 +318,8 @@ class RoadSurface:
             if along == "track":
                 src += (f"; spacing = mean arc length of the line at v = {_g(c)} m ({_g(scale, 6)} × du, "
                         f"mean curvature {_g(kbar, 4)} 1/m"
-                        + (f", local curvature {_g(self.curvature_per_m.min(), 3)} to "
-                           f"{_g(self.curvature_per_m.max(), 3)} 1/m ignored)" if not self.straight else ")"))
+                        + (f", local curvature {_g(kloc.min(), 3)} to {_g(kloc.max(), 3)} 1/m ignored)"
+                           if np.ptp(kloc) > 0 else ")"))
             if bad.any():
                 src += f"; {int(bad.sum())} NaN cells interpolated along u"
             z_ft = zz / M_PER_FT
