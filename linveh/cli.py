@@ -185,12 +185,16 @@ def _cmd_predict(args):
     if (args.profile is not None or args.road is not None) and args.coherence != 0.0:
         raise UsageError("--coherence does not apply to --profile or --road (a pair of tracks carries its own)")
     if args.road is not None:
+        if veh.n_tracks > 2:
+            raise UsageError(f"--road: the {veh.name} runs on {_tracks_text(veh)}; the prediction on measured tracks "
+                             "takes one track or a left/right pair (simulate takes any number)")
         road, road_text = _crg_tracks(args, veh)
         rms = predict_rms(road, args.speed, vehicle=veh)
         if args.json:
             print(json.dumps({k: _round(v) for k, v in rms.items()}))
             return 0
-        print(f"{veh.name}, {road_text} (their own spectra and coherence), {plain(args.speed)} mph")
+        own = "its own spectrum" if veh.n_tracks == 1 else "their own spectra and coherence"
+        print(f"{veh.name}, {road_text} ({own}), {plain(args.speed)} mph")
         _print_rms(rms, veh.channel_units)
         return 0
     _no_road_options(args)

@@ -64,6 +64,10 @@ def test_predict_on_a_crg_road_equals_the_api(capsys):
     assert "exactly one of --C" in capsys.readouterr().err
     assert main(["predict", "--vehicle", "truck", "--road", BB, "--speed", "5", "--coherence", "0.5"]) == 2
     assert "--coherence does not apply" in capsys.readouterr().err
+    assert main(["predict", "--vehicle", "truck_trailer", "--road", BB, "--speed", "5"]) == 2
+    assert "takes one track or a left/right pair" in capsys.readouterr().err
+    assert main(["predict", "--road", BB, "--speed", "5"]) == 0                       # the trailer: one track
+    assert "center v = +0.0000 m) (its own spectrum)" in capsys.readouterr().out
     assert main(["predict", "--C", "1e-4", "--speed", "5", "--road-offset-m", "0.3"]) == 2
     assert "--road-offset-m applies to --road" in capsys.readouterr().err
 
