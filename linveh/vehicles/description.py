@@ -86,8 +86,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .._validate import ArgumentError, fmt
+from ..units import (ACCELERATION, ANGULAR_ACCELERATION, DAMPING, DIMENSIONLESS, INERTIA, LENGTH, MASS, STIFFNESS,
+                     UnitError, internal_unit, kind, to_internal, unit_examples)
 from .expressions import Expr, ExpressionError, _ParseError, coordinate_degree, is_finite
 from .expressions import parse_expression as _parse_expression
+from .quantities import DimensionError, dimensions, length_keys
 
 __all__ = ["VehicleDescription", "VehicleDescriptionError", "Expr", "ParameterSpec", "CoordinateSpec",
            "BodySpec", "Attachment", "SuspensionSpec", "TrackSpec", "TireSpec", "OutputSpec", "SoilSpec",
@@ -140,6 +143,9 @@ class ParameterSpec:
     description: str = ""
     identify: bool = False
     positive: bool = False
+    #: ``(value, unit, min, max)`` as written when the unit is not linveh's own (``"kg"``): the fields
+    #: above are then converted to linveh's units (``unit`` is linveh's spelling, ``"lb*s^2/in"``).
+    written: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -172,6 +178,8 @@ class Attachment:
     body: str
     x_in: Expr
     y_in: Expr
+    #: ``((key, source), ...)`` of lengths written in another unit than in (``("x_m", 1.2)``).
+    written: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -191,6 +199,7 @@ class TrackSpec:
 
     name: str
     y_in: Expr
+    written: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -206,6 +215,7 @@ class TireSpec:
     x_in: Expr
     y_in: Expr | None
     shake_input: str
+    written: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -289,10 +299,11 @@ _FEATURE_KEYS = ("hitch",)
 _PARAM_KEYS = ("name", "value", "unit", "min", "max", "source", "description", "identify", "positive")
 _COORD_KEYS = ("name", "unit", "mode", "seed_hz")
 _BODY_KEYS = ("name", "mass", "z", "pitch", "roll", "I_pitch", "I_roll")
-_ATTACH_KEYS = ("body", "x_in", "y_in")
+_ATTACH_KEYS = ("body", *length_keys("x"), *length_keys("y"))
 _SUSP_KEYS = ("name", "k", "c", "wheel_side", "body_side")
-_TRACK_KEYS = ("name", "y_in")
-_TIRE_KEYS = ("name", "body", "track", "x_behind_front_in", "k", "c", "x_in", "y_in", "shake_input")
+_TRACK_KEYS = ("name", *length_keys("y"))
+_TIRE_KEYS = ("name", "body", "track", *length_keys("x_behind_front"), "k", "c", *length_keys("x"),
+              *length_keys("y"), "shake_input")
 _OUTPUT_KEYS = ("name", "unit", "coordinate", "point", "scale")
 
 
@@ -355,13 +366,14 @@ class VehicleDescription:
             d["features"] = {"hitch": True}
         ps = []
         for p in self.parameters:
-            e = {"name": p.name, "value": p.value}
-            if p.unit:
-                e["unit"] = p.unit
-            if p.min != -math.inf:
-                e["min"] = p.min
-            if p.max != math.inf:
-                e["max"] = p.max
+            value, unit, lo, hi = p.written or (p.value, p.unit, p.min, p.max)
+            e = {"name": p.name, "value": value}
+            if unit:
+                e["unit"] = unit
+            if lo != -math.inf:
+                e["min"] = lo
+            if hi != math.inf:
+                e["max"] = hi
             for k in ("source", "description"):
                 if getattr(p, k):
                     e[k] = getattr(p, k)
@@ -391,7 +403,7 @@ class VehicleDescription:
         d["suspensions"] = [{"name": s.name, "k": s.k.source, "c": s.c.source,
                              "wheel_side": _attach_dict(s.wheel_side), "body_side": _attach_dict(s.body_side)}
                             for s in self.suspensions]
-        d["tracks"] = [{"name": t.name, "y_in": t.y_in.source} for t in self.tracks]
+        d["tracks"] = [_written({"name": t.name, "y_in": t.y_in.source}, t.written) for t in self.tracks]
         ts = []
         for t in self.tires:
             e = {"name": t.name, "body": t.body, "track": t.track, "x_behind_front_in": t.x_behind_front_in.source,
@@ -402,7 +414,7 @@ class VehicleDescription:
                 e["y_in"] = t.y_in.source
             if t.shake_input != t.name:
                 e["shake_input"] = t.shake_input
-            ts.append(e)
+            ts.append(_written(e, t.written))
         d["tires"] = ts
         os_ = []
         for o in self.outputs:
@@ -482,7 +494,17 @@ class VehicleDescription:
 
 
 def _attach_dict(a):
-    return {"body": a.body, "x_in": a.x_in.source, "y_in": a.y_in.source}
+    return _written({"body": a.body, "x_in": a.x_in.source, "y_in": a.y_in.source}, a.written)
+
+
+def _written(d, written):
+    """``d`` with each length written in another unit than in put back under its key (``x_m``)."""
+    for key, src in written:
+        base = key.rpartition("_")[0]
+        d = {(key if k == base + "_in" else k): (src if k == base + "_in" else v) for k, v in d.items()}
+        if key not in d:
+            d[key] = src
+    return d
 
 
 def _key(d):
@@ -615,6 +637,9 @@ class _Validator:
     def __init__(self, d, where):
         self.d = d
         self.w = where
+        self.dims = {"g": ACCELERATION}      # name -> dimensions (parameters, coordinates, g)
+        self.pindex = {}                     # parameter name -> entry index
+        self.params = {}                     # parameter name -> ParameterSpec
 
     # helpers ------------------------------------------------------------------
     def err(self, place, msg, section=None, index=None, key=None):
@@ -737,6 +762,7 @@ class _Validator:
         hitch = self.boolean(feats, "hitch", "features")
 
         params = self.parameters()
+        self.params = {p.name: p for p in params}
         pnames = {p.name for p in params}
         values = {p.name: p.value for p in params}
         from ..units import G_IN_S2
@@ -787,6 +813,10 @@ class _Validator:
             if lo > hi:
                 raise self.err(f"{pl}.min", f"min {fmt(lo)} > max {fmt(hi)}", S, i, "min")
             unit = self.string(e, "unit", pl, S, i)
+            try:
+                factor, dims = to_internal(unit)
+            except UnitError as ex:
+                raise self.err(f"{pl}.unit", str(ex), S, i, "unit") from None
             positive = self.boolean(e, "positive", pl, S, i)
             if value < lo:
                 raise self.err(f"{pl}.value", f"{fmt(value)} {unit} is below its min {fmt(lo)}".replace("  ", " "),
@@ -796,11 +826,65 @@ class _Validator:
                                S, i, "value")
             if positive and not value > 0:
                 raise self.err(f"{pl}.value", f"must be > 0 (positive = true), got {fmt(value)}", S, i, "value")
+            written = None
+            if factor != 1.0 or unit.replace(" ", "") not in (internal_unit(dims), "rad"):
+                written = (value, unit, lo, hi)
+                value, lo, hi = value * factor, lo * factor, hi * factor
+                unit = internal_unit(dims)
             out.append(ParameterSpec(nm, float(value), unit, float(lo), float(hi),
                                      self.string(e, "source", pl, S, i), self.string(e, "description", pl, S, i),
-                                     self.boolean(e, "identify", pl, S, i), positive))
+                                     self.boolean(e, "identify", pl, S, i), positive, written))
+            self.dims[nm] = dims
+            self.pindex[nm] = i
         self.unique([p.name for p in out], S, ents)
         return out
+
+    def kind_check(self, x, want, place, section, index, key, what):
+        """Refuse ``x`` (an expression under ``key``) unless it has the dimensions ``want`` (a plain
+        number is in the key's unit); a lone parameter of another kind is blamed on its unit."""
+        try:
+            d = dimensions(x.tree, self.dims)
+        except DimensionError as e:
+            raise self.err(f"{place}.{key}", f"{fmt(x.source)} {e}{self._units_of(x)}", section, index, key) from None
+        if d is None or d == tuple(want):
+            return
+        wanted = f"{what}, {kind(want)} ({unit_examples(want)})"
+        if x.tree[0] == "name" and x.tree[1] in self.pindex:
+            p = self.params[x.tree[1]]
+            j = self.pindex[p.name]
+            u = (p.written or (None, p.unit))[1]
+            got = f"no unit (a plain number)" if not u.strip() else f"{u!r} is {kind(d)}"
+            raise self.err(f"{_entry_place('parameters', j, {'name': p.name})}.unit",
+                           f"{got}, but {p.name} is {place}.{key}: {wanted}", "parameters", j, "unit")
+        raise self.err(f"{place}.{key}", f"{fmt(x.source)} is {kind(d)}{self._units_of(x)}; {key} is {wanted}",
+                       section, index, key)
+
+    def _units_of(self, x):
+        us = [f"{n}: {(self.params[n].written or (None, self.params[n].unit))[1] or 'no unit'}"
+              for n in sorted(x.names) if n in self.params]
+        return f" ({', '.join(us)})" if us else ""
+
+    def length(self, e, base, place, section, index, pallowed, default):
+        """The length written under one of ``base``'s keys (``x_in``, ``x_m``, ...) as an expression in
+        inches, and ``((key, source),)`` when its key is not the inch one (else ``()``)."""
+        keys = [k for k in length_keys(base) if k in e]
+        if len(keys) > 1:
+            raise self.err(f"{place}.{keys[1]}", f"{base} is given twice ({' and '.join(keys)}): give one",
+                           section, index, keys[1])
+        if not keys:
+            return default, ()
+        k = keys[0]
+        x = self.parse_expr_safely(e, k, place, section, index, allowed=pallowed, required=True)
+        self.kind_check(x, LENGTH, place, section, index, k, "a position")
+        if k.endswith("_in"):
+            return x, ()
+        if not x.names:
+            try:
+                v = x.evaluate({}) * to_internal(k.rpartition("_")[2])[0]
+            except ZeroDivisionError:
+                raise self.err(f"{place}.{k}", f"{fmt(x.source)} divides by zero", section, index, k) from None
+            return parse_expression(v), ((k, x.source),)
+        return x, ((k, x.source),)
 
     def coordinates(self, pnames):
         S = "coordinates"
@@ -827,6 +911,7 @@ class _Validator:
             if hz is not None and not hz > 0:
                 raise self.err(f"{pl}.seed_hz", f"expected a frequency > 0 Hz, got {fmt(hz)}", S, i, "seed_hz")
             out.append(CoordinateSpec(nm, unit, mode, None if hz is None else float(hz)))
+            self.dims[nm] = LENGTH if unit == "in" else DIMENSIONLESS
         self.unique([c.name for c in out], S, ents)
         modes = [c.mode for c in out]
         for i, m in enumerate(modes):
@@ -856,6 +941,7 @@ class _Validator:
             self.keys(e, _BODY_KEYS, pl, S, i, required=("name", "mass"))
             nm = self.name(e["name"], pl, S, i)
             mass = self.parse_expr_safely(e, "mass", pl, S, i, allowed=pallowed, required=True)
+            self.kind_check(mass, MASS, pl, S, i, "mass", "a body's mass")
             self._positive_at_defaults(mass, values, pl, S, i, "mass", "mass", True, "lb*s^2/in")
             mot = {}
             for k, want in (("z", "in"), ("pitch", "rad"), ("roll", "rad")):
@@ -864,6 +950,8 @@ class _Validator:
                 if x.tree[0] == "name" and x.tree[1] in units and units[x.tree[1]] != want:
                     raise self.err(f"{pl}.{k}", f"coordinate {x.tree[1]!r} is in {units[x.tree[1]]!r}; "
                                                 f"{k} is in {want!r}", S, i, k)
+                self.kind_check(x, LENGTH if k == "z" else DIMENSIONLESS, pl, S, i, k,
+                                "a body's height" if k == "z" else f"a body's {k} angle")
                 mot[k] = x
             if not any((mot[k].names & cnames) for k in mot):
                 raise self.err(pl, "body with no coordinate: none of z, pitch, roll uses a coordinate "
@@ -871,6 +959,7 @@ class _Validator:
             inert = {}
             for k in ("I_pitch", "I_roll"):
                 x = self.parse_expr_safely(e, k, pl, S, i, default=parse_expression(0), allowed=pallowed)
+                self.kind_check(x, INERTIA, pl, S, i, k, f"a body's {k.replace('_', ' ')} inertia")
                 self._positive_at_defaults(x, values, pl, S, i, k, "inertia", False, "lb*s^2*in")
                 inert[k] = x
             out.append(BodySpec(nm, mass, mot["z"], mot["pitch"], mot["roll"], inert["I_pitch"], inert["I_roll"]))
@@ -894,11 +983,11 @@ class _Validator:
         if body not in bnames:
             raise self.err(f"{place}.{key}.body", f"attached to unknown body {body!r}; bodies: "
                                                   f"{', '.join(sorted(bnames))}", section, index, key)
-        xs = {}
-        for k in ("x_in", "y_in"):
-            xs[k] = self.parse_expr_safely(a, k, f"{place}.{key}", section, index,
-                                           default=parse_expression(0), allowed=pallowed)
-        return Attachment(body, xs["x_in"], xs["y_in"])
+        xs, written = {}, ()
+        for k in ("x", "y"):
+            xs[k], w = self.length(a, k, f"{place}.{key}", section, index, pallowed, parse_expression(0))
+            written += w
+        return Attachment(body, xs["x"], xs["y"], written)
 
     def suspensions(self, pallowed, bnames, values):
         S = "suspensions"
@@ -909,8 +998,10 @@ class _Validator:
             self.keys(e, _SUSP_KEYS, pl, S, i, required=("name", "k"))
             nm = self.name(e["name"], pl, S, i)
             k = self.parse_expr_safely(e, "k", pl, S, i, allowed=pallowed, required=True)
+            self.kind_check(k, STIFFNESS, pl, S, i, "k", "a suspension's spring rate")
             self._positive_at_defaults(k, values, pl, S, i, "k", "spring rate", False, "lb/in")
             c = self.parse_expr_safely(e, "c", pl, S, i, default=parse_expression(0), allowed=pallowed)
+            self.kind_check(c, DAMPING, pl, S, i, "c", "a suspension's damping")
             self._positive_at_defaults(c, values, pl, S, i, "c", "damping", False, "lb*s/in")
             ws = self.attachment(e, "wheel_side", pl, S, i, bnames, pallowed)
             bs = self.attachment(e, "body_side", pl, S, i, bnames, pallowed)
@@ -928,12 +1019,13 @@ class _Validator:
             pl = _entry_place(S, i, e)
             self.keys(e, _TRACK_KEYS, pl, S, i, required=("name",))
             nm = self.name(e["name"], pl, S, i)
-            y = self.parse_expr_safely(e, "y_in", pl, S, i, default=parse_expression(0), allowed=pallowed)
+            y, written = self.length(e, "y", pl, S, i, pallowed, parse_expression(0))
             try:
                 y.evaluate(values)
             except ZeroDivisionError:
-                raise self.err(f"{pl}.y_in", "divides by zero at the parameters' values", S, i, "y_in") from None
-            out.append(TrackSpec(nm, y))
+                k = written[0][0] if written else "y_in"
+                raise self.err(f"{pl}.{k}", "divides by zero at the parameters' values", S, i, k) from None
+            out.append(TrackSpec(nm, y, written))
         self.unique([t.name for t in out], S, ents)
         ys = {}
         for i, t in enumerate(out):
@@ -969,21 +1061,22 @@ class _Validator:
             if body not in bnames:
                 raise self.err(f"{pl}.body", f"attached to unknown body {body!r}; bodies: "
                                              f"{', '.join(sorted(bnames))}", S, i, "body")
-            xb = self.parse_expr_safely(e, "x_behind_front_in", pl, S, i, default=parse_expression(0),
-                                        allowed=pallowed)
-            self._positive_at_defaults(xb, values, pl, S, i, "x_behind_front_in", "distance behind the first axle",
-                                       False, "in")
+            xb, w1 = self.length(e, "x_behind_front", pl, S, i, pallowed, parse_expression(0))
+            self._positive_at_defaults(xb, values, pl, S, i, w1[0][0] if w1 else "x_behind_front_in",
+                                       "distance behind the first axle", False, "in")
             k = self.parse_expr_safely(e, "k", pl, S, i, allowed=pallowed, required=True)
+            self.kind_check(k, STIFFNESS, pl, S, i, "k", "a tire's spring rate")
             self._positive_at_defaults(k, values, pl, S, i, "k", "tire spring rate", True, "lb/in")
             c = self.parse_expr_safely(e, "c", pl, S, i, default=parse_expression(0), allowed=pallowed)
+            self.kind_check(c, DAMPING, pl, S, i, "c", "a tire's damping")
             self._positive_at_defaults(c, values, pl, S, i, "c", "tire damping", False, "lb*s/in")
-            x_in = self.parse_expr_safely(e, "x_in", pl, S, i, default=parse_expression(0), allowed=pallowed)
-            y_in = self.parse_expr_safely(e, "y_in", pl, S, i, default=None, allowed=pallowed)
+            x_in, w2 = self.length(e, "x", pl, S, i, pallowed, parse_expression(0))
+            y_in, w3 = self.length(e, "y", pl, S, i, pallowed, None)
             si = e.get("shake_input", nm)
             if not isinstance(si, str) or not _NAME_RE.match(si) or len(si) > _MAX_NAME:
                 raise self.err(f"{pl}.shake_input", f"expected a name (letters, digits, _), got {fmt(si)}",
                                S, i, "shake_input")
-            out.append(TireSpec(nm, body, tr, xb, k, c, x_in, y_in, si))
+            out.append(TireSpec(nm, body, tr, xb, k, c, x_in, y_in, si, w1 + w2 + w3))
         self.unique([t.name for t in out], S, ents)
         seen = {}
         for i, t in enumerate(out):
@@ -1016,6 +1109,7 @@ class _Validator:
                                    "(the acceleration at a body point)", S, i)
             scale = self.parse_expr_safely(e, "scale", pl, S, i, default=None, allowed=pallowed)
             coord = point = None
+            out_dims = ANGULAR_ACCELERATION if unit == "rad/s^2" else ACCELERATION
             if has_c:
                 coord = e["coordinate"]
                 if not isinstance(coord, str) or coord not in cnames:
@@ -1031,6 +1125,12 @@ class _Validator:
                 if scale is None and unit == "rad/s^2":
                     raise self.err(f"{pl}.unit", "the acceleration at a point is in g or in/s^2 (or give a scale)",
                                    S, i, "unit")
+            if scale is not None:
+                moved = ACCELERATION if point is not None else tuple(
+                    d + t for d, t in zip(self.dims[coord], (0, 0, -2)))
+                self.kind_check(scale, tuple(a - b for a, b in zip(out_dims, moved)), pl, S, i, "scale",
+                                f"the output's unit ({unit}) over the acceleration's "
+                                f"({'in/s^2' if moved == ACCELERATION else 'rad/s^2'})")
             out.append(OutputSpec(nm, unit, coord, point, scale))
         self.unique([o.name for o in out], S, ents)
         return out
