@@ -79,7 +79,8 @@ class VehicleBuilder:
 
     def parameter(self, name, value, unit="", min=None, max=None, source="", description="", identify=False,
                   positive=False):
-        """A parameter: ``value`` in ``unit``, bounds, source; ``positive`` (> 0), ``identify`` (diagnosable)."""
+        """A parameter: ``value`` in ``unit`` (any unit of its kind, US or SI: ``"kg"``, ``"N/m"``,
+        ``"lb*s^2/in"``; read as in a file), bounds, source; ``positive`` (> 0), ``identify`` (diagnosable)."""
         return self._add("parameters", dict(name=name, value=value, unit=unit or None, min=min, max=max,
                                             source=source or None, description=description or None,
                                             identify=identify or None, positive=positive or None))
@@ -94,20 +95,24 @@ class VehicleBuilder:
                                         I_roll=I_roll))
 
     def suspension(self, name, k, c=None, wheel_side=None, body_side=None):
-        """A spring-damper between ``wheel_side`` and ``body_side`` (each ``(body, x_in, y_in)`` or a dict)."""
+        """A spring-damper between ``wheel_side`` and ``body_side`` (each ``(body, x_in, y_in)`` or a dict,
+        such as ``{"body": "body", "x_m": 1.2}`` for a point in another unit)."""
         return self._add("suspensions", dict(
             name=name, k=k, c=c,
             wheel_side=None if wheel_side is None else _attachment(wheel_side, "wheel_side"),
             body_side=None if body_side is None else _attachment(body_side, "body_side")))
 
-    def track(self, name, y_in=0):
-        """A road track (wheel path) at lateral position ``y_in`` (in, + left)."""
-        return self._add("tracks", dict(name=name, y_in=y_in))
+    def track(self, name, y_in=None, **lengths):
+        """A road track (wheel path) at lateral position ``y_in`` (in, + left; default 0), or the same
+        in another unit: ``y_m=0.8`` (``y_ft``, ``y_mm``, ``y_cm``, ``y_m``)."""
+        return self._add("tracks", dict(name=name, y_in=y_in, **lengths))
 
-    def tire(self, name, body, track, k, c=None, x_behind_front_in=None, x_in=None, y_in=None, shake_input=None):
-        """A tire under ``body`` on ``track``, ``x_behind_front_in`` behind the first axle."""
+    def tire(self, name, body, track, k, c=None, x_behind_front_in=None, x_in=None, y_in=None, shake_input=None,
+             **lengths):
+        """A tire under ``body`` on ``track``, ``x_behind_front_in`` behind the first axle; a position may
+        be given in another unit instead (``x_behind_front_m=2.7``, ``x_mm``, ``y_m``, ...)."""
         return self._add("tires", dict(name=name, body=body, track=track, x_behind_front_in=x_behind_front_in,
-                                       k=k, c=c, x_in=x_in, y_in=y_in, shake_input=shake_input))
+                                       k=k, c=c, x_in=x_in, y_in=y_in, shake_input=shake_input, **lengths))
 
     def output(self, name, unit, coordinate=None, point=None, scale=None):
         """An acceleration output of a ``coordinate`` or at a body ``point`` (``(body, x_in, y_in)``)."""

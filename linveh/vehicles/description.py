@@ -86,8 +86,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .._validate import ArgumentError, fmt
-from ..units import (ACCELERATION, ANGULAR_ACCELERATION, DAMPING, DIMENSIONLESS, INERTIA, LENGTH, MASS, STIFFNESS,
-                     UnitError, internal_unit, kind, to_internal, unit_examples)
+from ..units import (ACCELERATION, ANGULAR_ACCELERATION, DAMPING, DIMENSIONLESS, FORCE, INERTIA, LENGTH, MASS,
+                     STIFFNESS, UnitError, internal_unit, kind, to_internal, unit_examples)
 from .expressions import Expr, ExpressionError, _ParseError, coordinate_degree, is_finite
 from .expressions import parse_expression as _parse_expression
 from .quantities import DimensionError, dimensions, length_keys
@@ -730,12 +730,12 @@ class _Validator:
                 raise self.err(f"{place}.{k}", f"{fmt(d[k])}: {ex}", section, index, k) from None
         return e
 
-    def parse_expr_safely(self, *a, **kw):
+    def parse_expr_safely(self, *a, line_key=None, **kw):
         try:
             return self.expr(*a, **kw)
         except VehicleDescriptionError as e:
             msg = str(e)
-            section, index, k = a[3], a[4], a[1]
+            section, index, k = a[3], a[4], line_key or a[1]
             ln = self.w.line(section, index, k)
             if ln is not None and "(line " not in msg:
                 msg += f" (line {ln})"
@@ -839,13 +839,14 @@ class _Validator:
         self.unique([p.name for p in out], S, ents)
         return out
 
-    def kind_check(self, x, want, place, section, index, key, what):
+    def kind_check(self, x, want, place, section, index, key, what, line_key=None):
         """Refuse ``x`` (an expression under ``key``) unless it has the dimensions ``want`` (a plain
         number is in the key's unit); a lone parameter of another kind is blamed on its unit."""
         try:
             d = dimensions(x.tree, self.dims)
         except DimensionError as e:
-            raise self.err(f"{place}.{key}", f"{fmt(x.source)} {e}{self._units_of(x)}", section, index, key) from None
+            raise self.err(f"{place}.{key}", f"{fmt(x.source)} {e}{self._units_of(x)}", section, index,
+                           line_key or key) from None
         if d is None or d == tuple(want):
             return
         wanted = f"{what}, {kind(want)} ({unit_examples(want)})"
@@ -853,36 +854,39 @@ class _Validator:
             p = self.params[x.tree[1]]
             j = self.pindex[p.name]
             u = (p.written or (None, p.unit))[1]
-            got = f"no unit (a plain number)" if not u.strip() else f"{u!r} is {kind(d)}"
+            got = "no unit (a plain number)" if not u.strip() else f"{u!r} is {kind(d)}"
+            if d == FORCE and tuple(want) == MASS:
+                wanted += "; lb is pound-force in linveh (as in the seed): a mass in pounds is lbm"
             raise self.err(f"{_entry_place('parameters', j, {'name': p.name})}.unit",
                            f"{got}, but {p.name} is {place}.{key}: {wanted}", "parameters", j, "unit")
         raise self.err(f"{place}.{key}", f"{fmt(x.source)} is {kind(d)}{self._units_of(x)}; {key} is {wanted}",
-                       section, index, key)
+                       section, index, line_key or key)
 
     def _units_of(self, x):
         us = [f"{n}: {(self.params[n].written or (None, self.params[n].unit))[1] or 'no unit'}"
               for n in sorted(x.names) if n in self.params]
         return f" ({', '.join(us)})" if us else ""
 
-    def length(self, e, base, place, section, index, pallowed, default):
+    def length(self, e, base, place, section, index, pallowed, default, line_key=None):
         """The length written under one of ``base``'s keys (``x_in``, ``x_m``, ...) as an expression in
         inches, and ``((key, source),)`` when its key is not the inch one (else ``()``)."""
         keys = [k for k in length_keys(base) if k in e]
         if len(keys) > 1:
             raise self.err(f"{place}.{keys[1]}", f"{base} is given twice ({' and '.join(keys)}): give one",
-                           section, index, keys[1])
+                           section, index, line_key or keys[1])
         if not keys:
             return default, ()
         k = keys[0]
-        x = self.parse_expr_safely(e, k, place, section, index, allowed=pallowed, required=True)
-        self.kind_check(x, LENGTH, place, section, index, k, "a position")
+        x = self.parse_expr_safely(e, k, place, section, index, allowed=pallowed, required=True, line_key=line_key)
+        self.kind_check(x, LENGTH, place, section, index, k, "a position", line_key)
         if k.endswith("_in"):
             return x, ()
         if not x.names:
             try:
                 v = x.evaluate({}) * to_internal(k.rpartition("_")[2])[0]
             except ZeroDivisionError:
-                raise self.err(f"{place}.{k}", f"{fmt(x.source)} divides by zero", section, index, k) from None
+                raise self.err(f"{place}.{k}", f"{fmt(x.source)} divides by zero", section, index,
+                               line_key or k) from None
             return parse_expression(v), ((k, x.source),)
         return x, ((k, x.source),)
 
@@ -959,7 +963,7 @@ class _Validator:
             inert = {}
             for k in ("I_pitch", "I_roll"):
                 x = self.parse_expr_safely(e, k, pl, S, i, default=parse_expression(0), allowed=pallowed)
-                self.kind_check(x, INERTIA, pl, S, i, k, f"a body's {k.replace('_', ' ')} inertia")
+                self.kind_check(x, INERTIA, pl, S, i, k, f"a body's {k[2:]} inertia")
                 self._positive_at_defaults(x, values, pl, S, i, k, "inertia", False, "lb*s^2*in")
                 inert[k] = x
             out.append(BodySpec(nm, mass, mot["z"], mot["pitch"], mot["roll"], inert["I_pitch"], inert["I_roll"]))
@@ -985,7 +989,7 @@ class _Validator:
                                                   f"{', '.join(sorted(bnames))}", section, index, key)
         xs, written = {}, ()
         for k in ("x", "y"):
-            xs[k], w = self.length(a, k, f"{place}.{key}", section, index, pallowed, parse_expression(0))
+            xs[k], w = self.length(a, k, f"{place}.{key}", section, index, pallowed, parse_expression(0), key)
             written += w
         return Attachment(body, xs["x"], xs["y"], written)
 
