@@ -293,7 +293,7 @@ def text_cell(text, file, row, column, choices=None, what="text"):
 
 def read_table(path, *, required, optional=(), numeric=(), positive=(), nonnegative=(),
                first=None, label=None, extra_check=None, limits=None, choices=None, blank_ok=(),
-               unique=None, max_bytes=MAX_FILE_BYTES, follow_links=True):
+               unique=None, max_bytes=MAX_FILE_BYTES, follow_links=True, extra_columns=None):
     """Read a CSV strictly.
 
     Parameters
@@ -330,6 +330,11 @@ def read_table(path, *, required, optional=(), numeric=(), positive=(), nonnegat
         File size limit (bytes).
     follow_links : bool
         See :func:`read_bytes`.
+    extra_columns : callable, optional
+        Called as ``extra_columns(column)`` for a header column that is neither required nor
+        optional: a :class:`Limit` accepts it as a numeric column with that stated range (in
+        the column's own unit, e.g. a channel in m/s² instead of g); None leaves it unknown
+        (refused). It may raise :class:`MeasurementError` (a column of the wrong kind).
 
     Returns
     -------
@@ -354,13 +359,18 @@ def read_table(path, *, required, optional=(), numeric=(), positive=(), nonnegat
         raise MeasurementError("empty file; expected a header row " + ",".join(required), name)
     header = [h.strip() for h in head[1]]
     allowed = list(required) + [c for c in optional if c not in required]
-    seen = set()
+    seen, extra = set(), {}
     for c in header:
         if c == "":
             raise MeasurementError("empty column name in the header", name, HEADER_ROW)
         if c in seen:
             raise MeasurementError(f"column {c!r} appears twice in the header", name, HEADER_ROW, c)
         seen.add(c)
+        if c not in allowed and extra_columns is not None:
+            lim = extra_columns(c)
+            if lim is not None:
+                extra[c] = lim
+                continue
         if c not in allowed:
             raise MeasurementError(f"unknown column {c!r}; expected only {', '.join(allowed)}",
                                    name, HEADER_ROW, c)
@@ -371,8 +381,8 @@ def read_table(path, *, required, optional=(), numeric=(), positive=(), nonnegat
     if first is not None and header[0] != first:
         raise MeasurementError(f"the first column must be {first}, got {header[0]!r}", name, HEADER_ROW,
                                header[0])
-    pos, nonneg, num, blank = set(positive), set(nonnegative), set(numeric), set(blank_ok)
-    limits = limits or {}
+    pos, nonneg, num, blank = set(positive), set(nonnegative), set(numeric) | set(extra), set(blank_ok)
+    limits = {**(limits or {}), **extra}
     choices = choices or {}
     # all-numeric files without per-row rules (ride, psd, profile) are checked a block of rows at
     # a time (vectorized); a block that fails is re-read row by row for the exact message

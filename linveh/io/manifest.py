@@ -142,6 +142,7 @@ import numpy as np
 from linveh._validate import C_FT_LIMITS, FREQ_HZ_LIMITS, SPEED_MPH_LIMITS, ArgumentError, fmt
 from linveh.units import G_IN_S2
 
+from .columns import ChannelColumns
 from .csvread import (_CONTROL, HEADER_ROW, Limit, MeasurementError, check_increasing, check_uniform,
                       read_table, read_text)
 
@@ -758,7 +759,7 @@ def _load_ride(path, label, vehicle):
     chans = v.channels
     cols = [v.channel_column(c) for c in chans]
     lim = {"t_s": LIMITS["t_s"], **_channel_limits(v)}
-    header, data, rows = _read_with_channels(path, label, "t_s", cols, vehicle, nonneg=False, limits=lim)
+    header, data, rows, conv = _read_with_channels(path, label, "t_s", cols, vehicle, nonneg=False, limits=lim)
     dt = check_uniform(data["t_s"], "t_s", label, rows)
     LIMITS["sample_rate_hz"].check(1.0 / dt, f"sample rate {1.0 / dt:.6g} Hz (step {dt:.6g} s)", label,
                                    None, "t_s")
@@ -767,7 +768,7 @@ def _load_ride(path, label, vehicle):
                                f"record is analysed in Welch segments of 8 samples or more)", label, None, "t_s")
     _check_not_constant(data, header[1:], label, "sample", "a measured signal (a constant channel is a dead "
                                                           "sensor or a placeholder)")
-    return RideData(t_s=data["t_s"], channels={c: data[col] for c, col in zip(chans, cols) if col in header})
+    return RideData(t_s=data["t_s"], channels=conv.channels(header, data))
 
 
 def _check_not_constant(data, cols, label, what, expected):
@@ -778,12 +779,16 @@ def _check_not_constant(data, cols, label, what, expected):
 
 
 def _read_with_channels(path, label, first, cols, vehicle, nonneg, limits):
-    # Unknown channel columns get a message naming the vehicle's channels.
+    # Channel columns in another unit of their kind are converted (linveh.io.columns); unknown
+    # channel columns get a message naming the vehicle's channels.
+    v = _vehicle(vehicle)
+    conv = ChannelColumns(label, dict(v.channel_units), dict(zip(v.channels, cols)), limits,
+                          power=2 if nonneg else 1)
     try:
         header, data, rows = read_table(path, required=(first,), optional=cols,
                                         numeric=(first, *cols), first=first, label=label,
                                         nonnegative=cols if nonneg else (), limits=limits,
-                                        follow_links=False)
+                                        follow_links=False, extra_columns=conv)
     except MeasurementError as exc:
         if exc.detail.startswith("unknown column"):
             raise MeasurementError(f"unknown channel column {exc.column!r} for the {_vehicle(vehicle).name}; "
@@ -793,7 +798,7 @@ def _read_with_channels(path, label, first, cols, vehicle, nonneg, limits):
     if len(header) < 2:
         raise MeasurementError(f"no channel column; expected {first} then any of {', '.join(cols)}",
                                label, HEADER_ROW)
-    return header, data, rows
+    return header, data, rows, conv
 
 
 def _load_psd(path, label, vehicle):
@@ -801,7 +806,7 @@ def _load_psd(path, label, vehicle):
     chans = v.channels
     cols = [v.channel_column(c) for c in chans]
     lim = {"f_hz": LIMITS["f_hz"], **{c: LIMITS["psd"] for c in cols}}
-    header, data, rows = _read_with_channels(path, label, "f_hz", cols, vehicle, nonneg=True, limits=lim)
+    header, data, rows, conv = _read_with_channels(path, label, "f_hz", cols, vehicle, nonneg=True, limits=lim)
     f = data["f_hz"]
     low = np.flatnonzero((f > 0) & (f < FREQ_HZ_LIMITS[0]))
     if low.size:
@@ -817,7 +822,7 @@ def _load_psd(path, label, vehicle):
         if not np.any(data[c] > 0):
             raise MeasurementError("every value is 0; expected a measured PSD (a zero channel is a dead "
                                    "sensor or a placeholder)", label, None, c)
-    return PsdData(f_hz=f, channels={c: data[col] for c, col in zip(chans, cols) if col in header})
+    return PsdData(f_hz=f, channels=conv.channels(header, data))
 
 
 def _load_shake(path, label, vehicle):
