@@ -9,6 +9,7 @@ Conventions (see the seed, NASA CR-1399, and ``shared/REFERENCE.md``):
 """
 
 import re
+import sys
 
 #: Standard gravity, in/s².
 G_IN_S2 = 386.09
@@ -117,11 +118,31 @@ def internal_unit(dims) -> str:
     return num + (f"/({den})" if "*" in den else f"/{den}" if den else "")
 
 
+def _import_pint():
+    """pint, imported without its dask support.
+
+    pint imports dask whenever dask is installed (``find_spec("dask")``); linveh hands pint no dask
+    arrays, and dask more than doubles pint's import (measured 0.9-1.7 s with it, 0.4-0.5 s without,
+    2 cores at load 8). While pint is imported, ``sys.modules["dask"]`` is None (find_spec then
+    answers "not installed"); the entry is removed right after, so a later ``import dask`` works.
+    A process that has imported dask already is left as it is.
+    """
+    blocked = "dask" not in sys.modules
+    if blocked:
+        sys.modules["dask"] = None
+    try:
+        import pint
+    finally:
+        if blocked and "dask" in sys.modules and sys.modules["dask"] is None:
+            del sys.modules["dask"]
+    return pint
+
+
 def _registry():
-    """The one pint registry of this process, with linveh's g (built on first use: ~0.5 s)."""
+    """The one pint registry of this process, with linveh's g (built on first use: ~0.6 s)."""
     global _REGISTRY
     if _REGISTRY is None:
-        import pint      # heavy (~0.3 s import, ~0.3 s registry): only when a unit needs it
+        pint = _import_pint()    # heavy (see _import_pint; the registry ~0.6 s more): only when a unit needs it
         reg = pint.UnitRegistry()
         reg.define(f"linveh_g = {G_IN_S2!r} * inch / second ** 2")
         _REGISTRY = reg

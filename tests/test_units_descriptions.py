@@ -278,3 +278,13 @@ def test_import_and_shipped_vehicles_do_not_import_pint(tmp_path):
                          env={"LINVEH_CACHE_DIR": str(tmp_path / "cache"), "PATH": "/usr/bin:/bin",
                               "PYTHONPATH": str(ROOT), "HOME": str(tmp_path)})
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def test_pint_is_imported_without_dask_and_dask_still_imports(tmp_path):
+    """linveh.units imports pint with dask hidden (pint would import it: +0.5-1 s); dask imports fine after."""
+    code = ("import sys; from linveh.units import to_internal; to_internal('kg'); "
+            "assert 'pint' in sys.modules and 'dask' not in sys.modules, 'dask imported by pint'; "
+            "import dask, dask.array; print('ok')")
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
+                         env={"PATH": "/usr/bin:/bin", "PYTHONPATH": str(ROOT), "HOME": str(tmp_path)})
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

@@ -43,9 +43,12 @@ Run files (columns carry units; channel names inside linveh do not):
   then one or more of the vehicle's channel columns
   (:meth:`~linveh.vehicles.Vehicle.channel_column`: ``<channel>_g``,
   ``<channel>_rad_s2`` or ``<channel>_in_s2`` by the channel's unit; trailer
-  ``bounce_g, pitch_rad_s2, wheel_g``; truck ``bounce_g, pitch_rad_s2, roll_rad_s2``);
+  ``bounce_g, pitch_rad_s2, wheel_g``; truck ``bounce_g, pitch_rad_s2, roll_rad_s2``;
+  a channel may be in another unit of its kind, ``bounce_m_s2``, ``pitch_deg_s2``, converted
+  to the channel's unit with linveh's g, 386.09 in/s² (:mod:`linveh.io.columns`); a suffix of
+  the wrong kind or an unknown unit is refused naming the column);
 * psd: ``f_hz`` first (>= 0, strictly increasing), then channel columns holding
-  one-sided PSDs (unit²/Hz, >= 0);
+  one-sided PSDs (unit²/Hz, >= 0; another unit of the channel's kind converted by its factor squared);
 * shake: read by :meth:`linveh.shake.result.ShakeResult.from_csv` (one reader),
   then checked against the vehicle's inputs
   (:attr:`~linveh.vehicles.Vehicle.shake_inputs`: trailer ``tire``; truck

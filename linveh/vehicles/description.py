@@ -11,7 +11,7 @@ motion from it (:mod:`linveh.vehicles.derive`). The format (ARCHITECTURE.md, "Ve
     [[parameters]]
     name = "m_body"
     value = 1.0
-    unit = "lb*s^2/in"
+    unit = "lb*s^2/in"       # or "kg", "slug", "lbm": any unit of its kind (see "Units")
     min = 0
     positive = true          # must be > 0 (a mass, inertia, spring rate or length)
     identify = true          # a diagnosis may vary it (parameter:m_body)
@@ -32,7 +32,7 @@ motion from it (:mod:`linveh.vehicles.derive`). The format (ARCHITECTURE.md, "Ve
     body_side = { body = "body", x_in = 0, y_in = 0 }
     [[tracks]]
     name = "center"
-    y_in = 0
+    y_in = 0                 # or y_m, y_mm, y_cm, y_ft (every position: "Units")
     [[tires]]
     name = "tire"
     body = "wheel"
@@ -50,8 +50,9 @@ Keys (defaults in brackets; anything else is refused, listed):
 * top level: ``name``, ``title`` [""], ``notes`` [""], ``shake_inputs`` [the tires' shake
   inputs in tire order], ``[features] hitch`` [false], ``[soil]`` (all of ``diameter_in,
   deflection_in, width_in, contact_area_ft2, recovery_lb_in``) [none];
-* ``parameters``: ``name, value`` and ``unit`` [""], ``min`` [-inf], ``max`` [inf], ``source``,
-  ``description`` [""], ``positive`` [false], ``identify`` [false];
+* ``parameters``: ``name, value`` and ``unit`` [no unit: a plain number], ``min`` [-inf], ``max`` [inf],
+  ``source``, ``description`` [""], ``positive`` [false], ``identify`` [false]; ``value``, ``min``
+  and ``max`` are in ``unit``;
 * ``coordinates``: ``name, unit`` and ``mode``, ``seed_hz`` [none];
 * ``bodies``: ``name, mass`` and ``z, pitch, roll, I_pitch, I_roll`` [0];
 * ``suspensions`` (at least one): ``name, k, wheel_side, body_side`` and ``c`` [0]; a side is
@@ -59,10 +60,39 @@ Keys (defaults in brackets; anything else is refused, listed):
 * ``tracks``: ``name`` and ``y_in`` [0];
 * ``tires``: ``name, body, track, k`` and ``c`` [0], ``x_behind_front_in`` [0], ``x_in`` [0]
   (attachment on the body), ``y_in`` [the track's], ``shake_input`` [the name];
+* every position (``x_in``, ``y_in``, ``x_behind_front_in``) may be written in another length
+  unit instead: ``_m``, ``_cm``, ``_mm`` or ``_ft`` for ``_in`` (``x_m = 1.2``), once;
 * ``outputs``: ``name, unit`` and one of ``coordinate`` or ``point`` (a side), ``scale`` [1].
 
 Expressions are strings of parameter names, coordinate names, numbers and ``+ - * / ( )``
 only (or plain numbers); they are parsed here, never evaluated by Python or sympy's parser.
+
+Units. A parameter's ``unit`` is any unit of its kind, US customary or SI, read with pint
+(:func:`linveh.units.to_internal`): ``kg``, ``slug``, ``lbm``, ``lb*s^2/in`` (masses); ``N/m``,
+``kN/m``, ``lb/in`` (stiffnesses); ``N*s/m``, ``lb*s/in`` (dampings); ``kg*m^2``, ``lb*s^2*in``
+(inertias); ``m``, ``mm``, ``ft``, ``in`` (lengths); ``rad``, ``deg`` (angles); no unit for a
+plain number. The value and bounds are converted to linveh's units (in, lb force, s, rad; masses
+lb*s^2/in, inertias lb*s^2*in), which are what :meth:`VehicleDescription.parameter_values` and
+every analysis see; :meth:`VehicleDescription.to_dict` and :meth:`~VehicleDescription.save`
+write them back as written. Three words are read the linveh way: ``lb`` (and ``pound``) is
+**pound-force**, as in the seed and every shipped file (``lb/in``, ``lb*s^2/in``): a weight
+``"lb"`` is refused where a mass belongs, and pound-mass is ``lbm`` (1 lbm = 1/386.0886
+lb*s^2/in, by the standard g of its definition); ``g`` is linveh's gravity 386.09 in/s^2, not
+the gram (``gram``). The kind a parameter must have comes from where it is used
+(:mod:`linveh.vehicles.quantities`): each expression's dimension is worked out from its names'
+units and must be the key's -- a body's ``mass`` a mass, ``I_pitch``/``I_roll`` an inertia, a
+suspension's or tire's ``k`` a stiffness and ``c`` a damping, a position a length, ``z`` a length
+and ``pitch``/``roll`` an angle (``-z_b / hitch_arm``: length over length), an output's ``scale``
+the output's unit over the acceleration's (``1 / hitch_arm`` turns in/s^2 into rad/s^2); a
+parameter used nowhere needs only a readable unit. Numbers
+in an expression are plain factors; an expression that is only a number is in the key's unit
+(``x_in = 12``, ``x_m = 0.3``); a number added to a dimensioned term (``a + 10``) is refused. An
+unknown unit, a bad unit expression, a non-mechanical unit (``degC``), a unit with a number in it
+(``1000*kg``) and a unit of the wrong kind are each one error naming the file, the entry, the key
+and the line: ``car.toml: parameters[2] ('k_susp').unit: 'kg' is a mass, but k_susp is
+suspensions[0] ('susp').k: a suspension's spring rate, a stiffness (force/length) (N/m, kN/m,
+N/mm or lb/in) (line 30)``. Coordinates stay in ``in`` or ``rad`` and outputs in ``g``,
+``rad/s^2`` or ``in/s^2`` (the model's own units).
 Every mistake is a :class:`VehicleDescriptionError` whose message starts with the file and
 the place: ``"car.toml: tires[2] ('rl').track: unknown track 'middle' ... (line 57)"``.
 
