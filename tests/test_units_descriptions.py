@@ -288,3 +288,20 @@ def test_pint_is_imported_without_dask_and_dask_still_imports(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
                          env={"PATH": "/usr/bin:/bin", "PYTHONPATH": str(ROOT), "HOME": str(tmp_path)})
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def test_si_vehicle_model_round_trips_through_model_json(tmp_path, cache):
+    """A model of the SI car saved as JSON keeps the description as written (kg, x_m) and predicts the same."""
+    import json as _json
+    from linveh.workbench import VehicleModel
+    m = VehicleModel(str(SI))
+    p = m.to_json(tmp_path / "m.json")
+    stored = _json.loads(Path(p).read_text())["vehicle"]
+    assert stored["parameters"][0]["unit"] == "kg" and stored["outputs"][1]["point"]["x_m"] == 0.3
+    back = VehicleModel.from_json(p)
+    from linveh.io import Surface
+    hard = Surface("hard", C_ft=1.4e-5)
+    a, b = m.predict_rms(hard, 20.0), back.predict_rms(hard, 20.0)
+    assert list(a) == list(b) == ["bounce", "seat", "wheel"]
+    for ch in a:
+        assert math.isclose(a[ch], b[ch], rel_tol=1e-12), ch
