@@ -216,6 +216,20 @@ def to_internal(unit, use_pint=False):
     return factor, dims
 
 
+def is_angle(unit) -> bool:
+    """True if ``unit`` (a readable unit text) is made of angles alone (``rad``, ``deg``, ``deg^2``...)."""
+    text = unit.strip()
+    if text in ("rad", "deg"):
+        return True
+    if not text or text == "1" or text.replace(" ", "") in _INTERNAL:
+        return False
+    reg = _registry()
+    src = _WORD_RE.sub(lambda m: _WORDS.get(m.group(0), m.group(0)), text.replace("**", "^"))
+    root = reg.get_root_units(reg.parse_units(src))[1]
+    names = {n for n, _ in reg.Quantity(1.0, root).unit_items()}
+    return names == {"radian"}
+
+
 def conversion_factor(unit, to):
     """Factor from ``unit`` to ``to`` (both unit texts of :func:`to_internal`): ``value_to = value * factor``.
 

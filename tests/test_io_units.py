@@ -132,3 +132,39 @@ def test_own_columns_load_without_pint(tmp_path):
                          env={"PYTHONPATH": str(Path(__file__).resolve().parents[1]), "PATH": "/usr/bin:/bin",
                               "HOME": str(tmp_path)})
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def _profile_set(tmp_path, name, header, xs, zs):
+    folder = tmp_path / name
+    folder.mkdir()
+    n = header.count(",")
+    rows = [header] + [f"{x!r}" + f",{z!r}" * n for x, z in zip(xs, zs)]
+    (folder / "course.csv").write_text("\n".join(rows) + "\n")
+    (folder / "ride.csv").write_text(_ride(("bounce_g",), (1,)))
+    (folder / "manifest.json").write_text(json.dumps({
+        "vehicle": "trailer", "surfaces": {"course": {"profile_csv": "course.csv"}},
+        "runs": [{"id": "r", "kind": "ride", "surface": "course", "speed_mph": 5.0, "csv": "ride.csv"}]}))
+    return folder
+
+
+def test_profile_columns_in_metres_are_converted_to_feet(tmp_path):
+    x_ft = [0.5 * i for i in range(40)]
+    z_ft = [0.01 * math.sin(i) for i in range(40)]
+    a = load_measurements(_profile_set(tmp_path, "ft", "x_ft,z_ft", x_ft, z_ft)).surfaces["course"].profile
+    b = load_measurements(_profile_set(tmp_path, "m", "x_m,z_mm", [x * 0.3048 for x in x_ft],
+                                       [z * 304.8 for z in z_ft])).surfaces["course"].profile
+    np.testing.assert_allclose(b.z_ft, a.z_ft, rtol=1e-13, atol=1e-17)
+    assert math.isclose(b.spacing_ft, a.spacing_ft, rel_tol=1e-12)
+
+
+@pytest.mark.parametrize("header,column,words", [
+    ("x_ft,z_s", "z_s", "s is a time, but profile column 'z' is a length (ft); expected z_ft or the profile column "
+                        "in another unit of its kind (z_ft, z_m, z_mm, z_in)"),
+    ("x_m_s2,z_ft", "x_m_s2", "m/s^2 is a linear acceleration, but profile column 'x' is a length (ft)"),
+    ("z_ft,x_m", "z_ft", "the first column must be x_ft"),
+    ("x_ft,z_ft,z_m", "z_m", "profile column 'z' is also column z_ft; expected one column per profile column"),
+])
+def test_profile_columns_of_the_wrong_kind_are_refused(tmp_path, header, column, words):
+    msg = _err(_profile_set(tmp_path, "p", header, [0.5 * i for i in range(40)],
+                            [0.01 * math.sin(i) for i in range(40)]))
+    assert "course.csv, row 1 (header)" in msg and f"column {column}" in msg and words in msg, msg

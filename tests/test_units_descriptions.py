@@ -255,6 +255,10 @@ def test_pound_mass_and_other_spellings():
     assert math.isclose(one(21.0, "kN/m", "k"), 21000.0 * 0.0254 / 4.4482216152605, rel_tol=1e-14)
     assert math.isclose(one(120.0, "lbf/in", "k"), 120.0, rel_tol=0)
     assert math.isclose(one(21.0, "N/mm", "k"), 21000.0 * 0.0254 / 4.4482216152605, rel_tol=1e-14)
+    d = _two_masses((1.0, "lb*s^2/in"), (10.0, "lb/in")).parameter("tilt", 3.0, "deg").parameter("r", 50.0,
+                                                                                                   "percent").build()
+    assert d.parameter("tilt").unit == "rad" and math.isclose(d.parameter("tilt").value, math.radians(3.0))
+    assert d.parameter("r").unit == "" and d.parameter("r").value == 0.5
 
 
 def test_units_of_linveh_read_without_pint_agree_with_pint():

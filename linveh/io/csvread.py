@@ -332,9 +332,11 @@ def read_table(path, *, required, optional=(), numeric=(), positive=(), nonnegat
         See :func:`read_bytes`.
     extra_columns : callable, optional
         Called as ``extra_columns(column)`` for a header column that is neither required nor
-        optional: a :class:`Limit` accepts it as a numeric column with that stated range (in
-        the column's own unit, e.g. a channel in m/s² instead of g); None leaves it unknown
-        (refused). It may raise :class:`MeasurementError` (a column of the wrong kind).
+        optional: ``(limit, stands_for)`` accepts it as a numeric column with that stated
+        :class:`Limit` (in the column's own unit, e.g. a channel in m/s² instead of g) standing
+        for the required or optional column ``stands_for`` (which it then satisfies, ``first``
+        included); None leaves it unknown (refused). It may raise :class:`MeasurementError` (a
+        column of the wrong kind). Converting the values is the caller's.
 
     Returns
     -------
@@ -359,7 +361,7 @@ def read_table(path, *, required, optional=(), numeric=(), positive=(), nonnegat
         raise MeasurementError("empty file; expected a header row " + ",".join(required), name)
     header = [h.strip() for h in head[1]]
     allowed = list(required) + [c for c in optional if c not in required]
-    seen, extra = set(), {}
+    seen, extra, stands = set(), {}, {}
     for c in header:
         if c == "":
             raise MeasurementError("empty column name in the header", name, HEADER_ROW)
@@ -367,18 +369,19 @@ def read_table(path, *, required, optional=(), numeric=(), positive=(), nonnegat
             raise MeasurementError(f"column {c!r} appears twice in the header", name, HEADER_ROW, c)
         seen.add(c)
         if c not in allowed and extra_columns is not None:
-            lim = extra_columns(c)
-            if lim is not None:
-                extra[c] = lim
+            hit = extra_columns(c)
+            if hit is not None:
+                extra[c], stands[c] = hit
                 continue
         if c not in allowed:
             raise MeasurementError(f"unknown column {c!r}; expected only {', '.join(allowed)}",
                                    name, HEADER_ROW, c)
-    missing = [c for c in required if c not in header]
+    present = set(header) | set(stands.values())
+    missing = [c for c in required if c not in present]
     if missing:
         raise MeasurementError(f"missing column(s) {', '.join(missing)}; header is "
                                f"{','.join(header)}", name, HEADER_ROW)
-    if first is not None and header[0] != first:
+    if first is not None and stands.get(header[0], header[0]) != first:
         raise MeasurementError(f"the first column must be {first}, got {header[0]!r}", name, HEADER_ROW,
                                header[0])
     pos, nonneg, num, blank = set(positive), set(nonnegative), set(numeric) | set(extra), set(blank_ok)

@@ -29,7 +29,8 @@ Manifest rules
   ``profile_csv`` (columns ``x_ft`` then the vehicle's
   :attr:`~linveh.vehicles.Vehicle.profile_columns`: ``z_ft`` for a one-track vehicle
   such as the trailer, ``<track>_ft`` per track otherwise, the truck's
-  ``left_ft,right_ft``; ``x_ft`` uniform), optionally ``soil`` ("seed" or an object of
+  ``left_ft,right_ft``; ``x_ft`` uniform; any of them may be in another length unit,
+  ``x_m``, ``z_mm``, converted to ft), optionally ``soil`` ("seed" or an object of
   soil parameter values, numbers; absent = rigid; it applies under every tire) and
   ``notes``.
 * A run has ``id`` (unique text), ``kind`` (ride, psd, shake, rms), ``csv``
@@ -145,7 +146,7 @@ import numpy as np
 from linveh._validate import C_FT_LIMITS, FREQ_HZ_LIMITS, SPEED_MPH_LIMITS, ArgumentError, fmt
 from linveh.units import G_IN_S2
 
-from .columns import ChannelColumns
+from .columns import UnitColumns
 from .csvread import (_CONTROL, HEADER_ROW, Limit, MeasurementError, check_increasing, check_uniform,
                       read_table, read_text)
 
@@ -713,11 +714,14 @@ def _load_profile(files, fname, vehicle, surface_name, mfile, where):
     cols = ("x_ft",) + tuple(v.profile_columns)
     lim = {c: LIMITS["height_ft"] for c in cols}
     lim["x_ft"] = LIMITS["x_ft"]
-    header, data, rows = read_table(path, required=cols, numeric=cols, first="x_ft", label=label,
-                                    limits=lim, follow_links=False)
-    dx = check_uniform(data["x_ft"], "x_ft", label, rows)
-    LIMITS["spacing_ft"].check(dx, f"spacing {dx:.6g}", label, None, "x_ft")
-    _check_not_constant(data, cols[1:], label, "height (ft)", "a measured profile (heights that vary)")
+    conv = UnitColumns(label, {c: (c[:-3], "ft") for c in cols}, lim, what="profile column")
+    header, raw, rows = read_table(path, required=cols, numeric=cols, first="x_ft", label=label,
+                                   limits=lim, follow_links=False, extra_columns=conv)
+    data = conv.values(header, raw)
+    x_col = header[0]
+    dx = check_uniform(data["x_ft"], x_col, label, rows)
+    LIMITS["spacing_ft"].check(dx, f"spacing {dx:.6g} ft", label, None, x_col)
+    _check_not_constant(raw, header[1:], label, "height", "a measured profile (heights that vary)")
     x0 = float(data["x_ft"][0])
     src = f"measured profile {fname}"
     try:
@@ -771,7 +775,7 @@ def _load_ride(path, label, vehicle):
                                f"record is analysed in Welch segments of 8 samples or more)", label, None, "t_s")
     _check_not_constant(data, header[1:], label, "sample", "a measured signal (a constant channel is a dead "
                                                           "sensor or a placeholder)")
-    return RideData(t_s=data["t_s"], channels=conv.channels(header, data))
+    return RideData(t_s=data["t_s"], channels=_channels(conv, header, data, chans, cols))
 
 
 def _check_not_constant(data, cols, label, what, expected):
@@ -781,12 +785,17 @@ def _check_not_constant(data, cols, label, what, expected):
                                    label, None, c)
 
 
+def _channels(conv, header, data, chans, cols):
+    vals = conv.values(header, data)
+    return {c: vals[col] for c, col in zip(chans, cols) if col in vals}
+
+
 def _read_with_channels(path, label, first, cols, vehicle, nonneg, limits):
     # Channel columns in another unit of their kind are converted (linveh.io.columns); unknown
     # channel columns get a message naming the vehicle's channels.
     v = _vehicle(vehicle)
-    conv = ChannelColumns(label, dict(v.channel_units), dict(zip(v.channels, cols)), limits,
-                          power=2 if nonneg else 1)
+    conv = UnitColumns(label, {col: (c, v.channel_units[c]) for c, col in zip(v.channels, cols)}, limits,
+                       power=2 if nonneg else 1)
     try:
         header, data, rows = read_table(path, required=(first,), optional=cols,
                                         numeric=(first, *cols), first=first, label=label,
@@ -825,7 +834,7 @@ def _load_psd(path, label, vehicle):
         if not np.any(data[c] > 0):
             raise MeasurementError("every value is 0; expected a measured PSD (a zero channel is a dead "
                                    "sensor or a placeholder)", label, None, c)
-    return PsdData(f_hz=f, channels=conv.channels(header, data))
+    return PsdData(f_hz=f, channels=_channels(conv, header, data, chans, cols))
 
 
 def _load_shake(path, label, vehicle):

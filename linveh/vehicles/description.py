@@ -117,7 +117,7 @@ from pathlib import Path
 
 from .._validate import ArgumentError, fmt
 from ..units import (ACCELERATION, ANGULAR_ACCELERATION, DAMPING, DIMENSIONLESS, FORCE, INERTIA, LENGTH, MASS,
-                     STIFFNESS, UnitError, internal_unit, kind, to_internal, unit_examples)
+                     STIFFNESS, UnitError, internal_unit, is_angle, kind, to_internal, unit_examples)
 from .expressions import Expr, ExpressionError, _ParseError, coordinate_degree, is_finite
 from .expressions import parse_expression as _parse_expression
 from .quantities import DimensionError, dimensions, length_keys
@@ -860,7 +860,7 @@ class _Validator:
             if factor != 1.0 or unit.replace(" ", "") not in (internal_unit(dims), "rad"):
                 written = (value, unit, lo, hi)
                 value, lo, hi = value * factor, lo * factor, hi * factor
-                unit = internal_unit(dims)
+                unit = "rad" if dims == DIMENSIONLESS and is_angle(unit) else internal_unit(dims)
             out.append(ParameterSpec(nm, float(value), unit, float(lo), float(hi),
                                      self.string(e, "source", pl, S, i), self.string(e, "description", pl, S, i),
                                      self.boolean(e, "identify", pl, S, i), positive, written))
