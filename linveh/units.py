@@ -85,6 +85,7 @@ _UNIT_CHARS = re.compile(r"[A-Za-z0-9_*/^().\s-]*\Z")
 #: Longest unit text read (characters).
 MAX_UNIT_CHARS = 60
 _PINT_DIMS = {"[mass]": 0, "[length]": 1, "[time]": 2}
+_SUFFIX_WORD = re.compile(r"([A-Za-z]+)([0-9]?)\Z")
 
 
 class UnitError(ValueError):
@@ -228,6 +229,29 @@ def is_angle(unit) -> bool:
     root = reg.get_root_units(reg.parse_units(src))[1]
     names = {n for n, _ in reg.Quantity(1.0, root).unit_items()}
     return names == {"radian"}
+
+
+def suffix_unit(suffix) -> str:
+    """The unit text of a column suffix: ``"m_s2"`` -> ``"m/s^2"``, ``"g"`` -> ``"g"``.
+
+    Raises
+    ------
+    UnitError
+        A suffix that is not ``<unit>[_<unit><power>]...``.
+    """
+    words = suffix.split("_")
+    out = []
+    for i, w in enumerate(words):
+        m = _SUFFIX_WORD.match(w)
+        if m is None:
+            raise UnitError(f"{suffix!r} is not a unit suffix (words of letters, each later one a "
+                            f"denominator with its power: m_s2 = m/s^2)")
+        name, power = m.group(1), m.group(2)
+        if i == 0:
+            out.append(name if not power else f"{name}^{power}")
+        else:
+            out.append(f"/{name}" + (f"^{power}" if power and power != "1" else ""))
+    return "".join(out)
 
 
 def conversion_factor(unit, to):

@@ -146,8 +146,8 @@ value = 1.0
 unit = ""
 source = "choice"
 
-[[coordinates]]''', 1).replace('point = { body = "body", x_m = 0.3, y_m = 0 }', 'point = { body = "body", x_m = "seat_x", '
-                                                                                 'y_m = 0 }\nscale = "gain"')
+[[coordinates]]''', 1).replace('point = { body = "body", x_m = 0.3, y_m = 0 }',
+                        'point = { body = "body", x_m = "seat_x", y_m = 0 }\nscale = "gain"')
 
 # (what, base text, edit(text) -> text, place, words, the reported line's text)
 UNIT_MISTAKES = [
@@ -309,3 +309,25 @@ def test_si_vehicle_model_round_trips_through_model_json(tmp_path, cache):
     assert list(a) == list(b) == ["bounce", "seat", "wheel"]
     for ch in a:
         assert math.isclose(a[ch], b[ch], rel_tol=1e-12), ch
+
+
+def test_soil_tire_data_in_si_is_the_shipped_trailers():
+    """The trailer's [soil] block written in mm, m^2 and N/m gives the shipped soil tire data (to 1e-12)."""
+    import json as _json
+    from linveh.vehicles import shipped_description
+    d = shipped_description("trailer").to_dict()
+    d["name"] = "trailer_si"
+    d["soil"] = {"diameter_mm": 28.2 * 25.4, "deflection_mm": 0.66 * 25.4, "width_in": 8.3,
+                 "contact_area_m2": 0.21 * 0.3048 ** 2, "recovery_N_m": 35000.0 * 4.4482216152605 / 0.0254}
+    e = VehicleDescription.from_dict(_json.loads(_json.dumps(d)), source="t.json")
+    want = shipped_description("trailer").soil.as_dict()
+    for k, v in e.soil.as_dict().items():
+        assert math.isclose(v, want[k], rel_tol=1e-12), k
+    assert e.to_dict()["soil"] == d["soil"]
+    bad = dict(d, soil={**{k: v for k, v in d["soil"].items() if k != "recovery_N_m"}, "recovery_N": 1.0})
+    with pytest.raises(VehicleDescriptionError, match=r"^t\.json: soil\.recovery_N: 'N' is a force; expected a "
+                                                      r"stiffness \(force/length\)"):
+        VehicleDescription.from_dict(bad, source="t.json")
+    bad["soil"] = dict(d["soil"], diameter_in=28.2)
+    with pytest.raises(VehicleDescriptionError, match=r"soil\.diameter_in: diameter is given twice"):
+        VehicleDescription.from_dict(bad, source="t.json")

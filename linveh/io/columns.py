@@ -27,9 +27,7 @@ g differ by 3.7 ppm. A PSD column is in unit²/Hz: it is converted by the factor
 
 from __future__ import annotations
 
-import re
-
-from linveh.units import UnitError, kind, to_internal
+from linveh.units import UnitError, kind, suffix_unit, to_internal
 
 from .csvread import HEADER_ROW, Limit, MeasurementError
 
@@ -38,30 +36,6 @@ __all__ = ["suffix_unit", "UnitColumns", "ALTERNATIVE_SUFFIXES"]
 #: Suffixes named in messages, by the channel's unit (any unit of the kind is read).
 ALTERNATIVE_SUFFIXES = {"g": ("g", "m_s2", "in_s2", "ft_s2"), "in/s^2": ("in_s2", "g", "m_s2", "ft_s2"),
                         "rad/s^2": ("rad_s2", "deg_s2"), "ft": ("ft", "m", "mm", "in")}
-_WORD = re.compile(r"([A-Za-z]+)([0-9]?)\Z")
-
-
-def suffix_unit(suffix) -> str:
-    """The unit text of a column suffix: ``"m_s2"`` -> ``"m/s^2"``, ``"g"`` -> ``"g"``.
-
-    Raises
-    ------
-    UnitError
-        A suffix that is not ``<unit>[_<unit><power>]...``.
-    """
-    words = suffix.split("_")
-    out = []
-    for i, w in enumerate(words):
-        m = _WORD.match(w)
-        if m is None:
-            raise UnitError(f"{suffix!r} is not a unit suffix (words of letters, each later one a "
-                            f"denominator with its power: m_s2 = m/s^2)")
-        name, power = m.group(1), m.group(2)
-        if i == 0:
-            out.append(name if not power else f"{name}^{power}")
-        else:
-            out.append(f"/{name}" + (f"^{power}" if power and power != "1" else ""))
-    return "".join(out)
 
 
 class UnitColumns:

@@ -49,7 +49,8 @@ Keys (defaults in brackets; anything else is refused, listed):
 
 * top level: ``name``, ``title`` [""], ``notes`` [""], ``shake_inputs`` [the tires' shake
   inputs in tire order], ``[features] hitch`` [false], ``[soil]`` (all of ``diameter_in,
-  deflection_in, width_in, contact_area_ft2, recovery_lb_in``) [none];
+  deflection_in, width_in, contact_area_ft2, recovery_lb_in``, each possibly in another unit
+  of its kind: ``diameter_mm``, ``contact_area_m2``, ``recovery_N_m``) [none];
 * ``parameters``: ``name, value`` and ``unit`` [no unit: a plain number], ``min`` [-inf], ``max`` [inf],
   ``source``, ``description`` [""], ``positive`` [false], ``identify`` [false]; ``value``, ``min``
   and ``max`` are in ``unit``;
@@ -117,7 +118,8 @@ from pathlib import Path
 
 from .._validate import ArgumentError, fmt
 from ..units import (ACCELERATION, ANGULAR_ACCELERATION, DAMPING, DIMENSIONLESS, FORCE, INERTIA, LENGTH, MASS,
-                     STIFFNESS, UnitError, internal_unit, is_angle, kind, to_internal, unit_examples)
+                     STIFFNESS, UnitError, conversion_factor, internal_unit, is_angle, kind, suffix_unit, to_internal,
+                     unit_examples)
 from .expressions import Expr, ExpressionError, _ParseError, coordinate_degree, is_finite
 from .expressions import parse_expression as _parse_expression
 from .quantities import DimensionError, dimensions, length_keys
@@ -134,6 +136,8 @@ MAX_ENTRIES = 1000
 COORDINATE_UNITS = ("in", "rad")
 OUTPUT_UNITS = ("g", "rad/s^2", "in/s^2")
 SOIL_FIELDS = ("diameter_in", "deflection_in", "width_in", "contact_area_ft2", "recovery_lb_in")
+_SOIL_BASE = {"diameter_in": "diameter", "deflection_in": "deflection", "width_in": "width",
+              "contact_area_ft2": "contact_area", "recovery_lb_in": "recovery"}
 #: Names a parameter or coordinate may not take: gravity and the names of the generated code.
 RESERVED = frozenset({"g", "p", "out", "np", "float"})
 _NAME_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -268,6 +272,8 @@ class SoilSpec:
     width_in: float
     contact_area_ft2: float
     recovery_lb_in: float
+    #: ``((key, value), ...)`` of fields written in another unit (``("diameter_mm", 716.3)``).
+    written: tuple = ()
 
     def as_dict(self):
         return {k: getattr(self, k) for k in SOIL_FIELDS}
@@ -459,6 +465,9 @@ class VehicleDescription:
         d["outputs"] = os_
         if self.soil is not None:
             d["soil"] = self.soil.as_dict()
+            for k, v in self.soil.written:
+                own = next(f for f in SOIL_FIELDS if k.startswith(_SOIL_BASE[f] + "_"))
+                d["soil"] = {(k if kk == own else kk): (v if kk == own else vv) for kk, vv in d["soil"].items()}
         if self.shake_inputs != tuple(t.shake_input for t in self.tires):
             d["shake_inputs"] = list(self.shake_inputs)
         return d
@@ -1185,14 +1194,35 @@ class _Validator:
         if "soil" not in self.d:
             return None
         s = self.table(self.d["soil"], "soil", key="soil")
-        self.keys(s, SOIL_FIELDS, "soil", required=())
-        vals = {}
-        for k in SOIL_FIELDS:
-            if k not in s:
-                raise self.err("soil", f"missing required key {k!r} (the soil block needs "
-                                       f"{', '.join(SOIL_FIELDS)})", key="soil")
+        given = {}                  # own key -> the key it is written under (itself or in another unit)
+        for k in s:
+            own = k if k in SOIL_FIELDS else next((f for f in SOIL_FIELDS if str(k).startswith(_SOIL_BASE[f] + "_")),
+                                                  None)
+            if own is None:
+                raise self.err("soil", f"unknown key(s) {str(k)!r}; allowed: {', '.join(SOIL_FIELDS)} (or the same "
+                                       f"in another unit of its kind: diameter_mm, contact_area_m2, recovery_N_m)",
+                               key=str(k))
+            if own in given:
+                raise self.err(f"soil.{k}", f"{_SOIL_BASE[own]} is given twice ({given[own]} and {k}): give one",
+                               key=str(k))
+            given[own] = k
+        vals, written = {}, ()
+        for own in SOIL_FIELDS:
+            if own not in given:
+                raise self.err("soil", f"missing required key {own!r} (the soil block needs "
+                                       f"{', '.join(SOIL_FIELDS)}, each possibly in another unit)", key="soil")
+            k = given[own]
             v = self.number(s, k, "soil")
             if not v > 0:
                 raise self.err(f"soil.{k}", f"expected a number > 0, got {fmt(v)}", key=k)
-            vals[k] = float(v)
-        return SoilSpec(**vals)
+            if k != own:
+                try:
+                    factor = conversion_factor(suffix_unit(k[len(_SOIL_BASE[own]) + 1:]),
+                                               suffix_unit(own[len(_SOIL_BASE[own]) + 1:]))
+                except UnitError as e:
+                    raise self.err(f"soil.{k}", f"{e} (the soil block's {_SOIL_BASE[own]} is in "
+                                                f"{suffix_unit(own[len(_SOIL_BASE[own]) + 1:])})", key=k) from None
+                written += ((k, v),)
+                v = v * factor
+            vals[own] = float(v)
+        return SoilSpec(**vals, written=written)
