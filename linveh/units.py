@@ -85,6 +85,7 @@ _UNIT_CHARS = re.compile(r"[A-Za-z0-9_*/^().\s-]*\Z")
 #: Longest unit text read (characters).
 MAX_UNIT_CHARS = 60
 _PINT_DIMS = {"[mass]": 0, "[length]": 1, "[time]": 2}
+_PRINTED = str.maketrans({"²": "^2", "³": "^3", "·": "*", "⋅": "*", "µ": "u", "μ": "u"})
 _SUFFIX_WORD = re.compile(r"([A-Za-z]+)([0-9]?)\Z")
 
 
@@ -161,7 +162,8 @@ def to_internal(unit, use_pint=False):
     with three linveh readings: ``lb`` (and ``pound``) is **pound-force**, as in the seed (a mass is
     ``lb*s^2/in``; pound-mass is ``lbm``, 1 lbm = 1/386.0886 lb*s^2/in, by the standard g of its
     definition); ``g`` is linveh's standard gravity 386.09 in/s^2 (the gram is ``gram``); angles are
-    dimensionless, deg converted to rad. linveh's own spellings (``lb*s^2/in``, ``lb/in``, ``in``, ...)
+    dimensionless, deg converted to rad; ``²``, ``³`` and ``·`` as data loggers print them
+    (``m/s²``) are read as ``^2``, ``^3`` and ``*``. linveh's own spellings (``lb*s^2/in``, ``lb/in``, ``in``, ...)
     are read without importing pint (``use_pint=True`` reads them with pint too).
 
     Raises
@@ -179,6 +181,7 @@ def to_internal(unit, use_pint=False):
             return hit
     if len(text) > MAX_UNIT_CHARS:
         raise UnitError(f"a unit of more than {MAX_UNIT_CHARS} characters")
+    text = text.translate(_PRINTED)          # m/s², N·s/m, as data loggers print them
     if not _UNIT_CHARS.match(text):
         bad = next(ch for ch in text if not _UNIT_CHARS.match(ch))
         raise UnitError(f"{unit!r} is not a unit expression (character {bad!r}; units are names, numbers "

@@ -267,6 +267,8 @@ def test_units_of_linveh_read_without_pint_agree_with_pint():
         assert d == dims and math.isclose(f, factor, rel_tol=1e-15), text
     assert units.to_internal("deg", use_pint=True)[0] == pytest.approx(math.pi / 180, rel=1e-15)
     assert units.conversion_factor("m/s^2", "g") == pytest.approx(1 / (0.0254 * 386.09), rel=1e-15)
+    assert units.conversion_factor("m/s²", "g") == units.conversion_factor("m/s^2", "g")
+    assert units.conversion_factor("N·s/m", "lb*s/in") == pytest.approx(0.0254 / 4.4482216152605, rel=1e-15)
     with pytest.raises(units.UnitError, match=r"'rad/s\^2' is an angular acceleration; expected a linear"):
         units.conversion_factor("rad/s^2", "g")
 
