@@ -333,3 +333,20 @@ def test_soil_tire_data_in_si_is_the_shipped_trailers():
     bad["soil"] = dict(d["soil"], diameter_in=28.2)
     with pytest.raises(VehicleDescriptionError, match=r"soil\.diameter_in: diameter is given twice"):
         VehicleDescription.from_dict(bad, source="t.json")
+
+
+def test_hostile_unit_texts_give_a_unit_error_or_a_reading():
+    """Random texts of unit characters: to_internal returns (factor > 0, int dims) or raises UnitError only."""
+    rng = np.random.default_rng(18)
+    alphabet = list("kgmsNlbinftdegrad*/^()-.0123456789 _") + ["kg", "m", "s", "N", "lb", "in", "^2", "**"]
+    n_ok = 0
+    for _ in range(600):
+        text = "".join(rng.choice(alphabet, size=rng.integers(0, 30)))
+        try:
+            f, d = units.to_internal(text, use_pint=True)
+        except units.UnitError as e:
+            assert str(e) and "\n" not in str(e), text
+            continue
+        n_ok += 1
+        assert 0 < f < math.inf and len(d) == 3 and all(isinstance(x, int) for x in d), (text, f, d)
+    assert n_ok > 10
