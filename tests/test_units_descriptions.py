@@ -350,3 +350,19 @@ def test_hostile_unit_texts_give_a_unit_error_or_a_reading():
         n_ok += 1
         assert 0 < f < math.inf and len(d) == 3 and all(isinstance(x, int) for x in d), (text, f, d)
     assert n_ok > 10
+
+
+def test_params_overrides_take_a_unit(cache):
+    """predict_rms(params=...) overrides in the parameter's unit, or with a unit of their own, converted."""
+    base = linveh.predict_rms(1e-5, 30.0, vehicle=str(US), params={"m_body": 2.5})
+    kg = 2.5 / (0.0254 / 4.4482216152605)                      # 2.5 lb*s^2/in in kg
+    for v in ((kg, "kg"), (kg / 1000, "t")):
+        got = linveh.predict_rms(1e-5, 30.0, vehicle=str(SI), params={"m_body": v})
+        for ch in base:
+            assert math.isclose(got[ch], base[ch], rel_tol=1e-9), (v, ch)
+    with pytest.raises(linveh._validate.ArgumentError,
+                       match=r"params: m_body: 'N/m' is a stiffness \(force/length\); expected a mass .*"
+                             r"\(m_body is in lb\*s\^2/in\)"):
+        linveh.predict_rms(1e-5, 30.0, vehicle=str(SI), params={"m_body": (400, "N/m")})
+    with pytest.raises(linveh._validate.ArgumentTypeError, match=r"params: k_susp: expected \(number, unit\)"):
+        linveh.predict_rms(1e-5, 30.0, vehicle="trailer", params={"k_susp": ("lots", "lb/in")})

@@ -14,7 +14,7 @@ import math
 from pathlib import Path
 
 from .._validate import ArgumentError, ArgumentTypeError, fmt
-from ..units import G_IN_S2
+from ..units import G_IN_S2, UnitError, conversion_factor
 
 __all__ = ["Vehicle", "get_vehicle", "shipped_vehicles", "shipped_description", "COLUMN_SUFFIX", "DATA_DIR"]
 
@@ -141,7 +141,10 @@ class Vehicle:
         """The checked :class:`~linveh.params.ParameterSet` from a ``params`` argument.
 
         ``params``: None (defaults), a ParameterSet, a dict of overrides of the defaults or a
-        ParameterSet JSON path (as :func:`linveh.models.structure`).
+        ParameterSet JSON path (as :func:`linveh.models.structure`). An override is a number in
+        the parameter's unit (``default_params()[name].unit``: linveh's, lb*s^2/in for a mass,
+        whatever unit the description was written in), or a value with its unit, ``(400, "kg")``,
+        converted (:func:`linveh.units.to_internal`; a unit of another kind is refused).
         """
         from ..params import ParameterSet
         if params is None:
@@ -157,6 +160,7 @@ class Vehicle:
             if unknown:
                 raise ArgumentError(f"params: unknown parameter(s) {', '.join(map(repr, unknown))} for "
                                     f"{self._name!r}; known: {', '.join(ps)}")
+            params = {k: _in_own_unit(k, v, ps[k].unit) for k, v in params.items()}
             try:
                 ps = ps.replace(**params)
             except ArgumentError as e:
@@ -240,6 +244,19 @@ _BY_KEY = {}        # content key -> Vehicle
 _BY_NAME = {}       # name -> Vehicle of descriptions loaded in this process
 _BY_PATH = {}       # (resolved path, mtime_ns, size) -> content key
 _SHIPPED_CACHE = {}
+
+
+def _in_own_unit(name, v, unit):
+    """An override ``(value, unit)`` as a number in ``unit``; anything else as is (checked later)."""
+    if not (isinstance(v, tuple) and len(v) == 2 and isinstance(v[1], str)):
+        return v
+    value, given = v
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ArgumentTypeError(f"params: {name}: expected (number, unit) such as (400, \"kg\"), got {fmt(v)}")
+    try:
+        return float(value) * conversion_factor(given.strip(), unit or "")
+    except UnitError as e:
+        raise ArgumentError(f"params: {name}: {e} ({name} is in {unit or 'no unit'})") from None
 
 
 @functools.lru_cache(maxsize=1)
