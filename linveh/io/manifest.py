@@ -34,7 +34,8 @@ Manifest rules
   ``profile_csv`` (columns ``x_ft`` then the vehicle's
   :attr:`~linveh.vehicles.Vehicle.profile_columns`: ``z_ft`` for a one-track vehicle
   such as the trailer, ``<track>_ft`` per track otherwise, the truck's
-  ``left_ft,right_ft``; ``x_ft`` uniform), optionally ``soil`` ("seed" or an object of
+  ``left_ft,right_ft``; ``x_ft`` uniform; any of them may be in another length unit,
+  ``x_m``, ``z_mm``, converted to ft), optionally ``soil`` ("seed" or an object of
   soil parameter values, numbers; absent = rigid; it applies under every tire) and
   ``notes``.
 * A run has ``id`` (unique text), ``kind`` (ride, psd, shake, rms), ``csv``
@@ -48,9 +49,12 @@ Run files (columns carry units; channel names inside linveh do not):
   then one or more of the vehicle's channel columns
   (:meth:`~linveh.vehicles.Vehicle.channel_column`: ``<channel>_g``,
   ``<channel>_rad_s2`` or ``<channel>_in_s2`` by the channel's unit; trailer
-  ``bounce_g, pitch_rad_s2, wheel_g``; truck ``bounce_g, pitch_rad_s2, roll_rad_s2``);
+  ``bounce_g, pitch_rad_s2, wheel_g``; truck ``bounce_g, pitch_rad_s2, roll_rad_s2``;
+  a channel may be in another unit of its kind, ``bounce_m_s2``, ``pitch_deg_s2``, converted
+  to the channel's unit with linveh's g, 386.09 in/s² (:mod:`linveh.io.columns`); a suffix of
+  the wrong kind or an unknown unit is refused naming the column);
 * psd: ``f_hz`` first (>= 0, strictly increasing), then channel columns holding
-  one-sided PSDs (unit²/Hz, >= 0);
+  one-sided PSDs (unit²/Hz, >= 0; another unit of the channel's kind converted by its factor squared);
 * shake: read by :meth:`linveh.shake.result.ShakeResult.from_csv` (one reader),
   then checked against the vehicle's inputs
   (:attr:`~linveh.vehicles.Vehicle.shake_inputs`: trailer ``tire``; truck
@@ -149,6 +153,7 @@ import numpy as np
 from linveh._validate import C_FT_LIMITS, FREQ_HZ_LIMITS, SPEED_MPH_LIMITS, ArgumentError, fmt
 from linveh.units import G_IN_S2
 
+from .columns import UnitColumns
 from .csvread import (_CONTROL, HEADER_ROW, Limit, MeasurementError, check_increasing, check_uniform,
                       read_table, read_text)
 
@@ -746,11 +751,14 @@ def _load_profile(files, fname, vehicle, surface_name, mfile, where):
     cols = ("x_ft",) + tuple(v.profile_columns)
     lim = {c: LIMITS["height_ft"] for c in cols}
     lim["x_ft"] = LIMITS["x_ft"]
-    header, data, rows = read_table(path, required=cols, numeric=cols, first="x_ft", label=label,
-                                    limits=lim, follow_links=False)
-    dx = check_uniform(data["x_ft"], "x_ft", label, rows)
-    LIMITS["spacing_ft"].check(dx, f"spacing {dx:.6g}", label, None, "x_ft")
-    _check_not_constant(data, cols[1:], label, "height (ft)", "a measured profile (heights that vary)")
+    conv = UnitColumns(label, {c: (c[:-3], "ft") for c in cols}, lim, what="profile column")
+    header, raw, rows = read_table(path, required=cols, numeric=cols, first="x_ft", label=label,
+                                   limits=lim, follow_links=False, extra_columns=conv)
+    data = conv.values(header, raw)
+    x_col = header[0]
+    dx = check_uniform(data["x_ft"], x_col, label, rows)
+    LIMITS["spacing_ft"].check(dx, f"spacing {dx:.6g} ft", label, None, x_col)
+    _check_not_constant(raw, header[1:], label, "height", "a measured profile (heights that vary)")
     x0 = float(data["x_ft"][0])
     src = f"measured profile {fname}"
     try:
@@ -808,7 +816,7 @@ def _load_ride(path, label, vehicle):
     chans = v.channels
     cols = [v.channel_column(c) for c in chans]
     lim = {"t_s": LIMITS["t_s"], **_channel_limits(v)}
-    header, data, rows = _read_with_channels(path, label, "t_s", cols, vehicle, nonneg=False, limits=lim)
+    header, data, rows, conv = _read_with_channels(path, label, "t_s", cols, vehicle, nonneg=False, limits=lim)
     dt = check_uniform(data["t_s"], "t_s", label, rows)
     LIMITS["sample_rate_hz"].check(1.0 / dt, f"sample rate {1.0 / dt:.6g} Hz (step {dt:.6g} s)", label,
                                    None, "t_s")
@@ -817,7 +825,7 @@ def _load_ride(path, label, vehicle):
                                f"record is analysed in Welch segments of 8 samples or more)", label, None, "t_s")
     _check_not_constant(data, header[1:], label, "sample", "a measured signal (a constant channel is a dead "
                                                           "sensor or a placeholder)")
-    return RideData(t_s=data["t_s"], channels={c: data[col] for c, col in zip(chans, cols) if col in header})
+    return RideData(t_s=data["t_s"], channels=_channels(conv, header, data, chans, cols))
 
 
 def _check_not_constant(data, cols, label, what, expected):
@@ -827,13 +835,22 @@ def _check_not_constant(data, cols, label, what, expected):
                                    label, None, c)
 
 
+def _channels(conv, header, data, chans, cols):
+    vals = conv.values(header, data)
+    return {c: vals[col] for c, col in zip(chans, cols) if col in vals}
+
+
 def _read_with_channels(path, label, first, cols, vehicle, nonneg, limits):
-    # Unknown channel columns get a message naming the vehicle's channels.
+    # Channel columns in another unit of their kind are converted (linveh.io.columns); unknown
+    # channel columns get a message naming the vehicle's channels.
+    v = _vehicle(vehicle)
+    conv = UnitColumns(label, {col: (c, v.channel_units[c]) for c, col in zip(v.channels, cols)}, limits,
+                       power=2 if nonneg else 1)
     try:
         header, data, rows = read_table(path, required=(first,), optional=cols,
                                         numeric=(first, *cols), first=first, label=label,
                                         nonnegative=cols if nonneg else (), limits=limits,
-                                        follow_links=False)
+                                        follow_links=False, extra_columns=conv)
     except MeasurementError as exc:
         if exc.detail.startswith("unknown column"):
             raise MeasurementError(f"unknown channel column {exc.column!r} for the {_vehicle(vehicle).name}; "
@@ -843,7 +860,7 @@ def _read_with_channels(path, label, first, cols, vehicle, nonneg, limits):
     if len(header) < 2:
         raise MeasurementError(f"no channel column; expected {first} then any of {', '.join(cols)}",
                                label, HEADER_ROW)
-    return header, data, rows
+    return header, data, rows, conv
 
 
 def _load_psd(path, label, vehicle):
@@ -851,7 +868,7 @@ def _load_psd(path, label, vehicle):
     chans = v.channels
     cols = [v.channel_column(c) for c in chans]
     lim = {"f_hz": LIMITS["f_hz"], **{c: LIMITS["psd"] for c in cols}}
-    header, data, rows = _read_with_channels(path, label, "f_hz", cols, vehicle, nonneg=True, limits=lim)
+    header, data, rows, conv = _read_with_channels(path, label, "f_hz", cols, vehicle, nonneg=True, limits=lim)
     f = data["f_hz"]
     low = np.flatnonzero((f > 0) & (f < FREQ_HZ_LIMITS[0]))
     if low.size:
@@ -867,7 +884,7 @@ def _load_psd(path, label, vehicle):
         if not np.any(data[c] > 0):
             raise MeasurementError("every value is 0; expected a measured PSD (a zero channel is a dead "
                                    "sensor or a placeholder)", label, None, c)
-    return PsdData(f_hz=f, channels={c: data[col] for c, col in zip(chans, cols) if col in header})
+    return PsdData(f_hz=f, channels=_channels(conv, header, data, chans, cols))
 
 
 def _load_shake(path, label, vehicle):
