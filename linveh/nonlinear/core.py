@@ -35,6 +35,12 @@ Algorithm
   to better than 1e-4 % (max pointwise error 0.002 % of the RMS) at four times its
   roughness with tire separation and 32 mode switches in 2 s, at dt = 1 ms (``benchmarks/bench_nonlinear.py``; tests/test_nonlinear.py).
 
+Stepping: with numba installed the steps run in the compiled kernel of
+:mod:`linveh.nonlinear._kernel` (the same algorithm on the same regime matrices; results
+equal to the numpy loop ``_step_numpy`` to 1e-12 of each quantity's peak, tests/test_kernel.py);
+without numba, or with ``LINVEH_NO_NUMBA=1``, the numpy loop runs. Regimes are computed here
+(``expm``) when a run first enters them, in both paths.
+
 New piecewise-linear effects are one small :class:`SwitchingElement` subclass:
 its modes, its contribution to the affine dynamics per mode, its guards
 (affine rows over ``xi`` with the target mode, switch when the row < 0) and an
@@ -46,6 +52,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import math
+import os
 
 import numpy as np
 import scipy.linalg
@@ -126,8 +133,20 @@ class SwitchingElement:
         """List of (row over xi (N,), target mode index): leave ``mode`` when row·xi < 0."""
         return []
 
+    def reset_rows(self, mode, lay):
+        """Reset map on entering ``mode``: list of (state index, row over xi (N,)).
+
+        On entering ``mode`` each listed state becomes ``row @ xi`` (rows evaluated on the
+        state before the reset); the compiled kernel applies the same rows.
+        """
+        return []
+
     def reset(self, mode, xi, lay):
-        """Reset map applied on entering ``mode`` (in place on ``xi``)."""
+        """Apply the reset map of ``mode`` (:meth:`reset_rows`) in place on ``xi``."""
+        rows = self.reset_rows(mode, lay)
+        vals = [row @ xi for _, row in rows]
+        for (i, _), v in zip(rows, vals):
+            xi[i] = v
 
     def initial_mode(self, xi, lay):
         """Mode consistent with the state ``xi`` (default: 0)."""
@@ -247,9 +266,12 @@ class SoilElement(SwitchingElement):
         r[self.i_s] = -1.0
         return [(r, 0)]
 
-    def reset(self, mode, xi, lay):
-        if mode == 0:
-            xi[self.i_m] = xi[self.i_s]
+    def reset_rows(self, mode, lay):
+        if mode != 0:
+            return []
+        r = np.zeros(lay.N)
+        r[self.i_s] = 1.0
+        return [(self.i_m, r)]                # Y_max := Y_s on re-consolidation
 
     def initial_mode(self, xi, lay):
         return 0 if xi[self.i_s] >= xi[self.i_m] - 1e-12 else 1
@@ -301,11 +323,12 @@ class SuspensionFriction(SwitchingElement):
         v[lay.n:2 * lay.n] = self.S
         return [(v, 0)] if mode == 1 else [(-v, 0)]
 
-    def reset(self, mode, xi, lay):
-        if mode == 1:
-            xi[self.i_e] = self.F_c / self.k
-        elif mode == 2:
-            xi[self.i_e] = -self.F_c / self.k
+    def reset_rows(self, mode, lay):
+        if mode == 0:
+            return []
+        r = np.zeros(lay.N)
+        r[lay.one] = self.F_c / self.k if mode == 1 else -self.F_c / self.k    # e := ±F_c / k_stick
+        return [(self.i_e, r)]
 
 
 class BumpStop(SwitchingElement):
@@ -716,6 +739,57 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
     SimulationError
         Non-finite or diverging state (hint: reduce dt_int or check the parameters).
     """
+    p = _prepare(struct, t_s, zr_in, vr_in, soil=soil, lift_off=lift_off, susp_friction_lb=susp_friction_lb,
+                 susp_k_stick=susp_k_stick, bump_stop=bump_stop, dt_int=dt_int, x0=x0, speed_mph=speed_mph,
+                 max_events_per_step=max_events_per_step)
+    if _kernel() is None:
+        _step_numpy(p)
+    else:
+        _step_compiled([p])
+    return p.result()
+
+
+class _Run:
+    """One run between :func:`_prepare` and :meth:`result`: its system, inputs, state and, once stepped,
+    ``X`` (states at the samples), ``RID`` (regime id per sample), ``MODES``, ``regs_by_id``, ``n_events``."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+    def result(self):
+        U = self.U[:, ::self.nsub] if self.nsub > 1 else self.U
+        return _collect(self.struct, self.sysw, self.info, self.t, U, self.X, self.RID, self.MODES,
+                        self.regs_by_id, self.n_events)
+
+
+#: Environment variable that forces the numpy stepping loop even where numba is installed.
+NO_NUMBA_ENV = "LINVEH_NO_NUMBA"
+
+
+def _kernel():
+    """The compiled kernel module, or None (numba missing, or ``LINVEH_NO_NUMBA`` set to anything but 0/empty)."""
+    if os.environ.get(NO_NUMBA_ENV, "").strip() not in ("", "0"):
+        return None
+    try:
+        # heavy optional dependency (numba, ~0.5 s to import): only when a time-domain run starts
+        from . import _kernel as kern
+    except ImportError:
+        return None
+    return kern
+
+
+def compiled():
+    """True when :func:`run` steps with the compiled (numba) kernel, False for the numpy loop."""
+    return _kernel() is not None
+
+
+def _prepare(struct, t_s, zr_in, vr_in, *, soil, lift_off, susp_friction_lb, susp_k_stick, bump_stop,
+             dt_int, x0, speed_mph, max_events_per_step, system=None):
+    """Checks, system, inputs on the internal grid and the initial state of one :func:`run` (a :class:`_Run`).
+
+    ``system``: a ``(PWASystem, info)`` of :func:`build_system` to share (its regime cache) between
+    runs of one batch; None builds it here.
+    """
     t, dt_s, zr, vr = _check_inputs(struct, t_s, zr_in, vr_in)
     max_events_per_step = check.integer(max_events_per_step, "max_events_per_step", 1, 10_000)
     if dt_int is None:
@@ -729,9 +803,11 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
             raise check.ArgumentError(f"dt_int: expected a divisor of the sample spacing {check.fmt(dt_s)} s, "
                                       f"got {check.fmt(dt_int)}")
     h = dt_s / nsub
-    sysw, info = build_system(struct, soil=soil, speed_mph=speed_mph, lift_off=lift_off,
+    if system is None:
+        system = build_system(struct, soil=soil, speed_mph=speed_mph, lift_off=lift_off,
                               susp_friction_lb=susp_friction_lb, susp_k_stick=susp_k_stick,
                               bump_stop=bump_stop)
+    sysw, info = system
     lay = sysw.lay
     nt_t = len(struct.tires)
     pairs = info["pairs"]
@@ -775,6 +851,8 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         modes = [e.initial_mode(xi, lay) for e in sysw.elements]
     # delay bookkeeping
     nx, nu, N = lay.nx, lay.nu, lay.N
+    dsteps, dsteps_each, ds_col, rows_f, front_m_idx, mhist, m_static, io0 = \
+        1.0, np.zeros(0), None, None, np.zeros(0, np.int64), np.zeros((0, n_steps + 1)), np.zeros(0), 2 * nt_t
     if rear_list:
         # one delay per following tire: (x_follow - x_ahead) / V, in internal steps
         dsteps_each = np.array(info["tau_s"], float) / h
@@ -791,13 +869,26 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         io0 = 2 * nt_t
     # input rates over each step (FOH); the delayed rows are filled on the fly
     WdT = np.ascontiguousarray((np.diff(U, axis=1) / h).T)
+    reg = sysw.regime(modes, h)
+    return _Run(struct=struct, sysw=sysw, info=info, t=t, h=h, nsub=nsub, n_samp=n_samp, n_steps=n_steps,
+                U=U, WdT=WdT, xi=xi, modes=list(modes), reg0=reg, rear_list=rear_list, dsteps=dsteps,
+                dsteps_each=dsteps_each, ds_col=ds_col, rows_f=rows_f, front_m_idx=front_m_idx,
+                mhist=mhist, m_static=m_static, io0=io0, max_events_per_step=max_events_per_step)
+
+
+def _step_numpy(p):
+    """Today's stepping loop in numpy (the reference the compiled kernel equals; used without numba)."""
+    sysw, t, h, nsub, n_samp, n_steps = p.sysw, p.t, p.h, p.nsub, p.n_samp, p.n_steps
+    U, WdT, xi, modes, reg = p.U, p.WdT, p.xi, p.modes, p.reg0
+    rear_list, dsteps, ds_col, rows_f = p.rear_list, p.dsteps, p.ds_col, p.rows_f
+    front_m_idx, mhist, m_static, io0 = p.front_m_idx, p.mhist, p.m_static, p.io0
+    max_events_per_step = p.max_events_per_step
+    lay = sysw.lay
+    nx, nu, N = lay.nx, lay.nu, lay.N
     X = np.empty((nx, n_samp))
     RID = np.empty(n_samp, dtype=np.int64)
-    MODES = np.empty((len(sysw.elements), n_samp), dtype=np.int8)
     X[:, 0] = xi[:nx]
-    reg = sysw.regime(modes, h)
     RID[0] = reg["id"]
-    MODES[:, 0] = modes
     regs_by_id = {reg["id"]: (tuple(modes), reg)}
     full = 1 << sysw.K
     n_events = 0
@@ -875,39 +966,181 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         if k - last_check >= 255 or k == n_steps - 1:
             last_check = k
             if not np.isfinite(xi).all() or np.abs(xi[:nx]).max() > scale_lim:
-                raise SimulationError(
-                    f"simulation diverged or produced NaN near t = {t[0] + (k + 1) * h:.4f} s (max |state| = "
-                    f"{np.nanmax(np.abs(xi[:nx])):.3g}); hint: check the vehicle/soil parameters "
-                    f"(positive masses, stiffnesses, damping) and the input amplitude, or reduce dt_int")
-    for r_id, (key, _) in regs_by_id.items():
-        MODES[:, RID == r_id] = np.array(key, dtype=np.int8)[:, None]
-    return _collect(struct, sysw, info, t, U[:, ::nsub] if nsub > 1 else U, X, RID, MODES,
-                    regs_by_id, n_events)
+                raise _diverged(t[0] + (k + 1) * h, xi[:nx])
+    p.X, p.RID, p.regs_by_id, p.n_events = X, RID, regs_by_id, n_events
+    p.MODES = _modes_per_sample(RID, regs_by_id)
+
+
+def _diverged(t_s, x, prefix=""):
+    return SimulationError(
+        f"{prefix}simulation diverged or produced NaN near t = {t_s:.4f} s (max |state| = "
+        f"{np.nanmax(np.abs(x)):.3g}); hint: check the vehicle/soil parameters "
+        f"(positive masses, stiffnesses, damping) and the input amplitude, or reduce dt_int")
+
+
+def _modes_per_sample(RID, regs_by_id):
+    """(n_el, n_samp) int8 modes of the regime ``RID`` of each sample."""
+    ids = np.array(sorted(regs_by_id))
+    table = np.array([regs_by_id[i][0] for i in ids], dtype=np.int8)
+    return table[np.searchsorted(ids, RID)].T.copy()
+
+
+class _RegimeTables:
+    """The regimes of a batch's systems as the arrays of :func:`linveh.nonlinear._kernel.step` (grown on demand)."""
+
+    def __init__(self, systems, h, n_runs):
+        s0 = systems[0]
+        lay = s0.lay
+        self.systems, self.h, self.N = systems, h, lay.N
+        self.K = s0.K
+        n_modes = [len(e.modes) for e in s0.elements]
+        self.radix = np.cumprod([1] + n_modes[:-1]).astype(np.int64)
+        self.stride = int(np.prod(n_modes, dtype=object))
+        self.ngmax = max(sum(max(len(e.guards(m, lay)) for m in range(len(e.modes))) for e in s.elements)
+                         for s in systems)
+        rs = [[[e.reset_rows(m, lay) for m in range(len(e.modes))] for e in s.elements] for s in systems]
+        n_rs = max([1] + [len(r) for a in rs for b in a for r in b])
+        shape = (len(systems), len(n_modes), max(n_modes), n_rs)
+        self.RS_IDX = np.full(shape, -1, np.int64)
+        self.RS_ROW = np.zeros(shape + (lay.N,))
+        for si, a in enumerate(rs):
+            for ie, b in enumerate(a):
+                for m, rows in enumerate(b):
+                    for j, (idx, row) in enumerate(rows):
+                        self.RS_IDX[si, ie, m, j] = idx
+                        self.RS_ROW[si, ie, m, j] = row
+        self.table = []
+        self.n_runs = n_runs
+        self._alloc(16)
+
+    def fits(self):
+        """The regime keys fit int64 (else the batch steps with the numpy loop)."""
+        return self.stride * len(self.systems) < 2 ** 62
+
+    def _alloc(self, cap):
+        N, ng, K = self.N, self.ngmax, self.K
+        old = getattr(self, "EGt", None)
+        arrays = dict(EGt=np.zeros((cap, N, N + ng)), G=np.zeros((cap, ng, N)), NG=np.zeros(cap, np.int64),
+                      TG_EL=np.zeros((cap, ng), np.int64), TG_MODE=np.zeros((cap, ng), np.int64),
+                      POWS=np.zeros((cap, K + 1, N, N)), keys=np.zeros(cap, np.int64),
+                      key_ids=np.zeros(cap, np.int64), VISITED=np.zeros((self.n_runs, cap), np.int8))
+        if old is not None:
+            n = old.shape[0]
+            for name, a in arrays.items():
+                a[:n] = getattr(self, name) if name != "VISITED" else 0
+            arrays["VISITED"][:, :n] = self.VISITED
+        self.__dict__.update(arrays)
+        self.cap = cap
+
+    def key(self, si, modes):
+        return int(si) * self.stride + int(np.dot(np.asarray(modes, np.int64), self.radix))
+
+    def find(self, si, modes):
+        """Global id of the regime ``modes`` of system ``si``, computing it if new."""
+        key = self.key(si, modes)
+        n = len(self.table)
+        at = int(np.searchsorted(self.keys[:n], key))
+        if at < n and self.keys[at] == key:
+            return int(self.key_ids[at])
+        reg = self.systems[si].regime([int(m) for m in modes], self.h)
+        if n >= self.cap:
+            self._alloc(2 * self.cap)
+        g = n
+        ng = reg["G"].shape[0]
+        self.EGt[g, :, :self.N + ng] = reg["EG"].T
+        self.G[g, :ng] = reg["G"]
+        self.NG[g] = ng
+        for i, (ie, tgt) in enumerate(reg["targets"]):
+            self.TG_EL[g, i], self.TG_MODE[g, i] = ie, tgt
+        self.POWS[g] = np.array(reg["pows"])
+        self.keys[at + 1:n + 1] = self.keys[at:n].copy()
+        self.key_ids[at + 1:n + 1] = self.key_ids[at:n].copy()
+        self.keys[at], self.key_ids[at] = key, g
+        self.table.append((tuple(int(m) for m in modes), reg))
+        return g
+
+
+def _step_compiled(runs, labels=None):
+    """Step the prepared runs (one layout) in one compiled kernel call (regimes added on demand)."""
+    kern = _kernel()
+    p0 = runs[0]
+    lay = p0.sysw.lay
+    B, N, nx, nu = len(runs), lay.N, lay.nx, lay.nu
+    systems, SYS = [], np.empty(B, np.int64)
+    for b, p in enumerate(runs):
+        si = next((i for i, s in enumerate(systems) if s is p.sysw), None)
+        if si is None:
+            si = len(systems)
+            systems.append(p.sysw)
+        SYS[b] = si
+    tab = _RegimeTables(systems, p0.h, B)
+    if not tab.fits():
+        for p in runs:
+            _step_numpy(p)
+        return
+    n_samp, n_steps = p0.n_samp, p0.n_steps
+    U = np.stack([p.U for p in runs])
+    WdT = np.stack([p.WdT for p in runs])
+    XI = np.stack([p.xi for p in runs]).astype(float)
+    MODE = np.array([p.modes for p in runs], np.int64).reshape(B, len(p0.sysw.elements))
+    REG = np.array([tab.find(SYS[b], p.modes) for b, p in enumerate(runs)], np.int64)
+    tab.VISITED[np.arange(B), REG] = 1
+    X = np.empty((B, nx, n_samp))
+    X[:, :, 0] = XI[:, :nx]
+    RID = np.empty((B, n_samp), np.int64)
+    RID[:, 0] = REG
+    zi = lambda dtype=np.int64: np.zeros(B, dtype)          # noqa: E731
+    KK, PEND, PEND_POS, PEND_NEV, NEXT_FILL, LAST_CHECK, NEV = (zi() for _ in range(7))
+    mhist = np.stack([p.mhist for p in runs])
+    m_static = np.stack([p.m_static for p in runs]).reshape(B, -1)
+    ds_each = np.stack([p.dsteps_each for p in runs]).reshape(B, -1).astype(float)
+    dsteps = np.array([p.dsteps for p in runs], float)
+    front = np.asarray(p0.front_m_idx, np.int64)
+    b0 = 0
+    while True:
+        status, b, k = kern.step(
+            b0, tab.K, p0.nsub, n_steps, p0.h, 1e-9, 1e6, p0.max_events_per_step, nx, nu, p0.io0,
+            U, WdT, XI, MODE, REG, KK, PEND, PEND_POS, PEND_NEV, NEXT_FILL, LAST_CHECK, NEV,
+            X, RID, tab.VISITED, mhist, m_static, ds_each, dsteps, front,
+            SYS, tab.radix, tab.stride, tab.keys, tab.key_ids, len(tab.table),
+            tab.EGt, tab.G, tab.NG, tab.TG_EL, tab.TG_MODE, tab.POWS, tab.RS_IDX, tab.RS_ROW)
+        if status == kern.DONE:
+            break
+        if status == kern.DIVERGED:
+            prefix = "" if labels is None else f"{labels[b]}: "
+            raise _diverged(runs[b].t[0] + (k + 1) * runs[b].h, XI[b, :nx], prefix)
+        tab.find(SYS[b], MODE[b])
+        b0 = b
+    for b, p in enumerate(runs):
+        p.U, p.X, p.RID, p.n_events = U[b], X[b], RID[b], int(NEV[b])
+        p.regs_by_id = {int(g): tab.table[g] for g in np.flatnonzero(tab.VISITED[b, :len(tab.table)])}
+        p.MODES = _modes_per_sample(p.RID, p.regs_by_id)
+
+
+def _on_samples(A, X, Us, Wd, lay):
+    """Rows ``A`` (m, N) over xi applied to the samples ``[X; Us; Wd; 1]`` without stacking them."""
+    nx, nu = lay.nx, lay.nu
+    return (A[:, :nx] @ X + A[:, nx:nx + nu] @ Us + A[:, nx + nu:nx + 2 * nu] @ Wd) + A[:, lay.one][:, None]
 
 
 def _collect(struct, sysw, info, t, Us, X, RID, MODES, regs_by_id, n_events):
     lay = sysw.lay
     n = lay.n
     nsamp = t.size
-    XI = np.vstack([X, Us, np.zeros((lay.nu, nsamp)), np.ones((1, nsamp))])
     # input rates for the outputs (they only matter through old' in the soil memory)
-    if nsamp > 1:
-        XI[lay.nx + lay.nu:lay.nx + 2 * lay.nu] = np.gradient(Us, t, axis=1)
+    Wd = np.gradient(Us, t, axis=1) if nsamp > 1 else np.zeros_like(Us)
     qdd = np.empty((n, nsamp))
     for rid, (key, reg) in regs_by_id.items():
         sel = np.flatnonzero(RID == rid)
-        if sel.size:
-            qdd[:, sel] = reg["F"][n:2 * n] @ XI[:, sel]
+        if sel.size == nsamp:
+            qdd[:] = _on_samples(reg["F"][n:2 * n], X, Us, Wd, lay)
+        elif sel.size:
+            qdd[:, sel] = _on_samples(reg["F"][n:2 * n], X[:, sel], Us[:, sel], Wd[:, sel], lay)
     q, qd = X[:n], X[n:2 * n]
     tires = info["tires"]
     ntire = len(tires)
-    tf = np.empty((ntire, nsamp))
-    sep = np.zeros((ntire, nsamp), bool)
-    for i, tc in enumerate(tires):
-        f = tc.force_row(lay) @ XI
-        on = MODES[i] == 0
-        tf[i] = np.where(on, f, 0.0)
-        sep[i] = ~on
+    sep = MODES[:ntire] != 0
+    tf = np.where(sep, 0.0, _on_samples(np.array([tc.force_row(lay) for tc in tires]), X, Us, Wd, lay))
     S = np.asarray(struct.S, float)
     outputs = {}
     for name, spec in struct.outputs.items():
@@ -915,7 +1148,7 @@ def _collect(struct, sysw, info, t, Us, X, RID, MODES, regs_by_id, n_events):
         outputs[name] = float(scale) * (np.asarray(row, float) @ qdd)
     data = SimData(t_s=t, outputs=outputs, q=q, qd=qd, qdd=qdd, tire_force_lb=tf,
                    susp_defl_in=S @ q, separated=sep, separation_fraction=sep.mean(axis=1),
-                   n_events=n_events, n_regimes=len(sysw._cache), states=X, modes=MODES,
+                   n_events=n_events, n_regimes=len(regs_by_id), states=X, modes=MODES,
                    old_in=Us[2 * len(struct.tires):])
     soils = info["soils"]
     if soils is not None:
