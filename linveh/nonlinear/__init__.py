@@ -1,14 +1,15 @@
 """Nonlinear time-domain simulation (Appendix E): tire lift-off, dynamic soil, fast PWA integrator.
 
 * :func:`simulate` -- the seed's runs (random or actual profile, rigid or soil);
+* :func:`simulate_many` -- many runs (seeds, speeds, parameter sets) stepped together;
 * :func:`run` -- the shared piecewise-affine core (exact discretization per regime);
 * :class:`SoilParams` -- soil model parameters (Table B-3, Appendix B, Table 2);
 * :func:`vehicle_nlsys` -- the same physics as a ``control.nlsys``.
 """
 
-from .core import run, SimData, SimulationError
+from .core import run, run_batch, SimData, SimulationError
 from .soil import SoilParams, table_2_check
-from .simulate import simulate
+from .simulate import simulate, simulate_many
 
 
 def __getattr__(name):
@@ -18,5 +19,5 @@ def __getattr__(name):
     raise AttributeError(name)
 
 
-__all__ = ["simulate", "run", "SimData", "SimulationError", "SoilParams", "table_2_check",
+__all__ = ["simulate", "simulate_many", "run", "run_batch", "SimData", "SimulationError", "SoilParams", "table_2_check",
            "vehicle_nlsys"]

@@ -60,7 +60,7 @@ import scipy.linalg
 from .. import _validate as check
 from ..units import mph_to_in_s
 
-__all__ = ["run", "check_run_options", "SimData", "SwitchingElement", "TireContact", "SoilElement",
+__all__ = ["run", "run_batch", "compiled", "check_run_options", "SimData", "SwitchingElement", "TireContact", "SoilElement",
            "SuspensionFriction", "BumpStop", "PWASystem", "SimulationError", "following_tires",
            "rear_pairs"]
 
@@ -747,6 +747,143 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
     else:
         _step_compiled([p])
     return p.result()
+
+
+#: keyword arguments of :func:`run` a member of :func:`run_batch` may give (besides struct, t_s, zr_in, vr_in).
+_RUN_KEYWORDS = ("soil", "lift_off", "susp_friction_lb", "susp_k_stick", "bump_stop", "dt_int", "x0",
+                 "speed_mph", "max_events_per_step")
+
+#: Bytes of stacked kernel arrays per chunk of a batch (larger batches are stepped in chunks).
+BATCH_CHUNK_BYTES = 256 * 2 ** 20
+
+
+def _value_key(x):
+    """A hashable stand-in for an argument (by value where cheap, else by identity)."""
+    if x is None or isinstance(x, (bool, int, float, str)):
+        return x
+    if isinstance(x, dict):
+        return tuple(sorted((k, _value_key(v)) for k, v in x.items()))
+    if isinstance(x, (list, tuple, np.ndarray)):
+        try:
+            return ("array", tuple(np.asarray(x, float).ravel().tolist()))
+        except (TypeError, ValueError):
+            return ("id", id(x))
+    try:
+        hash(x)
+        return x
+    except TypeError:
+        return ("id", id(x))
+
+
+#: The fields of a VehicleStructure that :func:`build_system` reads.
+_SYSTEM_FIELDS = ("M", "S", "k_susp", "c_susp", "T", "k_tire", "c_tire", "static_tire_load_lb", "tire_x_in",
+                  "tire_y_in")
+
+
+def _structure_key(struct):
+    """The structure by the values :func:`build_system` uses (equal parameter sets share a system)."""
+    return (tuple(struct.dofs), tuple(struct.tires), tuple(struct.susp)) + tuple(
+        _value_key(getattr(struct, f, None)) for f in _SYSTEM_FIELDS)
+
+
+def _layout(p):
+    """What every member of a batch must share: the state layout, elements and time grid."""
+    lay = p.sysw.lay
+    return dict(elements=tuple((type(e).__name__, len(e.modes)) for e in p.sysw.elements),
+                layout=(lay.n, lay.nx, lay.nu),
+                following_tires=tuple(p.rear_list), samples=p.n_samp, internal_steps=p.n_steps,
+                dt_int_s=p.h, t0_s=float(p.t[0]))
+
+
+_SAY = {"layout": lambda v: f"(dofs, states, inputs) = {v}",
+        "elements": lambda v: f"elements {[e for e, _ in v]}",
+        "following_tires": lambda v: f"following tires {list(v)}",
+        "samples": lambda v: f"{v} samples", "internal_steps": lambda v: f"{v} internal steps",
+        "dt_int_s": lambda v: f"an internal step of {v:g} s", "t0_s": lambda v: f"a start time of {v:g} s"}
+
+
+def _describe(key, v):
+    return _SAY[key](v)
+
+
+def run_batch(members, labels=None):
+    """Many :func:`run` s of one layout stepped together (one compiled kernel call per chunk).
+
+    Members that share the vehicle structure object, soil, speed and options share their
+    system (the regime matrices are computed once).
+
+    Parameters
+    ----------
+    members : sequence of dict
+        Each the arguments of :func:`run`: ``struct``, ``t_s``, ``zr_in``, ``vr_in`` and any
+        of its keywords (``soil``, ``speed_mph``, ``susp_friction_lb``, ...).
+    labels : sequence of str, optional
+        Names of the members in error messages (default ``members[i]``).
+
+    Returns
+    -------
+    list of SimData
+        One per member, equal to :func:`run` of that member.
+
+    Raises
+    ------
+    ValueError
+        Before any member is stepped: a member's bad argument (NaN, shape, ...) or a member whose
+        layout differs from the first's (another vehicle layout, element set, duration, sample
+        count or internal step), named: ``members[3]: ...``.
+    SimulationError
+        A member diverged (named).
+    """
+    members = list(members)
+    if not members:
+        raise check.ArgumentError("members: expected at least one run")
+    labels = [f"members[{i}]" for i in range(len(members))] if labels is None else list(labels)
+    preps, systems, first = [], {}, None
+    for lab, m in zip(labels, members):
+        if not isinstance(m, dict):
+            raise check.ArgumentTypeError(f"{lab}: expected a dict of run() arguments, got {check.fmt(m)}")
+        missing = [k for k in ("struct", "t_s", "zr_in", "vr_in") if k not in m]
+        unknown = sorted(set(m) - {"struct", "t_s", "zr_in", "vr_in", *_RUN_KEYWORDS})
+        if missing or unknown:
+            raise check.ArgumentError(f"{lab}: " + (f"missing {missing}" if missing else "") +
+                                      ("; " if missing and unknown else "") +
+                                      (f"unknown keys {unknown} (known: {list(_RUN_KEYWORDS)})" if unknown else ""))
+        kw = {k: m.get(k) for k in _RUN_KEYWORDS}
+        kw["lift_off"] = m.get("lift_off", True)
+        kw["max_events_per_step"] = m.get("max_events_per_step", 32)
+        try:
+            key = (_structure_key(m["struct"]),) + tuple(_value_key(kw[k]) for k in ("soil", "speed_mph", "lift_off",
+                                                                        "susp_friction_lb", "susp_k_stick",
+                                                                        "bump_stop"))
+            if key not in systems:
+                systems[key] = build_system(m["struct"], soil=kw["soil"], speed_mph=kw["speed_mph"],
+                                            lift_off=kw["lift_off"], susp_friction_lb=kw["susp_friction_lb"],
+                                            susp_k_stick=kw["susp_k_stick"], bump_stop=kw["bump_stop"])
+            p = _prepare(m["struct"], m["t_s"], m["zr_in"], m["vr_in"], system=systems[key], **kw)
+        except check.ArgumentError as e:
+            raise type(e)(f"{lab}: {e}") from None
+        lay = _layout(p)
+        if first is None:
+            first = lay
+        for k, v in lay.items():
+            if v != first[k]:
+                raise check.ArgumentError(f"{lab}: {_describe(k, v)}, but {labels[0]} has "
+                                          f"{_describe(k, first[k])}: a batch steps its members together "
+                                          f"(one layout and time grid; run the others in another batch)")
+        preps.append(p)
+    if _kernel() is None:
+        for lab, p in zip(labels, preps):
+            try:
+                _step_numpy(p)
+            except SimulationError as e:
+                raise SimulationError(f"{lab}: {e}") from None
+    else:
+        p0 = preps[0]
+        per = 8 * (2 * p0.U.size + p0.sysw.lay.nx * p0.n_samp + p0.mhist.size) + 1
+        n = max(1, int(BATCH_CHUNK_BYTES // per))
+        for i in range(0, len(preps), n):
+            _step_compiled(preps[i:i + n], labels[i:i + n])
+    return [p.result() for p in preps]
 
 
 class _Run:

@@ -23,12 +23,12 @@ import numpy as np
 
 from .. import _validate as check
 from ..units import IN_PER_FT, mph_to_ft_s
-from .core import run, SimulationError, check_run_options
+from .core import run, run_batch, SimulationError, check_run_options
 from .inputs import road_inputs
 from .soil import SoilParams, seed_soil
 from ..vehicles import get_vehicle
 
-__all__ = ["simulate", "resolve_soil"]
+__all__ = ["simulate", "simulate_many", "resolve_soil"]
 
 _DT_INT_S = 1e-3
 
@@ -186,8 +186,24 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     ValueError
         Bad arguments (named). :class:`SimulationError` if the run diverges.
     """
-    import control
+    job = _setup(vehicle, speed, surface, soil, duration_s, discard_s, dt_out, seed, method, params, generator,
+                 lift_off, dt_int, run_kwargs)
+    _road(job)
+    a = _run_arguments(job)
+    sim = run(a.pop("struct"), a.pop("t_s"), a.pop("zr_in"), a.pop("vr_in"), **a)
+    return _result(job, sim)
 
+
+class _Job:
+    """One run of :func:`simulate` between its checks and its result (checked arguments, road, structure)."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+def _setup(vehicle, speed, surface, soil, duration_s, discard_s, dt_out, seed, method, params, generator,
+           lift_off, dt_int, run_kwargs):
+    """The checks of :func:`simulate` (named errors, no simulation): a :class:`_Job`."""
     V = check.speed_mph(speed, "speed")
     dur = check.number(duration_s, "duration_s", "s", lo=0.0, lo_open=True, what="a duration")
     disc = check.number(discard_s, "discard_s", "s", lo=0.0, what="a duration")
@@ -234,10 +250,31 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
     i0 = int(math.ceil(disc / h - 1e-9))
     i0 += (-i0) % stride if stride > 1 else 0
     idx = np.arange(i0, nsamp, stride)
+    return _Job(V=V, disc=disc, dur=dur, dto=dto, h=h, method=method, lift_off=lift_off, run_kwargs=run_kwargs,
+                st=st, vname=vname, sp=sp, surface=surface, t=t, rng=rng, stride=stride, idx=idx,
+                generator=generator)
+
+
+def _road(job):
+    """The road inputs of a :class:`_Job` (``zr``, ``vr`` in, in/s under each tire; ``info``)."""
     # "spectral" road: periodic with the kept record's length (one period of the steady state)
-    zr, vr, info = road_inputs(st, V, t, surface, rng=rng, generator=generator, f_max_hz=0.5 / dto,
-                               period_s=idx.size * stride * h)
-    sim = run(st, t, zr, vr, soil=sp, speed_mph=V, lift_off=lift_off, dt_int=h, **run_kwargs)
+    job.zr, job.vr, job.info = road_inputs(job.st, job.V, job.t, job.surface, rng=job.rng, generator=job.generator,
+                                           f_max_hz=0.5 / job.dto, period_s=job.idx.size * job.stride * job.h)
+
+
+def _run_arguments(job):
+    """The arguments of :func:`linveh.nonlinear.core.run` for a :class:`_Job` (a :func:`run_batch` member)."""
+    return dict(struct=job.st, t_s=job.t, zr_in=job.zr, vr_in=job.vr, soil=job.sp, speed_mph=job.V,
+                lift_off=job.lift_off, dt_int=job.h, **job.run_kwargs)
+
+
+def _result(job, sim):
+    """The ``TimeResponseData`` of :func:`simulate` from a :class:`_Job` and its :class:`SimData`."""
+    import control
+
+    st, sp, V, t, zr, idx, dto, vname = job.st, job.sp, job.V, job.t, job.zr, job.idx, job.dto, job.vname
+    method, run_kwargs, lift_off, surface, info = job.method, job.run_kwargs, job.lift_off, job.surface, job.info
+    vr = job.vr
     notes = []
     outputs = sim.outputs
     if method == "ivp":
@@ -291,6 +328,95 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
             note="profile after the 200 rad/s lag, relative to its first point; residual = "
                  "profile - Y_max (1 - P/R) (Table E-2 YRES); first tire's track")
     return out
+
+
+#: ``simulate`` arguments and their defaults (the per-run and shared keys of :func:`simulate_many`).
+_SIM_DEFAULTS = dict(soil=None, duration_s=25.0, discard_s=5.0, dt_out=0.01, seed=None, method="fast",
+                     params=None, generator="mimic", lift_off=True, dt_int=None)
+
+
+def _batch_shape(job):
+    """What the members of :func:`simulate_many` must share, with how to say it."""
+    st = job.st
+    return dict(vehicle=((st.vehicle, tuple(st.dofs), tuple(st.tires)), f"vehicle {st.vehicle!r}"),
+                duration_s=(job.dur, f"duration_s = {job.dur:g} s"), discard_s=(job.disc, f"discard_s = {job.disc:g} s"),
+                dt_out=(job.dto, f"dt_out = {job.dto:g} s"), dt_int=(job.h, f"an internal step of {job.h:g} s"),
+                soil=(job.sp is None, "no soil" if job.sp is None else "soil"),
+                lift_off=(bool(job.lift_off), f"lift_off={bool(job.lift_off)}"),
+                options=(tuple(sorted(job.run_kwargs)), f"options {sorted(job.run_kwargs) or 'none'}"))
+
+
+def simulate_many(runs, **common):
+    """Many :func:`simulate` runs of one vehicle layout and duration, stepped together.
+
+    Each run is :func:`simulate` with the arguments ``{**common, **runs[i]}``: road seeds,
+    speeds, roughness, parameter sets (``params``), soils or element options may differ; the
+    vehicle layout, ``duration_s``, ``discard_s``, ``dt_out``, the internal step, soil or not,
+    ``lift_off`` and which element options are given must not. Every run is checked before
+    any is simulated; the runs are stepped in one compiled kernel call (per chunk of
+    :data:`linveh.nonlinear.core.BATCH_CHUNK_BYTES`), sharing the regime matrices of runs with
+    equal vehicle parameters, soil, speed and options. ``method="fast"`` only.
+
+    Parameters
+    ----------
+    runs : sequence of dict
+        Per-run arguments of :func:`simulate` (e.g. ``[{"seed": s} for s in range(64)]``).
+    **common
+        Arguments shared by every run (``vehicle``, ``speed``, ``surface``, ``soil``, ...).
+
+    Returns
+    -------
+    list of control.TimeResponseData
+        One per run, as :func:`simulate` returns (equal to it).
+
+    Raises
+    ------
+    ValueError, TypeError
+        Before any run: ``runs[i]: <argument>: ...`` for a bad or NaN argument of run i, or a
+        run whose vehicle layout, duration or time step differs from run 0's (one error, named).
+    SimulationError
+        A run diverged (named ``runs[i]``).
+    """
+    if isinstance(runs, (dict, str, bytes)) or not hasattr(runs, "__iter__"):
+        raise check.ArgumentTypeError(f"runs: expected a sequence of dicts of simulate() arguments, got "
+                                      f"{check.fmt(runs)}")
+    runs = list(runs)
+    if not runs:
+        raise check.ArgumentError("runs: expected at least one run")
+    labels, jobs, first = [], [], None
+    for i, r in enumerate(runs):
+        lab = f"runs[{i}]"
+        if not isinstance(r, dict):
+            raise check.ArgumentTypeError(f"{lab}: expected a dict of simulate() arguments, got {check.fmt(r)}")
+        a = {**_SIM_DEFAULTS, **common, **r}
+        missing = [k for k in ("vehicle", "speed", "surface") if k not in a]
+        if missing:
+            raise check.ArgumentError(f"{lab}: missing {', '.join(missing)} (give them in runs[i] or as shared "
+                                      f"keyword arguments)")
+        if a["method"] != "fast":
+            raise check.ArgumentError(f"{lab}: method: a batch runs method='fast' only, got {check.fmt(a['method'])}")
+        named = ("vehicle", "speed", "surface", *_SIM_DEFAULTS)
+        try:
+            job = _setup(*(a[k] for k in named[:3]), *(a[k] for k in named[3:]),
+                         {k: v for k, v in a.items() if k not in named})
+        except check.ArgumentError as e:
+            raise type(e)(f"{lab}: {e}") from None
+        shape = _batch_shape(job)
+        if first is None:
+            first = shape
+        for k, (v, say) in shape.items():
+            if v != first[k][0]:
+                raise check.ArgumentError(f"{lab}: {say}, but runs[0] has {first[k][1]}: the runs of a batch share "
+                                          f"the vehicle layout, duration and time steps (run it in another batch)")
+        labels.append(lab)
+        jobs.append(job)
+    for lab, job in zip(labels, jobs):
+        try:
+            _road(job)
+        except check.ArgumentError as e:
+            raise type(e)(f"{lab}: {e}") from None
+    sims = run_batch([_run_arguments(j) for j in jobs], labels)
+    return [_result(j, s) for j, s in zip(jobs, sims)]
 
 
 def _attach_statistics(out, names, Y, dt_s, units):
