@@ -30,6 +30,7 @@ import json
 import re
 import sys
 import traceback
+from collections.abc import Sequence
 from decimal import Decimal
 
 from linveh import __version__
@@ -367,8 +368,22 @@ def _vehicle(c):
                         "file of the vehicle model")
 
 
+class _ReportSections(Sequence):
+    """The report's section names, imported when first needed (start-up: not for every sub-command)."""
+
+    def _names(self):
+        from linveh.report import SECTIONS
+        return SECTIONS
+
+    def __getitem__(self, i):
+        return self._names()[i]
+
+    def __len__(self):
+        return len(self._names())
+
+
 def build_parser() -> argparse.ArgumentParser:
-    from linveh.report import SECTIONS
+    SECTIONS = _ReportSections()
     p = _Parser(
         prog="linveh", formatter_class=_HelpFormatter,
         description="Ride dynamics of vehicles on rough and yielding ground (NASA CR-1399 in Python).")
@@ -382,7 +397,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write into a non-empty folder that linveh report did not write, and overwrite files "
                         "of the same name it did not write; other files are always left alone")
     r.add_argument("--sections", nargs="+", choices=SECTIONS, default=None, metavar="SECTION",
-                   help=f"only these sections, from: {' '.join(SECTIONS)} (default: all)")
+                   help="only these sections, from: %(choices)s (default: all)")
     r.add_argument("--quick", action="store_true", help="shorter simulations (noisier numbers)")
     r.add_argument("--jobs", type=_whole("--jobs", lo=1), default=None,
                    help="worker processes building sections in parallel (default: the CPU count)")

@@ -22,8 +22,18 @@ from pathlib import Path
 from .csvread import MeasurementError, UNIFORM_RTOL
 from .manifest import (CHANNEL_COLUMN, CHANNEL_UNITS, KINDS, SHAKE_INPUTS, VEHICLE_CHANNELS,
                        MeasurementSet, PsdData, RideData, RmsData, Run, Surface, load_measurements)
-from .writer import save_measurements
-from .runs import RunExistsError, save_run, write_time_history
+
+# start-up: the writers are imported on first use (PEP 562); reading a profile or a set does not need them
+_LAZY = {"save_measurements": "writer", "RunExistsError": "runs", "save_run": "runs", "write_time_history": "runs"}
+
+
+def __getattr__(name):
+    if name not in _LAZY:
+        raise AttributeError(f"module 'linveh.io' has no attribute {name!r}")
+    import importlib
+    value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
+    globals()[name] = value
+    return value
 
 __all__ = ["load_measurements", "save_measurements", "save_run", "write_time_history", "RunExistsError",
            "seed_measurements", "MeasurementSet", "Surface",

@@ -13,16 +13,58 @@
 Units: positions, heights and C in ft; spatial frequency in cycles/ft; PSD in ft²/(cycle/ft).
 """
 
-from .profile import Profile, seed_profile, seed_profiles, SEED_LANES, MIN_POINTS
-from .detrend import (detrend, detrend_heights, highpass_gain, LAMBDA_SEED_FT,
-                      variance_from_C, C_from_variance)
-from .roughness import Roughness, roughness
-from .spectra import psd, apd, cross_spectrum, CrossSpectrum
-from .random import random_profile
-from .iso8608 import iso8608_class, C_to_Gd, Gd_to_C, CLASSES as ISO8608_CLASSES
-from .seed_cross import seed_cross_spectra
-from .input_spectrum import ProfileSpectrum, profile_spectrum
-from .iri import iri, Iri
+import importlib
+import sys
+import types
+
+# start-up: the names are imported from their submodules on first use (PEP 562), so that a prediction
+# that needs one module (e.g. input_spectrum) does not import them all (iri.py imports scipy.signal, 1 s)
+_NAMES = {
+    "profile": ("Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS"),
+    "detrend": ("detrend", "detrend_heights", "highpass_gain", "LAMBDA_SEED_FT", "variance_from_C",
+                "C_from_variance"),
+    "roughness": ("Roughness", "roughness"),
+    "spectra": ("psd", "apd", "cross_spectrum", "CrossSpectrum"),
+    "random": ("random_profile",),
+    "iso8608": ("iso8608_class", "C_to_Gd", "Gd_to_C", "CLASSES"),
+    "seed_cross": ("seed_cross_spectra",),
+    "input_spectrum": ("ProfileSpectrum", "profile_spectrum"),
+    "iri": ("iri", "Iri"),
+}
+#: public name -> (submodule, its name there)
+_LAZY = {("ISO8608_CLASSES" if n == "CLASSES" else n): (m, n) for m, names in _NAMES.items() for n in names}
+
+
+def __getattr__(name):
+    try:
+        mod, attr = _LAZY[name]
+    except KeyError:
+        raise AttributeError(f"module 'linveh.terrain' has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(f"{__name__}.{mod}"), attr)
+    globals()[name] = value
+    return value
+
+
+class _Package(types.ModuleType):
+    """``linveh.terrain`` whose ``iri``, ``detrend``, ``roughness`` stay the functions (as when imported eagerly).
+
+    The import system binds a submodule to its name in the package when it is first loaded
+    (``import linveh.terrain.iri``); these three names are functions of their submodules.
+    """
+
+    def __setattr__(self, name, value):
+        if name in _SHADOWED and isinstance(value, types.ModuleType):
+            value = getattr(value, name)
+        super().__setattr__(name, value)
+
+
+_SHADOWED = {m for m, names in _NAMES.items() if m in names}
+sys.modules[__name__].__class__ = _Package
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = ["Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS",
            "detrend", "detrend_heights", "highpass_gain", "LAMBDA_SEED_FT",
