@@ -130,13 +130,42 @@ def test_batch_members_share_regimes(monkeypatch):
     orig = core.PWASystem.regime
 
     def counting(self, modes, dt):
-        if tuple(modes) not in self._cache:
-            calls.append(tuple(modes))
+        if (tuple(modes), float(dt)) not in self._cache:
+            calls.append((id(self), tuple(modes)))
         return orig(self, modes, dt)
     monkeypatch.setattr(core.PWASystem, "regime", counting)
+    monkeypatch.setattr(core, "_SYSTEMS", core.OrderedDict())          # no systems kept from other tests
     batch = simulate_many([{"seed": s} for s in range(6)], **COMMON)
     visited = set()
     for r in batch:
         visited |= {tuple(m) for m in r.sim.modes.T}
     assert len(calls) == len(set(calls)) <= len(visited) + 2 * sum(r.sim.n_events for r in batch)
     assert len(calls) < sum(r.sim.n_regimes for r in batch)
+
+
+def test_systems_are_kept_between_runs_by_value_only(monkeypatch):
+    monkeypatch.setattr(core, "_SYSTEMS", core.OrderedDict())
+    kw = {k: v for k, v in COMMON.items() if k not in ("vehicle", "speed", "surface")}
+    a = simulate("trailer", 3.0, C, seed=1, **kw)
+    assert len(core._SYSTEMS) == 1
+    b = simulate("trailer", 3.0, C, seed=1, **kw)          # the kept system: same regimes, same result
+    np.testing.assert_array_equal(a.sim.states, b.sim.states)
+    assert len(core._SYSTEMS) == 1
+    simulate("trailer", 4.0, C, seed=1, **kw)              # another speed: another system
+    assert len(core._SYSTEMS) == 2
+    # another internal step on a kept system: regimes are keyed by the step too
+    c = simulate("trailer", 3.0, C, seed=1, dt_int=0.0005, **kw)
+    assert len(core._SYSTEMS) == 2 and c.sim.n_regimes >= 1
+
+    class Unhashable:                                      # an argument without a value key: never kept
+        __hash__ = None
+
+        def per_tire(self, struct):
+            from linveh.nonlinear.soil import seed_soil
+            from linveh.vehicles import get_vehicle
+            return [seed_soil(get_vehicle("trailer"))] * len(struct.tires)
+    st = structure("trailer")
+    t = 1e-3 * np.arange(501)
+    z = np.zeros((1, t.size))
+    run(st, t, z, z, soil=Unhashable(), speed_mph=3.0)
+    assert len(core._SYSTEMS) == 2

@@ -49,6 +49,7 @@ optional reset map.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import math
@@ -420,7 +421,7 @@ class PWASystem:
         return F
 
     def regime(self, modes, dt):
-        key = tuple(modes)
+        key = (tuple(modes), float(dt))
         r = self._cache.get(key)
         if r is None:
             F = self.generator(modes)
@@ -758,9 +759,11 @@ BATCH_CHUNK_BYTES = 256 * 2 ** 20
 
 
 def _value_key(x):
-    """A hashable stand-in for an argument (by value where cheap, else by identity)."""
+    """A hashable stand-in for an argument (by value where cheap, else by identity: ``("id", id(x))``)."""
     if x is None or isinstance(x, (bool, int, float, str)):
         return x
+    if isinstance(getattr(x, "soils", None), dict):                   # TireSoils: tire -> SoilParams
+        return ("soils", tuple(sorted((k, _value_key(v)) for k, v in x.soils.items())))
     if isinstance(x, dict):
         return tuple(sorted((k, _value_key(v)) for k, v in x.items()))
     if isinstance(x, (list, tuple, np.ndarray)):
@@ -784,6 +787,46 @@ def _structure_key(struct):
     """The structure by the values :func:`build_system` uses (equal parameter sets share a system)."""
     return (tuple(struct.dofs), tuple(struct.tires), tuple(struct.susp)) + tuple(
         _value_key(getattr(struct, f, None)) for f in _SYSTEM_FIELDS)
+
+
+#: The :func:`run` options :func:`build_system` reads.
+_SYSTEM_OPTIONS = ("soil", "speed_mph", "lift_off", "susp_friction_lb", "susp_k_stick", "bump_stop")
+
+#: Systems kept between runs (their regime matrices: one ``expm`` per regime saved on every later run of
+#: the same vehicle values, soil, speed and options), least recently used first; bounded by count and by
+#: the regimes they hold.
+_SYSTEMS = OrderedDict()
+SYSTEM_CACHE_SIZE = 32
+SYSTEM_CACHE_REGIMES = 4096
+
+
+def _by_value(key):
+    """True when ``key`` holds no identity stand-in (safe to keep beyond the objects' lifetime)."""
+    if isinstance(key, tuple):
+        return not (len(key) == 2 and key[0] == "id") and all(_by_value(k) for k in key)
+    return True
+
+
+def _system(struct, options, local=None):
+    """The ``(PWASystem, info)`` of :func:`build_system`, shared by runs with equal values.
+
+    Kept process-wide (:data:`_SYSTEMS`) when every argument has a value key; otherwise in
+    ``local`` (a batch's dict, whose objects stay alive while it runs), or built anew.
+    """
+    key = (_structure_key(struct),) + tuple(_value_key(options[k]) for k in _SYSTEM_OPTIONS)
+    store = _SYSTEMS if _by_value(key) else local
+    if store is not None and key in store:
+        if store is _SYSTEMS:
+            _SYSTEMS.move_to_end(key)
+        return store[key]
+    system = build_system(struct, **options)
+    if store is not None:
+        store[key] = system
+        if store is _SYSTEMS:
+            while len(_SYSTEMS) > SYSTEM_CACHE_SIZE or (
+                    len(_SYSTEMS) > 1 and sum(len(sw._cache) for sw, _ in _SYSTEMS.values()) > SYSTEM_CACHE_REGIMES):
+                _SYSTEMS.popitem(last=False)
+    return system
 
 
 def _layout(p):
@@ -852,14 +895,8 @@ def run_batch(members, labels=None):
         kw["lift_off"] = m.get("lift_off", True)
         kw["max_events_per_step"] = m.get("max_events_per_step", 32)
         try:
-            key = (_structure_key(m["struct"]),) + tuple(_value_key(kw[k]) for k in ("soil", "speed_mph", "lift_off",
-                                                                        "susp_friction_lb", "susp_k_stick",
-                                                                        "bump_stop"))
-            if key not in systems:
-                systems[key] = build_system(m["struct"], soil=kw["soil"], speed_mph=kw["speed_mph"],
-                                            lift_off=kw["lift_off"], susp_friction_lb=kw["susp_friction_lb"],
-                                            susp_k_stick=kw["susp_k_stick"], bump_stop=kw["bump_stop"])
-            p = _prepare(m["struct"], m["t_s"], m["zr_in"], m["vr_in"], system=systems[key], **kw)
+            system = _system(m["struct"], {k: kw[k] for k in _SYSTEM_OPTIONS}, systems)
+            p = _prepare(m["struct"], m["t_s"], m["zr_in"], m["vr_in"], system=system, **kw)
         except check.ArgumentError as e:
             raise type(e)(f"{lab}: {e}") from None
         lay = _layout(p)
@@ -941,9 +978,9 @@ def _prepare(struct, t_s, zr_in, vr_in, *, soil, lift_off, susp_friction_lb, sus
                                       f"got {check.fmt(dt_int)}")
     h = dt_s / nsub
     if system is None:
-        system = build_system(struct, soil=soil, speed_mph=speed_mph, lift_off=lift_off,
-                              susp_friction_lb=susp_friction_lb, susp_k_stick=susp_k_stick,
-                              bump_stop=bump_stop)
+        system = _system(struct, dict(soil=soil, speed_mph=speed_mph, lift_off=lift_off,
+                                      susp_friction_lb=susp_friction_lb, susp_k_stick=susp_k_stick,
+                                      bump_stop=bump_stop))
     sysw, info = system
     lay = sysw.lay
     nt_t = len(struct.tires)
