@@ -66,3 +66,19 @@ def test_starts_are_the_best_scan_points_spread_over_the_grid():
     scores[1, 1], scores[1, 2], scores[3, 3], scores[0, 4] = 1.0, 1.1, 1.5, 2.0
     picks = [np.unravel_index(i, (5, 5)) for i in _spread_starts(scores.ravel(), (5, 5), 3)]
     assert picks == [(1, 1), (3, 3), (0, 4)]             # (1, 2) is a neighbour of (1, 1): skipped
+
+
+def test_batched_simulations_equal_one_by_one():
+    """The time-domain check steps its conditions' runs in batches: each result equals its own simulate()."""
+    from linveh.models import structure
+    from linveh.nonlinear import simulate
+    from linveh.workbench.timecheck import _simulate_batched
+    st = structure("trailer")
+    kw = dict(duration_s=3.0, discard_s=1.0, dt_out=0.01, seed=17, generator="spectral")
+    runs = [dict(vehicle=st, speed=3.0, surface=0.000014, soil=None, bump_stop={"gap_in": 0.2, "k_lb_in": 2000.0}, **kw),
+            dict(vehicle=st, speed=6.0, surface=0.000014, soil=None, lift_off=False, **kw),
+            dict(vehicle=st, speed=6.0, surface=0.000232, soil="seed", bump_stop={"gap_in": 0.2, "k_lb_in": 2000.0},
+                 **kw),
+            dict(vehicle=st, speed=6.0, surface=0.00005, soil=None, bump_stop={"gap_in": 0.1, "k_lb_in": 3000.0}, **kw)]
+    for r, b in zip(runs, _simulate_batched(runs)):
+        np.testing.assert_array_equal(np.asarray(simulate(**r).outputs), np.asarray(b.outputs))

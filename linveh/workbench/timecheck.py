@@ -67,7 +67,7 @@ import numpy as np
 
 from scipy.optimize import least_squares
 
-from linveh.nonlinear.simulate import simulate
+from linveh.nonlinear.simulate import simulate, simulate_many
 from linveh.stats import welch_psd
 from linveh.workbench.comparison import Comparison, band_matrix, compare, residual_vector
 from linveh.workbench.fitting import specs_of, to_unit, to_values
@@ -149,6 +149,13 @@ def linearization_gap(model, surface, speed_mph, bands, seed=0):
     elapsed_s : float
     """
     t0 = time.perf_counter()
+    vm, runs = _gap_runs(model, surface, speed_mph, seed)
+    nl, li = (simulate(**r) for r in runs)
+    return _gap(vm, nl, li, bands), time.perf_counter() - t0
+
+
+def _gap_runs(model, surface, speed_mph, seed):
+    """(vehicle part, the :func:`simulate` arguments of its nonlinear and its equivalent linear run)."""
     vm = _vehicle_part(model)
     C = _surface_C(surface)
     s_lin, filt, coh = vm._linear_parts(surface)
@@ -157,8 +164,12 @@ def linearization_gap(model, surface, speed_mph, bands, seed=0):
     opts = dict(vm.nonlinear_options())
     # an effect's own soil (soil_compliance) stands for the ground under the tires; else the surface's
     opts.setdefault("soil", getattr(surface, "soil", None))
-    nl = simulate(vm.structure(), speed_mph, C, **kw, **opts)
-    li = simulate(s_lin, speed_mph, C, soil=None, lift_off=False, **kw)
+    return vm, (dict(vehicle=vm.structure(), speed=speed_mph, surface=C, **kw, **opts),
+                dict(vehicle=s_lin, speed=speed_mph, surface=C, soil=None, lift_off=False, **kw))
+
+
+def _gap(vm, nl, li, bands):
+    """The gap dict of :func:`linearization_gap` from the nonlinear and the linear run."""
     chans = [c for c in nl.output_labels if c in vm.structure().outputs]      # the acceleration channels
     yn = np.atleast_2d(nl.outputs)
     yl = np.atleast_2d(li.outputs)
@@ -173,7 +184,23 @@ def linearization_gap(model, surface, speed_mph, bands, seed=0):
         gap[ch] = np.where(ok, 10 * np.log10(np.where(ok, Pa, 1.0) / np.where(ok, Pb, 1.0)), 0.0)
         ms[ch] = 10 * math.log10(max(Pa.sum(), 1e-300) / max(Pb.sum(), 1e-300))
     gap["__rms__"] = ms
-    return gap, time.perf_counter() - t0
+    return gap
+
+
+def _simulate_batched(runs):
+    """:func:`simulate` of each argument dict, those of one batch shape (soil or not, options) in one
+    :func:`simulate_many` (the same results, one kernel call)."""
+    groups = {}
+    for i, r in enumerate(runs):
+        v = r["vehicle"]
+        shape = (getattr(v, "vehicle", v), tuple(getattr(v, "dofs", ())), r.get("soil") is None,
+                 r.get("lift_off", True), tuple(sorted(r)))
+        groups.setdefault(shape, []).append(i)
+    out = [None] * len(runs)
+    for idx in groups.values():
+        for i, res in zip(idx, simulate_many([runs[i] for i in idx])):
+            out[i] = res
+    return out
 
 
 def _cell_gaps(level, comp, model, bands_c, sims):
@@ -257,11 +284,11 @@ class _Setup:
         self.n_sim = 0
 
     def gaps(self, m):
-        sims = {}
-        for k in self.picks:
-            sims[k], _ = linearization_gap(m, self.mset.surfaces[k[0]], k[1], self.edges, seed=ROAD_SEED)
-            self.n_sim += 2
-        return sims
+        """The simulated gap of every picked condition (their runs stepped in batches)."""
+        parts = [_gap_runs(m, self.mset.surfaces[k[0]], k[1], ROAD_SEED) for k in self.picks]
+        res = _simulate_batched([r for _, runs in parts for r in runs])
+        self.n_sim += len(res)
+        return {k: _gap(vm, res[2 * i], res[2 * i + 1], self.edges) for i, (k, (vm, _)) in enumerate(zip(self.picks, parts))}
 
     def corrected(self, m, cmp_=None):
         """(time-domain corrected Comparison of ``m``, its gap per cell, the simulated gaps)."""
