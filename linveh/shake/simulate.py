@@ -28,6 +28,7 @@ sequences (tests require 0.5 %).
 
 from __future__ import annotations
 
+import inspect
 import math
 import sys
 import time
@@ -244,6 +245,14 @@ _SIM_KW = {
 }
 
 
+def _dwell_options(sim_kw):
+    """(the dwell options of :func:`steady_sine`, its defaults filled in; the run options) of ``shake_test``'s
+    ``**sim_kw``."""
+    sig = inspect.signature(steady_sine).parameters
+    names = ("n_tau", "settle_max_s", "n_fit_periods", "fit_min_s", "steps_per_period", "dt_max_s")
+    return {k: sim_kw.get(k, sig[k].default) for k in names}, {k: v for k, v in sim_kw.items() if k not in names}
+
+
 def _check_soil(soil):
     """A soil under the shaken tires (passed to ``core.run``): None or a SoilParams-like object."""
     from linveh.nonlinear.soil import SoilParams
@@ -326,6 +335,17 @@ def steady_sine(struct, tire, f_hz, amp_in, channels, *, start="ramp", n_tau=5.0
         Only with ``return_info``.
     """
     from linveh.nonlinear import core
+    d = _dwell(struct, tire, f_hz, amp_in, start=start, n_tau=n_tau, settle_max_s=settle_max_s,
+               n_fit_periods=n_fit_periods, fit_min_s=fit_min_s, steps_per_period=steps_per_period,
+               dt_max_s=dt_max_s, decay_s=decay_s, run_kw=run_kw)
+    a = dict(d["member"])
+    sim = core.run(a.pop("struct"), a.pop("t_s"), a.pop("zr_in"), a.pop("vr_in"), **a)
+    return _dwell_result(d, sim, channels, f_hz, return_info)
+
+
+def _dwell(struct, tire, f_hz, amp_in, *, start, n_tau, settle_max_s, n_fit_periods, fit_min_s, steps_per_period,
+           dt_max_s, decay_s, run_kw):
+    """The :func:`linveh.nonlinear.core.run_batch` member of one dwell of :func:`steady_sine` and its fit window."""
     w = 2 * np.pi * f_hz
     period = 1.0 / f_hz
     n_per = max(int(steps_per_period), int(math.ceil(period / dt_max_s - 1e-9)))
@@ -365,8 +385,13 @@ def steady_sine(struct, tire, f_hz, amp_in, channels, *, start="ramp", n_tau=5.0
     k = list(struct.tires).index(tire)
     zr[k] = amp_in * e * np.sin(w * t)
     vr[k] = amp_in * (de * np.sin(w * t) + e * w * np.cos(w * t))
-    sim = core.run(struct, t, zr, vr, x0=x0, dt_int=dt, **run_kw)
-    sl = slice(n_t - 1 - n_fit * n_per, n_t - 1)
+    return dict(member=dict(struct=struct, t_s=t, zr_in=zr, vr_in=vr, x0=x0, dt_int=dt, **run_kw),
+                fit=slice(n_t - 1 - n_fit * n_per, n_t - 1), t=t)
+
+
+def _dwell_result(d, sim, channels, f_hz, return_info):
+    """The fundamental (and the info) of :func:`steady_sine` from a dwell's :class:`SimData`."""
+    t, sl = d["t"], d["fit"]
     Y = np.array([fit_fundamental(t[sl], np.asarray(sim.outputs[c])[sl], f_hz) for c in channels])
     if return_info:
         sep = np.asarray(sim.separated)[:, sl]
@@ -498,17 +523,24 @@ def shake_test(vehicle, freqs_hz, levels, input="tire", model=None, *, channels=
     cols = _new_cols()
     lifted = []
     csv = {tire: _csv_name(tire, struct) for tire in tires}        # shake-CSV input names, looked up once
+    from linveh.nonlinear.core import run_batch
+    dw = _dwell_options(sim_kw)
+    T = {(tire, lev.label): np.empty((len(chans), len(f)), complex) for tire in tires for lev in levels}
+    lifts = {}
+    for j, fi in enumerate(f):
+        # the dwells at one frequency (every tire and level) share the time grid: one batch
+        cases = [(tire, lev, float(lev.amplitude_in(f)[j])) for tire in tires for lev in levels]
+        ds = [_dwell(struct, tire, fi, a, start=start, decay_s=decay, run_kw={**run_kw, **dw[1]}, **dw[0])
+              for tire, lev, a in cases]
+        for (tire, lev, a), d, sim in zip(cases, ds, run_batch([d["member"] for d in ds])):
+            Y, info = _dwell_result(d, sim, chans, fi, True)
+            if info["separation_fraction"] > 0:
+                lifts[(tire, lev.label, j)] = (csv[tire], lev.label, float(fi), info["separation_fraction"])
+            T[tire, lev.label][:, j] = Y / (1j * a * (2 * np.pi * fi) ** 2 / G_IN_S2)   # over the input acceleration phasor, g
     for tire in tires:
         for lev in levels:
-            amps = lev.amplitude_in(f)
-            T = np.empty((len(chans), len(f)), complex)
-            for j, (fi, a) in enumerate(zip(f, amps)):
-                Y, info = steady_sine(struct, tire, fi, a, chans, start=start, decay_s=decay, return_info=True,
-                                      **run_kw, **sim_kw)
-                if info["separation_fraction"] > 0:
-                    lifted.append((csv[tire], lev.label, float(fi), info["separation_fraction"]))
-                T[:, j] = Y / (1j * a * (2 * np.pi * fi) ** 2 / G_IN_S2)   # over the input acceleration phasor, g
-            _rows_from_complex(T, [lev], f, chans, csv[tire], cols)
+            lifted += [lifts[tire, lev.label, j] for j in range(len(f)) if (tire, lev.label, j) in lifts]
+            _rows_from_complex(T[tire, lev.label], [lev], f, chans, csv[tire], cols)
             if progress:
                 print(f"[shake] {struct.vehicle} {csv[tire]} {lev.label}: {len(f)} dwells, "
                       f"{time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
