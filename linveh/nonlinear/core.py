@@ -1292,24 +1292,34 @@ def _step_compiled(runs, labels=None):
 
 
 def _on_samples(A, X, Us, Wd, lay):
-    """Rows ``A`` (m, N) over xi applied to the samples ``[X; Us; Wd; 1]`` without stacking them."""
+    """Rows ``A`` (m, N) over xi applied to the samples ``[X; Us; Wd(); 1]`` without stacking them
+    (``Wd``: a callable giving the input rates, called only when a row uses them)."""
     nx, nu = lay.nx, lay.nu
-    return (A[:, :nx] @ X + A[:, nx:nx + nu] @ Us + A[:, nx + nu:nx + 2 * nu] @ Wd) + A[:, lay.one][:, None]
+    Aw = A[:, nx + nu:nx + 2 * nu]
+    y = A[:, :nx] @ X + A[:, nx:nx + nu] @ Us
+    if np.any(Aw):
+        y = y + Aw @ Wd()
+    return y + A[:, lay.one][:, None]
 
 
 def _collect(struct, sysw, info, t, Us, X, RID, MODES, regs_by_id, n_events):
     lay = sysw.lay
     n = lay.n
     nsamp = t.size
-    # input rates for the outputs (they only matter through old' in the soil memory)
-    Wd = np.gradient(Us, t, axis=1) if nsamp > 1 else np.zeros_like(Us)
+    # input rates for the outputs (they only matter through old' in the soil memory): computed once, if used
+    rates = []
+
+    def Wd():
+        if not rates:
+            rates.append(np.gradient(Us, t, axis=1) if nsamp > 1 else np.zeros_like(Us))
+        return rates[0]
     qdd = np.empty((n, nsamp))
     for rid, (key, reg) in regs_by_id.items():
         sel = np.flatnonzero(RID == rid)
         if sel.size == nsamp:
             qdd[:] = _on_samples(reg["F"][n:2 * n], X, Us, Wd, lay)
         elif sel.size:
-            qdd[:, sel] = _on_samples(reg["F"][n:2 * n], X[:, sel], Us[:, sel], Wd[:, sel], lay)
+            qdd[:, sel] = _on_samples(reg["F"][n:2 * n], X[:, sel], Us[:, sel], lambda: Wd()[:, sel], lay)
     q, qd = X[:n], X[n:2 * n]
     tires = info["tires"]
     ntire = len(tires)
