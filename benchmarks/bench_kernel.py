@@ -70,7 +70,8 @@ def subprocess_time(code, path, n=3):
     for _ in range(n):
         r0 = os.times()
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True)
+        # cwd: the tree itself (``python -c`` puts the working directory first on sys.path)
+        subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True, cwd=path)
         dt = time.perf_counter() - t0
         r1 = os.times()
         cpu = (r1.children_user - r0.children_user) + (r1.children_system - r0.children_system)
@@ -87,7 +88,7 @@ def base_run_s(base, vehicle):
             f"    b = min(b, time.perf_counter() - t0)\nprint(b)\n")
     env = dict(os.environ, PYTHONPATH=str(base))
     env.pop("LINVEH_NO_NUMBA", None)
-    r = subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True, text=True)
+    r = subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True, text=True, cwd=base)
     return float(r.stdout.split()[-1])
 
 
