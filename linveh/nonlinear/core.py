@@ -54,6 +54,7 @@ from dataclasses import dataclass, field
 
 import math
 import os
+import threading
 
 import numpy as np
 import scipy.linalg
@@ -404,6 +405,7 @@ class PWASystem:
         self._Fq_base = base
         self.K = K
         self._cache = {}
+        self._lock = threading.Lock()
 
     def generator(self, modes):
         lay = self.lay
@@ -422,6 +424,13 @@ class PWASystem:
 
     def regime(self, modes, dt):
         key = (tuple(modes), float(dt))
+        r = self._cache.get(key)
+        if r is not None:
+            return r
+        with self._lock:                  # a kept system may serve runs on several threads
+            return self._new_regime(key, modes, dt)
+
+    def _new_regime(self, key, modes, dt):
         r = self._cache.get(key)
         if r is None:
             F = self.generator(modes)
@@ -796,6 +805,7 @@ _SYSTEM_OPTIONS = ("soil", "speed_mph", "lift_off", "susp_friction_lb", "susp_k_
 #: the same vehicle values, soil, speed and options), least recently used first; bounded by count and by
 #: the regimes they hold.
 _SYSTEMS = OrderedDict()
+_SYSTEMS_LOCK = threading.Lock()
 SYSTEM_CACHE_SIZE = 32
 SYSTEM_CACHE_REGIMES = 4096
 
@@ -814,18 +824,22 @@ def _system(struct, options, local=None):
     ``local`` (a batch's dict, whose objects stay alive while it runs), or built anew.
     """
     key = (_structure_key(struct),) + tuple(_value_key(options[k]) for k in _SYSTEM_OPTIONS)
-    store = _SYSTEMS if _by_value(key) else local
-    if store is not None and key in store:
-        if store is _SYSTEMS:
+    if not _by_value(key):
+        if local is None:
+            return build_system(struct, **options)
+        if key not in local:
+            local[key] = build_system(struct, **options)
+        return local[key]
+    with _SYSTEMS_LOCK:
+        if key in _SYSTEMS:
             _SYSTEMS.move_to_end(key)
-        return store[key]
+            return _SYSTEMS[key]
     system = build_system(struct, **options)
-    if store is not None:
-        store[key] = system
-        if store is _SYSTEMS:
-            while len(_SYSTEMS) > SYSTEM_CACHE_SIZE or (
-                    len(_SYSTEMS) > 1 and sum(len(sw._cache) for sw, _ in _SYSTEMS.values()) > SYSTEM_CACHE_REGIMES):
-                _SYSTEMS.popitem(last=False)
+    with _SYSTEMS_LOCK:
+        system = _SYSTEMS.setdefault(key, system)
+        while len(_SYSTEMS) > SYSTEM_CACHE_SIZE or (
+                len(_SYSTEMS) > 1 and sum(len(sw._cache) for sw, _ in _SYSTEMS.values()) > SYSTEM_CACHE_REGIMES):
+            _SYSTEMS.popitem(last=False)
     return system
 
 
