@@ -823,7 +823,11 @@ def _system(struct, options, local=None):
     Kept process-wide (:data:`_SYSTEMS`) when every argument has a value key; otherwise in
     ``local`` (a batch's dict, whose objects stay alive while it runs), or built anew.
     """
-    key = (_structure_key(struct),) + tuple(_value_key(options[k]) for k in _SYSTEM_OPTIONS)
+    if local is not None:               # a batch: each structure object's key computed once
+        skey = local.setdefault(("structure", id(struct)), (struct, _structure_key(struct)))[1]
+    else:
+        skey = _structure_key(struct)
+    key = (skey,) + tuple(_value_key(options[k]) for k in _SYSTEM_OPTIONS)
     if not _by_value(key):
         if local is None:
             return build_system(struct, **options)

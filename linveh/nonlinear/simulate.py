@@ -202,8 +202,11 @@ class _Job:
 
 
 def _setup(vehicle, speed, surface, soil, duration_s, discard_s, dt_out, seed, method, params, generator,
-           lift_off, dt_int, run_kwargs):
-    """The checks of :func:`simulate` (named errors, no simulation): a :class:`_Job`."""
+           lift_off, dt_int, run_kwargs, structures=None):
+    """The checks of :func:`simulate` (named errors, no simulation): a :class:`_Job`.
+
+    ``structures``: a batch's dict of the structures built, by vehicle and parameter set (built once).
+    """
     V = check.speed_mph(speed, "speed")
     dur = check.number(duration_s, "duration_s", "s", lo=0.0, lo_open=True, what="a duration")
     disc = check.number(discard_s, "discard_s", "s", lo=0.0, what="a duration")
@@ -228,7 +231,13 @@ def _setup(vehicle, speed, surface, soil, duration_s, discard_s, dt_out, seed, m
         veh = get_vehicle(st)
     else:
         veh = get_vehicle(vehicle)
-        st = veh.structure(params)
+        key = (id(veh), id(params))
+        if structures is not None and key in structures:
+            st = structures[key][1]
+        else:
+            st = veh.structure(params)
+            if structures is not None:
+                structures[key] = (params, st)      # params kept: its id stays unique while the batch runs
     vname = st.vehicle
     sp = resolve_soil(veh, soil)
     if isinstance(surface, (str, bytes, bool, np.bool_)) or surface is None:
@@ -383,7 +392,7 @@ def simulate_many(runs, **common):
     runs = list(runs)
     if not runs:
         raise check.ArgumentError("runs: expected at least one run")
-    labels, jobs, first = [], [], None
+    labels, jobs, first, structures = [], [], None, {}
     for i, r in enumerate(runs):
         lab = f"runs[{i}]"
         if not isinstance(r, dict):
@@ -398,7 +407,7 @@ def simulate_many(runs, **common):
         named = ("vehicle", "speed", "surface", *_SIM_DEFAULTS)
         try:
             job = _setup(*(a[k] for k in named[:3]), *(a[k] for k in named[3:]),
-                         {k: v for k, v in a.items() if k not in named})
+                         {k: v for k, v in a.items() if k not in named}, structures)
         except check.ArgumentError as e:
             raise type(e)(f"{lab}: {e}") from None
         shape = _batch_shape(job)
