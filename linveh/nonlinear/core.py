@@ -35,6 +35,12 @@ Algorithm
   to better than 1e-4 % (max pointwise error 0.002 % of the RMS) at four times its
   roughness with tire separation and 32 mode switches in 2 s, at dt = 1 ms (``benchmarks/bench_nonlinear.py``; tests/test_nonlinear.py).
 
+Stepping: with numba installed the steps run in the compiled kernel of
+:mod:`linveh.nonlinear._kernel` (the same algorithm on the same regime matrices; results
+equal to the numpy loop ``_step_numpy`` to 1e-12 of each quantity's peak, tests/test_kernel.py);
+without numba, or with ``LINVEH_NO_NUMBA=1``, the numpy loop runs. Regimes are computed here
+(``expm``) when a run first enters them, in both paths.
+
 New piecewise-linear effects are one small :class:`SwitchingElement` subclass:
 its modes, its contribution to the affine dynamics per mode, its guards
 (affine rows over ``xi`` with the target mode, switch when the row < 0) and an
@@ -43,9 +49,12 @@ optional reset map.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import math
+import os
+import threading
 
 import numpy as np
 import scipy.linalg
@@ -53,7 +62,7 @@ import scipy.linalg
 from .. import _validate as check
 from ..units import mph_to_in_s
 
-__all__ = ["run", "check_run_options", "SimData", "SwitchingElement", "TireContact", "SoilElement",
+__all__ = ["run", "run_batch", "compiled", "check_run_options", "SimData", "SwitchingElement", "TireContact", "SoilElement",
            "SuspensionFriction", "BumpStop", "PWASystem", "SimulationError", "following_tires",
            "rear_pairs"]
 
@@ -126,8 +135,20 @@ class SwitchingElement:
         """List of (row over xi (N,), target mode index): leave ``mode`` when row·xi < 0."""
         return []
 
+    def reset_rows(self, mode, lay):
+        """Reset map on entering ``mode``: list of (state index, row over xi (N,)).
+
+        On entering ``mode`` each listed state becomes ``row @ xi`` (rows evaluated on the
+        state before the reset); the compiled kernel applies the same rows.
+        """
+        return []
+
     def reset(self, mode, xi, lay):
-        """Reset map applied on entering ``mode`` (in place on ``xi``)."""
+        """Apply the reset map of ``mode`` (:meth:`reset_rows`) in place on ``xi``."""
+        rows = self.reset_rows(mode, lay)
+        vals = [row @ xi for _, row in rows]
+        for (i, _), v in zip(rows, vals):
+            xi[i] = v
 
     def initial_mode(self, xi, lay):
         """Mode consistent with the state ``xi`` (default: 0)."""
@@ -247,9 +268,12 @@ class SoilElement(SwitchingElement):
         r[self.i_s] = -1.0
         return [(r, 0)]
 
-    def reset(self, mode, xi, lay):
-        if mode == 0:
-            xi[self.i_m] = xi[self.i_s]
+    def reset_rows(self, mode, lay):
+        if mode != 0:
+            return []
+        r = np.zeros(lay.N)
+        r[self.i_s] = 1.0
+        return [(self.i_m, r)]                # Y_max := Y_s on re-consolidation
 
     def initial_mode(self, xi, lay):
         return 0 if xi[self.i_s] >= xi[self.i_m] - 1e-12 else 1
@@ -301,11 +325,12 @@ class SuspensionFriction(SwitchingElement):
         v[lay.n:2 * lay.n] = self.S
         return [(v, 0)] if mode == 1 else [(-v, 0)]
 
-    def reset(self, mode, xi, lay):
-        if mode == 1:
-            xi[self.i_e] = self.F_c / self.k
-        elif mode == 2:
-            xi[self.i_e] = -self.F_c / self.k
+    def reset_rows(self, mode, lay):
+        if mode == 0:
+            return []
+        r = np.zeros(lay.N)
+        r[lay.one] = self.F_c / self.k if mode == 1 else -self.F_c / self.k    # e := ±F_c / k_stick
+        return [(self.i_e, r)]
 
 
 class BumpStop(SwitchingElement):
@@ -380,6 +405,7 @@ class PWASystem:
         self._Fq_base = base
         self.K = K
         self._cache = {}
+        self._lock = threading.Lock()
 
     def generator(self, modes):
         lay = self.lay
@@ -397,7 +423,14 @@ class PWASystem:
         return F
 
     def regime(self, modes, dt):
-        key = tuple(modes)
+        key = (tuple(modes), float(dt))
+        r = self._cache.get(key)
+        if r is not None:
+            return r
+        with self._lock:                  # a kept system may serve runs on several threads
+            return self._new_regime(key, modes, dt)
+
+    def _new_regime(self, key, modes, dt):
         r = self._cache.get(key)
         if r is None:
             F = self.generator(modes)
@@ -716,6 +749,239 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
     SimulationError
         Non-finite or diverging state (hint: reduce dt_int or check the parameters).
     """
+    p = _prepare(struct, t_s, zr_in, vr_in, soil=soil, lift_off=lift_off, susp_friction_lb=susp_friction_lb,
+                 susp_k_stick=susp_k_stick, bump_stop=bump_stop, dt_int=dt_int, x0=x0, speed_mph=speed_mph,
+                 max_events_per_step=max_events_per_step)
+    if _kernel() is None:
+        _step_numpy(p)
+    else:
+        _step_compiled([p])
+    return p.result()
+
+
+#: keyword arguments of :func:`run` a member of :func:`run_batch` may give (besides struct, t_s, zr_in, vr_in).
+_RUN_KEYWORDS = ("soil", "lift_off", "susp_friction_lb", "susp_k_stick", "bump_stop", "dt_int", "x0",
+                 "speed_mph", "max_events_per_step")
+
+#: Bytes of stacked kernel arrays per chunk of a batch (larger batches are stepped in chunks).
+BATCH_CHUNK_BYTES = 256 * 2 ** 20
+
+
+def _value_key(x):
+    """A hashable stand-in for an argument (by value where cheap, else by identity: ``("id", id(x))``)."""
+    if x is None or isinstance(x, (bool, int, float, str)):
+        return x
+    if isinstance(getattr(x, "soils", None), dict):                   # TireSoils: tire -> SoilParams
+        return ("soils", tuple(sorted((k, _value_key(v)) for k, v in x.soils.items())))
+    if isinstance(x, dict):
+        return tuple(sorted((k, _value_key(v)) for k, v in x.items()))
+    if isinstance(x, (list, tuple, np.ndarray)):
+        try:
+            return ("array", tuple(np.asarray(x, float).ravel().tolist()))
+        except (TypeError, ValueError):
+            return ("id", id(x))
+    try:
+        hash(x)
+        return x
+    except TypeError:
+        return ("id", id(x))
+
+
+#: The fields of a VehicleStructure that :func:`build_system` reads.
+_SYSTEM_FIELDS = ("M", "S", "k_susp", "c_susp", "T", "k_tire", "c_tire", "static_tire_load_lb", "tire_x_in",
+                  "tire_y_in")
+
+
+def _structure_key(struct):
+    """The structure by the values :func:`build_system` uses (equal parameter sets share a system)."""
+    return (tuple(struct.dofs), tuple(struct.tires), tuple(struct.susp)) + tuple(
+        _value_key(getattr(struct, f, None)) for f in _SYSTEM_FIELDS)
+
+
+#: The :func:`run` options :func:`build_system` reads.
+_SYSTEM_OPTIONS = ("soil", "speed_mph", "lift_off", "susp_friction_lb", "susp_k_stick", "bump_stop")
+
+#: Systems kept between runs (their regime matrices: one ``expm`` per regime saved on every later run of
+#: the same vehicle values, soil, speed and options), least recently used first; bounded by count and by
+#: the regimes they hold.
+_SYSTEMS = OrderedDict()
+_SYSTEMS_LOCK = threading.Lock()
+SYSTEM_CACHE_SIZE = 32
+SYSTEM_CACHE_REGIMES = 4096
+
+
+def _by_value(key):
+    """True when ``key`` holds no identity stand-in (safe to keep beyond the objects' lifetime)."""
+    if isinstance(key, tuple):
+        return not (len(key) == 2 and key[0] == "id") and all(_by_value(k) for k in key)
+    return True
+
+
+def _system(struct, options, local=None):
+    """The ``(PWASystem, info)`` of :func:`build_system`, shared by runs with equal values.
+
+    Kept process-wide (:data:`_SYSTEMS`) when every argument has a value key; otherwise in
+    ``local`` (a batch's dict, whose objects stay alive while it runs), or built anew.
+    """
+    if local is not None:               # a batch: each structure object's key computed once
+        skey = local.setdefault(("structure", id(struct)), (struct, _structure_key(struct)))[1]
+    else:
+        skey = _structure_key(struct)
+    key = (skey,) + tuple(_value_key(options[k]) for k in _SYSTEM_OPTIONS)
+    if not _by_value(key):
+        if local is None:
+            return build_system(struct, **options)
+        if key not in local:
+            local[key] = build_system(struct, **options)
+        return local[key]
+    with _SYSTEMS_LOCK:
+        if key in _SYSTEMS:
+            _SYSTEMS.move_to_end(key)
+            return _SYSTEMS[key]
+    system = build_system(struct, **options)
+    with _SYSTEMS_LOCK:
+        system = _SYSTEMS.setdefault(key, system)
+        while len(_SYSTEMS) > SYSTEM_CACHE_SIZE or (
+                len(_SYSTEMS) > 1 and sum(len(sw._cache) for sw, _ in _SYSTEMS.values()) > SYSTEM_CACHE_REGIMES):
+            _SYSTEMS.popitem(last=False)
+    return system
+
+
+def _layout(p):
+    """What every member of a batch must share: the state layout, elements and time grid."""
+    lay = p.sysw.lay
+    return dict(elements=tuple((type(e).__name__, len(e.modes)) for e in p.sysw.elements),
+                layout=(lay.n, lay.nx, lay.nu),
+                following_tires=tuple(p.rear_list), samples=p.n_samp, internal_steps=p.n_steps,
+                dt_int_s=p.h, t0_s=float(p.t[0]))
+
+
+_SAY = {"layout": lambda v: f"(dofs, states, inputs) = {v}",
+        "elements": lambda v: f"elements {[e for e, _ in v]}",
+        "following_tires": lambda v: f"following tires {list(v)}",
+        "samples": lambda v: f"{v} samples", "internal_steps": lambda v: f"{v} internal steps",
+        "dt_int_s": lambda v: f"an internal step of {v:g} s", "t0_s": lambda v: f"a start time of {v:g} s"}
+
+
+def _describe(key, v):
+    return _SAY[key](v)
+
+
+def run_batch(members, labels=None):
+    """Many :func:`run` s of one layout stepped together (one compiled kernel call per chunk).
+
+    Members that share the vehicle structure object, soil, speed and options share their
+    system (the regime matrices are computed once).
+
+    Parameters
+    ----------
+    members : sequence of dict
+        Each the arguments of :func:`run`: ``struct``, ``t_s``, ``zr_in``, ``vr_in`` and any
+        of its keywords (``soil``, ``speed_mph``, ``susp_friction_lb``, ...).
+    labels : sequence of str, optional
+        Names of the members in error messages (default ``members[i]``).
+
+    Returns
+    -------
+    list of SimData
+        One per member, equal to :func:`run` of that member.
+
+    Raises
+    ------
+    ValueError
+        Before any member is stepped: a member's bad argument (NaN, shape, ...) or a member whose
+        layout differs from the first's (another vehicle layout, element set, duration, sample
+        count or internal step), named: ``members[3]: ...``.
+    SimulationError
+        A member diverged (named).
+    """
+    members = list(members)
+    if not members:
+        raise check.ArgumentError("members: expected at least one run")
+    labels = [f"members[{i}]" for i in range(len(members))] if labels is None else list(labels)
+    preps, systems, first = [], {}, None
+    for lab, m in zip(labels, members):
+        if not isinstance(m, dict):
+            raise check.ArgumentTypeError(f"{lab}: expected a dict of run() arguments, got {check.fmt(m)}")
+        missing = [k for k in ("struct", "t_s", "zr_in", "vr_in") if k not in m]
+        unknown = sorted(set(m) - {"struct", "t_s", "zr_in", "vr_in", *_RUN_KEYWORDS})
+        if missing or unknown:
+            raise check.ArgumentError(f"{lab}: " + (f"missing {missing}" if missing else "") +
+                                      ("; " if missing and unknown else "") +
+                                      (f"unknown keys {unknown} (known: {list(_RUN_KEYWORDS)})" if unknown else ""))
+        kw = {k: m.get(k) for k in _RUN_KEYWORDS}
+        kw["lift_off"] = m.get("lift_off", True)
+        kw["max_events_per_step"] = m.get("max_events_per_step", 32)
+        try:
+            system = _system(m["struct"], {k: kw[k] for k in _SYSTEM_OPTIONS}, systems)
+            p = _prepare(m["struct"], m["t_s"], m["zr_in"], m["vr_in"], system=system, **kw)
+        except check.ArgumentError as e:
+            raise type(e)(f"{lab}: {e}") from None
+        lay = _layout(p)
+        if first is None:
+            first = lay
+        for k, v in lay.items():
+            if v != first[k]:
+                raise check.ArgumentError(f"{lab}: {_describe(k, v)}, but {labels[0]} has "
+                                          f"{_describe(k, first[k])}: a batch steps its members together "
+                                          f"(one layout and time grid; run the others in another batch)")
+        preps.append(p)
+    if _kernel() is None:
+        for lab, p in zip(labels, preps):
+            try:
+                _step_numpy(p)
+            except SimulationError as e:
+                raise SimulationError(f"{lab}: {e}") from None
+    else:
+        p0 = preps[0]
+        per = 8 * (2 * p0.U.size + p0.sysw.lay.nx * p0.n_samp + p0.mhist.size) + 1
+        n = max(1, int(BATCH_CHUNK_BYTES // per))
+        for i in range(0, len(preps), n):
+            _step_compiled(preps[i:i + n], labels[i:i + n])
+    return [p.result() for p in preps]
+
+
+class _Run:
+    """One run between :func:`_prepare` and :meth:`result`: its system, inputs, state and, once stepped,
+    ``X`` (states at the samples), ``RID`` (regime id per sample), ``MODES``, ``regs_by_id``, ``n_events``."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+    def result(self):
+        U = self.U[:, ::self.nsub] if self.nsub > 1 else self.U
+        return _collect(self.struct, self.sysw, self.info, self.t, U, self.X, self.RID, self.MODES,
+                        self.regs_by_id, self.n_events)
+
+
+#: Environment variable that forces the numpy stepping loop even where numba is installed.
+NO_NUMBA_ENV = "LINVEH_NO_NUMBA"
+
+
+def _kernel():
+    """The compiled kernel module, or None (numba missing, or ``LINVEH_NO_NUMBA`` set to anything but 0/empty)."""
+    if os.environ.get(NO_NUMBA_ENV, "").strip() not in ("", "0"):
+        return None
+    try:
+        # heavy optional dependency (numba, ~0.5 s to import): only when a time-domain run starts
+        from . import _kernel as kern
+    except ImportError:
+        return None
+    return kern
+
+
+def compiled():
+    """True when :func:`run` steps with the compiled (numba) kernel, False for the numpy loop."""
+    return _kernel() is not None
+
+
+def _prepare(struct, t_s, zr_in, vr_in, *, soil, lift_off, susp_friction_lb, susp_k_stick, bump_stop,
+             dt_int, x0, speed_mph, max_events_per_step, system=None):
+    """Checks, system, inputs on the internal grid and the initial state of one :func:`run` (a :class:`_Run`).
+
+    ``system``: a ``(PWASystem, info)`` of :func:`build_system` to share (its regime cache) between
+    runs of one batch; None builds it here.
+    """
     t, dt_s, zr, vr = _check_inputs(struct, t_s, zr_in, vr_in)
     max_events_per_step = check.integer(max_events_per_step, "max_events_per_step", 1, 10_000)
     if dt_int is None:
@@ -729,9 +995,11 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
             raise check.ArgumentError(f"dt_int: expected a divisor of the sample spacing {check.fmt(dt_s)} s, "
                                       f"got {check.fmt(dt_int)}")
     h = dt_s / nsub
-    sysw, info = build_system(struct, soil=soil, speed_mph=speed_mph, lift_off=lift_off,
-                              susp_friction_lb=susp_friction_lb, susp_k_stick=susp_k_stick,
-                              bump_stop=bump_stop)
+    if system is None:
+        system = _system(struct, dict(soil=soil, speed_mph=speed_mph, lift_off=lift_off,
+                                      susp_friction_lb=susp_friction_lb, susp_k_stick=susp_k_stick,
+                                      bump_stop=bump_stop))
+    sysw, info = system
     lay = sysw.lay
     nt_t = len(struct.tires)
     pairs = info["pairs"]
@@ -775,6 +1043,8 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         modes = [e.initial_mode(xi, lay) for e in sysw.elements]
     # delay bookkeeping
     nx, nu, N = lay.nx, lay.nu, lay.N
+    dsteps, dsteps_each, ds_col, rows_f, front_m_idx, mhist, m_static, io0 = \
+        1.0, np.zeros(0), None, None, np.zeros(0, np.int64), np.zeros((0, n_steps + 1)), np.zeros(0), 2 * nt_t
     if rear_list:
         # one delay per following tire: (x_follow - x_ahead) / V, in internal steps
         dsteps_each = np.array(info["tau_s"], float) / h
@@ -791,13 +1061,26 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         io0 = 2 * nt_t
     # input rates over each step (FOH); the delayed rows are filled on the fly
     WdT = np.ascontiguousarray((np.diff(U, axis=1) / h).T)
+    reg = sysw.regime(modes, h)
+    return _Run(struct=struct, sysw=sysw, info=info, t=t, h=h, nsub=nsub, n_samp=n_samp, n_steps=n_steps,
+                U=U, WdT=WdT, xi=xi, modes=list(modes), reg0=reg, rear_list=rear_list, dsteps=dsteps,
+                dsteps_each=dsteps_each, ds_col=ds_col, rows_f=rows_f, front_m_idx=front_m_idx,
+                mhist=mhist, m_static=m_static, io0=io0, max_events_per_step=max_events_per_step)
+
+
+def _step_numpy(p):
+    """Today's stepping loop in numpy (the reference the compiled kernel equals; used without numba)."""
+    sysw, t, h, nsub, n_samp, n_steps = p.sysw, p.t, p.h, p.nsub, p.n_samp, p.n_steps
+    U, WdT, xi, modes, reg = p.U, p.WdT, p.xi, p.modes, p.reg0
+    rear_list, dsteps, ds_col, rows_f = p.rear_list, p.dsteps, p.ds_col, p.rows_f
+    front_m_idx, mhist, m_static, io0 = p.front_m_idx, p.mhist, p.m_static, p.io0
+    max_events_per_step = p.max_events_per_step
+    lay = sysw.lay
+    nx, nu, N = lay.nx, lay.nu, lay.N
     X = np.empty((nx, n_samp))
     RID = np.empty(n_samp, dtype=np.int64)
-    MODES = np.empty((len(sysw.elements), n_samp), dtype=np.int8)
     X[:, 0] = xi[:nx]
-    reg = sysw.regime(modes, h)
     RID[0] = reg["id"]
-    MODES[:, 0] = modes
     regs_by_id = {reg["id"]: (tuple(modes), reg)}
     full = 1 << sysw.K
     n_events = 0
@@ -875,39 +1158,191 @@ def run(struct, t_s, zr_in, vr_in, *, soil=None, lift_off=True, susp_friction_lb
         if k - last_check >= 255 or k == n_steps - 1:
             last_check = k
             if not np.isfinite(xi).all() or np.abs(xi[:nx]).max() > scale_lim:
-                raise SimulationError(
-                    f"simulation diverged or produced NaN near t = {t[0] + (k + 1) * h:.4f} s (max |state| = "
-                    f"{np.nanmax(np.abs(xi[:nx])):.3g}); hint: check the vehicle/soil parameters "
-                    f"(positive masses, stiffnesses, damping) and the input amplitude, or reduce dt_int")
-    for r_id, (key, _) in regs_by_id.items():
-        MODES[:, RID == r_id] = np.array(key, dtype=np.int8)[:, None]
-    return _collect(struct, sysw, info, t, U[:, ::nsub] if nsub > 1 else U, X, RID, MODES,
-                    regs_by_id, n_events)
+                raise _diverged(t[0] + (k + 1) * h, xi[:nx])
+    p.X, p.RID, p.regs_by_id, p.n_events = X, RID, regs_by_id, n_events
+    p.MODES = _modes_per_sample(RID, regs_by_id)
+
+
+def _diverged(t_s, x, prefix=""):
+    return SimulationError(
+        f"{prefix}simulation diverged or produced NaN near t = {t_s:.4f} s (max |state| = "
+        f"{np.nanmax(np.abs(x)):.3g}); hint: check the vehicle/soil parameters "
+        f"(positive masses, stiffnesses, damping) and the input amplitude, or reduce dt_int")
+
+
+def _modes_per_sample(RID, regs_by_id):
+    """(n_el, n_samp) int8 modes of the regime ``RID`` of each sample."""
+    ids = np.array(sorted(regs_by_id))
+    table = np.array([regs_by_id[i][0] for i in ids], dtype=np.int8)
+    return table[np.searchsorted(ids, RID)].T.copy()
+
+
+class _RegimeTables:
+    """The regimes of a batch's systems as the arrays of :func:`linveh.nonlinear._kernel.step` (grown on demand)."""
+
+    def __init__(self, systems, h, n_runs):
+        s0 = systems[0]
+        lay = s0.lay
+        self.systems, self.h, self.N = systems, h, lay.N
+        self.K = s0.K
+        n_modes = [len(e.modes) for e in s0.elements]
+        self.radix = np.cumprod([1] + n_modes[:-1]).astype(np.int64)
+        self.stride = int(np.prod(n_modes, dtype=object))
+        self.ngmax = max(sum(max(len(e.guards(m, lay)) for m in range(len(e.modes))) for e in s.elements)
+                         for s in systems)
+        rs = [[[e.reset_rows(m, lay) for m in range(len(e.modes))] for e in s.elements] for s in systems]
+        n_rs = max([1] + [len(r) for a in rs for b in a for r in b])
+        shape = (len(systems), len(n_modes), max(n_modes), n_rs)
+        self.RS_IDX = np.full(shape, -1, np.int64)
+        self.RS_ROW = np.zeros(shape + (lay.N,))
+        for si, a in enumerate(rs):
+            for ie, b in enumerate(a):
+                for m, rows in enumerate(b):
+                    for j, (idx, row) in enumerate(rows):
+                        self.RS_IDX[si, ie, m, j] = idx
+                        self.RS_ROW[si, ie, m, j] = row
+        self.table = []
+        self.n_runs = n_runs
+        self._alloc(16)
+
+    def fits(self):
+        """The regime keys fit int64 (else the batch steps with the numpy loop)."""
+        return self.stride * len(self.systems) < 2 ** 62
+
+    def _alloc(self, cap):
+        N, ng, K = self.N, self.ngmax, self.K
+        old = getattr(self, "EGt", None)
+        arrays = dict(EGt=np.zeros((cap, N, N + ng)), G=np.zeros((cap, ng, N)), NG=np.zeros(cap, np.int64),
+                      TG_EL=np.zeros((cap, ng), np.int64), TG_MODE=np.zeros((cap, ng), np.int64),
+                      POWS=np.zeros((cap, K + 1, N, N)), keys=np.zeros(cap, np.int64),
+                      key_ids=np.zeros(cap, np.int64), VISITED=np.zeros((self.n_runs, cap), np.int8))
+        if old is not None:
+            n = old.shape[0]
+            for name, a in arrays.items():
+                a[:n] = getattr(self, name) if name != "VISITED" else 0
+            arrays["VISITED"][:, :n] = self.VISITED
+        self.__dict__.update(arrays)
+        self.cap = cap
+
+    def key(self, si, modes):
+        return int(si) * self.stride + int(np.dot(np.asarray(modes, np.int64), self.radix))
+
+    def find(self, si, modes):
+        """Global id of the regime ``modes`` of system ``si``, computing it if new."""
+        key = self.key(si, modes)
+        n = len(self.table)
+        at = int(np.searchsorted(self.keys[:n], key))
+        if at < n and self.keys[at] == key:
+            return int(self.key_ids[at])
+        reg = self.systems[si].regime([int(m) for m in modes], self.h)
+        if n >= self.cap:
+            self._alloc(2 * self.cap)
+        g = n
+        ng = reg["G"].shape[0]
+        self.EGt[g, :, :self.N + ng] = reg["EG"].T
+        self.G[g, :ng] = reg["G"]
+        self.NG[g] = ng
+        for i, (ie, tgt) in enumerate(reg["targets"]):
+            self.TG_EL[g, i], self.TG_MODE[g, i] = ie, tgt
+        self.POWS[g] = np.array(reg["pows"])
+        self.keys[at + 1:n + 1] = self.keys[at:n].copy()
+        self.key_ids[at + 1:n + 1] = self.key_ids[at:n].copy()
+        self.keys[at], self.key_ids[at] = key, g
+        self.table.append((tuple(int(m) for m in modes), reg))
+        return g
+
+
+def _step_compiled(runs, labels=None):
+    """Step the prepared runs (one layout) in one compiled kernel call (regimes added on demand)."""
+    kern = _kernel()
+    p0 = runs[0]
+    lay = p0.sysw.lay
+    B, N, nx, nu = len(runs), lay.N, lay.nx, lay.nu
+    systems, SYS = [], np.empty(B, np.int64)
+    for b, p in enumerate(runs):
+        si = next((i for i, s in enumerate(systems) if s is p.sysw), None)
+        if si is None:
+            si = len(systems)
+            systems.append(p.sysw)
+        SYS[b] = si
+    tab = _RegimeTables(systems, p0.h, B)
+    if not tab.fits():
+        for p in runs:
+            _step_numpy(p)
+        return
+    n_samp, n_steps = p0.n_samp, p0.n_steps
+    U = np.stack([p.U for p in runs])
+    WdT = np.stack([p.WdT for p in runs])
+    XI = np.stack([p.xi for p in runs]).astype(float)
+    MODE = np.array([p.modes for p in runs], np.int64).reshape(B, len(p0.sysw.elements))
+    REG = np.array([tab.find(SYS[b], p.modes) for b, p in enumerate(runs)], np.int64)
+    tab.VISITED[np.arange(B), REG] = 1
+    X = np.empty((B, nx, n_samp))
+    X[:, :, 0] = XI[:, :nx]
+    RID = np.empty((B, n_samp), np.int64)
+    RID[:, 0] = REG
+    zi = lambda dtype=np.int64: np.zeros(B, dtype)          # noqa: E731
+    KK, PEND, PEND_POS, PEND_NEV, NEXT_FILL, LAST_CHECK, NEV = (zi() for _ in range(7))
+    mhist = np.stack([p.mhist for p in runs])
+    m_static = np.stack([p.m_static for p in runs]).reshape(B, -1)
+    ds_each = np.stack([p.dsteps_each for p in runs]).reshape(B, -1).astype(float)
+    dsteps = np.array([p.dsteps for p in runs], float)
+    front = np.asarray(p0.front_m_idx, np.int64)
+    b0 = 0
+    while True:
+        status, b, k = kern.step(
+            b0, tab.K, p0.nsub, n_steps, p0.h, 1e-9, 1e6, p0.max_events_per_step, nx, nu, p0.io0,
+            U, WdT, XI, MODE, REG, KK, PEND, PEND_POS, PEND_NEV, NEXT_FILL, LAST_CHECK, NEV,
+            X, RID, tab.VISITED, mhist, m_static, ds_each, dsteps, front,
+            SYS, tab.radix, tab.stride, tab.keys, tab.key_ids, len(tab.table),
+            tab.EGt, tab.G, tab.NG, tab.TG_EL, tab.TG_MODE, tab.POWS, tab.RS_IDX, tab.RS_ROW)
+        if status == kern.DONE:
+            break
+        if status == kern.DIVERGED:
+            prefix = "" if labels is None else f"{labels[b]}: "
+            raise _diverged(runs[b].t[0] + (k + 1) * runs[b].h, XI[b, :nx], prefix)
+        tab.find(SYS[b], MODE[b])
+        b0 = b
+    for b, p in enumerate(runs):
+        p.U, p.X, p.RID, p.n_events = U[b], X[b], RID[b], int(NEV[b])
+        p.regs_by_id = {int(g): tab.table[g] for g in np.flatnonzero(tab.VISITED[b, :len(tab.table)])}
+        p.MODES = _modes_per_sample(p.RID, p.regs_by_id)
+
+
+def _on_samples(A, X, Us, Wd, lay):
+    """Rows ``A`` (m, N) over xi applied to the samples ``[X; Us; Wd(); 1]`` without stacking them
+    (``Wd``: a callable giving the input rates, called only when a row uses them)."""
+    nx, nu = lay.nx, lay.nu
+    Aw = A[:, nx + nu:nx + 2 * nu]
+    y = A[:, :nx] @ X + A[:, nx:nx + nu] @ Us
+    if np.any(Aw):
+        y = y + Aw @ Wd()
+    return y + A[:, lay.one][:, None]
 
 
 def _collect(struct, sysw, info, t, Us, X, RID, MODES, regs_by_id, n_events):
     lay = sysw.lay
     n = lay.n
     nsamp = t.size
-    XI = np.vstack([X, Us, np.zeros((lay.nu, nsamp)), np.ones((1, nsamp))])
-    # input rates for the outputs (they only matter through old' in the soil memory)
-    if nsamp > 1:
-        XI[lay.nx + lay.nu:lay.nx + 2 * lay.nu] = np.gradient(Us, t, axis=1)
+    # input rates for the outputs (they only matter through old' in the soil memory): computed once, if used
+    rates = []
+
+    def Wd():
+        if not rates:
+            rates.append(np.gradient(Us, t, axis=1) if nsamp > 1 else np.zeros_like(Us))
+        return rates[0]
     qdd = np.empty((n, nsamp))
     for rid, (key, reg) in regs_by_id.items():
         sel = np.flatnonzero(RID == rid)
-        if sel.size:
-            qdd[:, sel] = reg["F"][n:2 * n] @ XI[:, sel]
+        if sel.size == nsamp:
+            qdd[:] = _on_samples(reg["F"][n:2 * n], X, Us, Wd, lay)
+        elif sel.size:
+            qdd[:, sel] = _on_samples(reg["F"][n:2 * n], X[:, sel], Us[:, sel], lambda: Wd()[:, sel], lay)
     q, qd = X[:n], X[n:2 * n]
     tires = info["tires"]
     ntire = len(tires)
-    tf = np.empty((ntire, nsamp))
-    sep = np.zeros((ntire, nsamp), bool)
-    for i, tc in enumerate(tires):
-        f = tc.force_row(lay) @ XI
-        on = MODES[i] == 0
-        tf[i] = np.where(on, f, 0.0)
-        sep[i] = ~on
+    sep = MODES[:ntire] != 0
+    tf = np.where(sep, 0.0, _on_samples(np.array([tc.force_row(lay) for tc in tires]), X, Us, Wd, lay))
     S = np.asarray(struct.S, float)
     outputs = {}
     for name, spec in struct.outputs.items():
@@ -915,7 +1350,7 @@ def _collect(struct, sysw, info, t, Us, X, RID, MODES, regs_by_id, n_events):
         outputs[name] = float(scale) * (np.asarray(row, float) @ qdd)
     data = SimData(t_s=t, outputs=outputs, q=q, qd=qd, qdd=qdd, tire_force_lb=tf,
                    susp_defl_in=S @ q, separated=sep, separation_fraction=sep.mean(axis=1),
-                   n_events=n_events, n_regimes=len(sysw._cache), states=X, modes=MODES,
+                   n_events=n_events, n_regimes=len(regs_by_id), states=X, modes=MODES,
                    old_in=Us[2 * len(struct.tires):])
     soils = info["soils"]
     if soils is not None:
