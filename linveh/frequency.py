@@ -68,6 +68,7 @@ from linveh._validate import (ArgumentError, ArgumentTypeError, FREQ_HZ_LIMITS, 
 
 from .spectral_inputs import coherence_function, tire_tracks
 from .vehicles import get_vehicle
+from .weighting import weighted_rms
 
 __all__ = ["FrequencyModel", "frequency_model", "default_grid", "PredictedPSD",
            "predict_psd", "predict_rms", "SEED_BAND_HZ", "VEHICLES"]
@@ -757,7 +758,6 @@ class PredictedPSD:
         float
             a_w in m/s² (see :func:`linveh.comfort.weighted_rms`).
         """
-        from .comfort import weighted_rms
         if channel not in self.psd:
             raise ArgumentError(f"channel: expected one of {sorted(self.psd)}, got {channel!r}")
         if self.rms_units.get(channel) != "g":

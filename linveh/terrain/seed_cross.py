@@ -34,6 +34,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .detrend import LAMBDA_SEED_FT, detrend
+from .profile import seed_profile
+from .spectra import cross_spectrum
+
 __all__ = ["SeedCrossSpectra", "seed_cross_spectra", "pair_traces", "compare", "PAIRS",
            "SEED_QUAD_SIGN", "RECORD_FT", "SEED_TABLES"]
 
@@ -157,7 +161,6 @@ def pair_traces(surface, lam_ft=None):
         ``{"left", "right", "T"}``, 240 points at 1.25 ft each, heights in ft.
     """
     _check_surface(surface)
-    from . import detrend, seed_profile, LAMBDA_SEED_FT
     lam = LAMBDA_SEED_FT if lam_ft is None else lam_ft
     a, b = RECORD_FT[surface]
     out = {}
@@ -233,7 +236,6 @@ def compare(surface, lam_ft=None):
     dict of str -> PairComparison
         Keyed ``"LR"``, ``"LT"``, ``"RT"``.
     """
-    from . import cross_spectrum
     seed = seed_cross_spectra(surface)
     tr = pair_traces(surface, lam_ft)
     out = {}
