@@ -54,6 +54,7 @@ from linveh.units import G_IN_S2
 from linveh.workbench.effects.constant_q_processing import constant_q_smooth
 from linveh.workbench.hypothesis import (CHANNELS, INTERNAL_PREFIX, SEED_BAND_HZ, Effect, catalog, get,  # noqa: F401
                                          register, vehicle_of)                  # (CHANNELS: compatibility)
+from linveh.workbench.model_json import load_model, save_model
 from linveh.workbench.parameters import is_parameter, parameter_hypothesis
 
 __all__ = ["VehicleModel", "SEED_BAND_HZ", "with_series_soil", "seed_soil", "INTERNAL_PREFIX",
@@ -416,14 +417,12 @@ class VehicleModel:
     # save / load (linveh.workbench.model_json) ------------------------------------
     def to_json(self, path, overwrite=False):
         """Write the model (vehicle, parameters, effects with their values) as versioned JSON."""
-        from linveh.workbench.model_json import save_model
         return save_model(self, path, overwrite=overwrite)
 
     @classmethod
     def from_json(cls, path) -> "VehicleModel":
         """Read a model written by :meth:`to_json` (``ModelFileError`` naming file and location)."""
-        from linveh.workbench.model_json import load_model
-        return load_model(path)
+        return load_model(path, cls=cls)
 
     # structure ------------------------------------------------------------------
     def base_params(self) -> ParameterSet:

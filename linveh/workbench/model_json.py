@@ -24,6 +24,10 @@ import math
 from pathlib import Path
 
 from linveh.params import ParameterSet
+from linveh.vehicles.description import VehicleDescription
+
+from .hypothesis import catalog
+from .parameters import is_parameter
 
 __all__ = ["FORMAT", "VERSION", "ModelFileError", "model_to_dict", "model_from_dict", "save_model", "load_model"]
 
@@ -38,8 +42,6 @@ class ModelFileError(ValueError):
 
 def model_to_dict(model) -> dict:
     """The JSON-ready description of ``model`` (see the module docstring)."""
-    from .hypothesis import catalog
-    from .parameters import is_parameter
     cat = catalog()
     effects = []
     for e, vals in model.effects:
@@ -63,9 +65,12 @@ def model_to_dict(model) -> dict:
             "params": None if params is None else params.to_dict(), "effects": effects}
 
 
-def model_from_dict(d, origin="<dict>"):
-    """Rebuild a VehicleModel from :func:`model_to_dict`'s form (:class:`ModelFileError` on problems)."""
-    from .model import VehicleModel
+def model_from_dict(d, origin="<dict>", *, cls):
+    """Rebuild a VehicleModel from :func:`model_to_dict`'s form (:class:`ModelFileError` on problems).
+
+    ``cls`` is the class to build (:class:`~linveh.workbench.model.VehicleModel` or a subclass; this
+    module lies below it and does not import it): ``cls(vehicle, params, [])``, then ``with_effect``.
+    """
     if not isinstance(d, dict):
         raise ModelFileError(f"{origin}: expected a JSON object, got {type(d).__name__}")
     unknown = sorted(set(d) - _KEYS)
@@ -94,7 +99,6 @@ def model_from_dict(d, origin="<dict>"):
         effs.append((item["name"], item["values"]))
     vehicle = d["vehicle"]
     if isinstance(vehicle, dict):
-        from linveh.vehicles.description import VehicleDescription
         try:
             vehicle = VehicleDescription.from_dict(vehicle, source=f"{origin}: vehicle")
         except ValueError as err:
@@ -103,7 +107,7 @@ def model_from_dict(d, origin="<dict>"):
         raise ModelFileError(f"{origin}: vehicle: expected a shipped vehicle's name or a vehicle description "
                              f"(an object), got {type(vehicle).__name__}")
     try:
-        model = VehicleModel(vehicle, params, [])
+        model = cls(vehicle, params, [])
         for i, (name, values) in enumerate(effs):
             try:
                 model = model.with_effect(name, **values)
@@ -126,8 +130,8 @@ def save_model(model, path, overwrite=False) -> Path:
     return path
 
 
-def load_model(path):
-    """Read a VehicleModel written by :func:`save_model`."""
+def load_model(path, *, cls):
+    """Read a VehicleModel written by :func:`save_model` (``cls`` as :func:`model_from_dict`)."""
     path = Path(path)
     if not path.is_file():
         raise ModelFileError(f"{path}: file not found; expected a VehicleModel JSON file")
@@ -135,4 +139,4 @@ def load_model(path):
         d = json.loads(path.read_text())
     except json.JSONDecodeError as err:
         raise ModelFileError(f"{path}: invalid JSON: {err.msg} (line {err.lineno}, column {err.colno})") from None
-    return model_from_dict(d, origin=str(path))
+    return model_from_dict(d, origin=str(path), cls=cls)
