@@ -110,7 +110,7 @@ SHIPPED = ("truck", "trailer")
 
 def module_source() -> str:
     """Full text of ``linveh/_generated.py``."""
-    from linveh.vehicles.registry import shipped_description
+    from linveh.vehicles.shipped import shipped_description
     from . import coupled
     from .description import derive
     parts = [HEADER]

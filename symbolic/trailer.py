@@ -24,7 +24,7 @@ as a vertical spring-damper) and the tire act at the c.g. line; the hitch takes
 no static load.
 """
 
-from linveh.vehicles.registry import shipped_description
+from linveh.vehicles.shipped import shipped_description
 
 from .description import build_system, parameter_symbols
 

@@ -22,7 +22,7 @@ k_susp_front, k_susp_rear, c_susp_front, c_susp_rear, k_tire, c_tire,
 s_front, s_rear, a, b, tire_half_track, g``.
 """
 
-from linveh.vehicles.registry import shipped_description
+from linveh.vehicles.shipped import shipped_description
 
 from .description import build_system, parameter_symbols
 

@@ -1,7 +1,7 @@
 """The vehicle registry: every analysis asks :func:`get_vehicle` what a vehicle is.
 
 A :class:`Vehicle` answers the questions the analyses used to answer by naming
-``"truck"`` or ``"trailer"``: its parameters, its :class:`~linveh.models.VehicleStructure`,
+``"truck"`` or ``"trailer"``: its parameters, its :class:`~linveh.vehicles.structure.VehicleStructure`,
 its measurement channels and their units and CSV columns, its tires and the tracks they
 run on, its shake inputs, the soil data of its tires, its mode names and seed
 frequencies, the parameters a diagnosis may vary and the features it has (a hitch).
@@ -9,12 +9,19 @@ frequencies, the parameters a diagnosis may vary and the features it has (a hitc
 
 from __future__ import annotations
 
-import functools
 import math
 from pathlib import Path
 
+import numpy as np
+
+from .. import _generated
 from .._validate import ArgumentError, ArgumentTypeError, fmt
+from ..params import Parameter, ParameterSet
 from ..units import G_IN_S2
+from .derive import check_function, model_function
+from .description import VehicleDescription, load_description
+from .shipped import _LEGACY, DATA_DIR, shipped_description, shipped_vehicles
+from .structure import VehicleStructure, structure_from_matrices
 
 __all__ = ["Vehicle", "get_vehicle", "shipped_vehicles", "shipped_description", "COLUMN_SUFFIX", "DATA_DIR"]
 
@@ -113,7 +120,6 @@ class Vehicle:
     # ------------------------------------------------------------------ parameters and structure
     def default_params(self):
         """Default :class:`~linveh.params.ParameterSet` (values, units, bounds, sources)."""
-        from ..params import ParameterSet
         return ParameterSet(self._params, name=self._name)
 
     def check_params(self, ps):
@@ -143,7 +149,6 @@ class Vehicle:
         ``params``: None (defaults), a ParameterSet, a dict of overrides of the defaults or a
         ParameterSet JSON path (as :func:`linveh.models.structure`).
         """
-        from ..params import ParameterSet
         if params is None:
             return self.default_params()
         if isinstance(params, ParameterSet):
@@ -171,7 +176,6 @@ class Vehicle:
     def _model_function(self):
         fn = self._function
         if fn is None:                          # a new description: derived (or read from the cache) on first use
-            from .derive import model_function
             fn, _ = model_function(self._description)
             object.__setattr__(self, "_function", fn)
         return fn
@@ -182,8 +186,6 @@ class Vehicle:
 
     def structure(self, params=None):
         """The :class:`~linveh.models.VehicleStructure` (``params`` as :meth:`resolve_params`)."""
-        import numpy as np
-        from .. import models
         ps = self.resolve_params(params)
         try:
             with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
@@ -193,7 +195,7 @@ class Vehicle:
         except ZeroDivisionError:
             raise ArgumentError(f"params: a parameter of {self._name!r} divides by zero (a length or mass "
                                 f"of 0?)") from None
-        return models.structure_from_matrices(self._name, mats, ps)
+        return structure_from_matrices(self._name, mats, ps)
 
     # ------------------------------------------------------------------ channels
     channels = property(lambda self: self._channels)
@@ -232,41 +234,18 @@ class Vehicle:
 # ---------------------------------------------------------------------------------------------------------
 # Shipped descriptions and the registry
 
-#: Folder of the shipped descriptions (``<name>.toml``).
-DATA_DIR = Path(__file__).resolve().parent / "data"
-#: The legacy coupled model (Python-built in ``symbolic/coupled.py``; no description).
-_LEGACY = ("truck_trailer",)
 _BY_KEY = {}        # content key -> Vehicle
 _BY_NAME = {}       # name -> Vehicle of descriptions loaded in this process
 _BY_PATH = {}       # (resolved path, mtime_ns, size) -> content key
 _SHIPPED_CACHE = {}
 
 
-@functools.lru_cache(maxsize=1)
-def shipped_vehicles() -> tuple:
-    """Names of the vehicles shipped with linveh: truck, trailer, truck_trailer, then the other descriptions."""
-    extra = sorted(p.stem for p in DATA_DIR.glob("*.toml") if p.stem not in ("truck", "trailer"))
-    return ("truck", "trailer", *_LEGACY, *extra)
-
-
-@functools.lru_cache(maxsize=None)
-def shipped_description(name):
-    """The shipped :class:`~linveh.vehicles.description.VehicleDescription` of ``name``."""
-    path = DATA_DIR / f"{name}.toml"
-    if not path.is_file():
-        raise ArgumentError(f"vehicle: no shipped description {name!r}; shipped: {', '.join(shipped_vehicles())}")
-    from .description import load_description
-    return load_description(path)
-
-
 def _params_of(desc, prefix=""):
-    from ..params import Parameter
     return [Parameter(prefix + p.name, p.value, p.unit, p.source, min=p.min, max=p.max, description=p.description)
             for p in desc.parameters]
 
 
 def _g_param():
-    from ..params import Parameter
     return Parameter("g", G_IN_S2, "in/s^2", "linveh.units.G_IN_S2", min=1e-6, description="standard gravity")
 
 
@@ -294,8 +273,6 @@ def _value_checks(desc):
 
 def _shipped_function(desc):
     """linveh._generated's function when it is this description's model, else None."""
-    from .. import _generated
-    from .derive import check_function
     fn = getattr(_generated, desc.name, None)
     if fn is None or check_function(fn, desc) is not None:
         return None
@@ -320,8 +297,6 @@ def _from_description(desc, function=None):
 
 
 def _truck_trailer():
-    from .. import _generated
-    from ..params import Parameter
     truck, trailer = get_vehicle("truck"), get_vehicle("trailer")
     td, rd = truck.description, trailer.description
     params = _params_of(td) + _params_of(rd, "trailer_") + [
@@ -376,7 +351,6 @@ def _of_description(desc):
 
 
 def _of_path(vehicle, base_dir):
-    from .description import load_description
     p = Path(vehicle)
     if base_dir is not None:
         base = Path(base_dir).resolve()
@@ -427,9 +401,7 @@ def get_vehicle(vehicle, base_dir=None) -> Vehicle:
     """
     if isinstance(vehicle, Vehicle):
         return vehicle
-    from .. import models
-    from .description import VehicleDescription
-    if isinstance(vehicle, models.VehicleStructure):
+    if isinstance(vehicle, VehicleStructure):
         name = vehicle.vehicle
         if name in shipped_vehicles():
             v = _shipped(name)
