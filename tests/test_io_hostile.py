@@ -15,7 +15,8 @@ import pytest
 
 from _fuzz_msets import base_set
 from linveh.io import MeasurementError, load_measurements, seed_measurements
-from linveh.io import csvread, manifest as M
+from linveh import csvread
+from linveh.io import manifest as M
 from linveh.shake.result import ShakeResult
 from linveh.terrain.profile import parse_profile_csv
 

@@ -135,15 +135,18 @@ import os
 import re
 import stat
 from dataclasses import dataclass
-from pathlib import Path, PurePosixPath
+from pathlib import Path
 
 import numpy as np
 
-from linveh._validate import C_FT_LIMITS, FREQ_HZ_LIMITS, SPEED_MPH_LIMITS, ArgumentError, fmt
-from linveh.units import G_IN_S2
+from linveh._validate import FREQ_HZ_LIMITS, ArgumentError, fmt
+from linveh.channels import CHANNEL_COLUMN, CHANNEL_UNITS
+from linveh.csvread import (_CONTROL, HEADER_ROW, Limit, MeasurementError, check_increasing, check_uniform,
+                            read_table, read_text)
+from linveh.limits import LIMITS
 
-from .csvread import (_CONTROL, HEADER_ROW, Limit, MeasurementError, check_increasing, check_uniform,
-                      read_table, read_text)
+from .names import MAX_PATH_CHARS, relative_name_problem
+from .writer import save_measurements
 
 __all__ = ["VEHICLE_CHANNELS", "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "LIMITS",
            "SOIL_KEYS", "DESCRIPTION_SUFFIXES", "MAX_DESCRIPTION_BYTES", "relative_name_problem", "set_vehicle",
@@ -154,10 +157,7 @@ __all__ = ["VEHICLE_CHANNELS", "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS"
 # the vehicle, linveh.vehicles.get_vehicle, for its channels, columns and inputs).
 #: Channels of the seed's vehicles (linveh names, no unit suffix).
 VEHICLE_CHANNELS = {"trailer": ("bounce", "pitch", "wheel"), "truck": ("bounce", "pitch", "roll")}
-#: The seed channels' CSV columns of ride and psd files (any vehicle: ``Vehicle.channel_column``).
-CHANNEL_COLUMN = {"bounce": "bounce_g", "pitch": "pitch_rad_s2", "roll": "roll_rad_s2", "wheel": "wheel_g"}
-#: The seed channels' units (any vehicle: ``Vehicle.channel_units``).
-CHANNEL_UNITS = {"bounce": "g", "pitch": "rad/s^2", "roll": "rad/s^2", "wheel": "g"}
+# CHANNEL_COLUMN (the seed channels' CSV columns) and CHANNEL_UNITS (their units): linveh.channels.
 #: Shake inputs of the seed's vehicles (shake-CSV spelling; any vehicle: ``Vehicle.shake_inputs``).
 SHAKE_INPUTS = {"trailer": ("tire",), "truck": ("rf", "lf", "rr", "lr")}
 #: File endings of a vehicle description named by the manifest's ``vehicle``.
@@ -186,43 +186,10 @@ MAX_RUNS = 1000
 MAX_SURFACES = 100
 #: Total size of the files one set names (bytes).
 MAX_SET_BYTES = 512 * 1024 * 1024
-#: Longest id, surface name or JSON key echoed (characters); longest file path (characters).
+#: Longest id, surface name or JSON key echoed (characters); longest file path: linveh.io.names.MAX_PATH_CHARS.
 MAX_NAME_CHARS = 100
-MAX_PATH_CHARS = 255
 #: Fewest samples of a ride record (the comparison's Welch segments need 16).
 MIN_RIDE_SAMPLES = 16
-
-#: Stated physical ranges of the format (see the module docstring for the reasons).
-LIMITS = {
-    "speed_mph": Limit(*SPEED_MPH_LIMITS, "mph", "the public API's speed range"),
-    "roughness_C_ft": Limit(*C_FT_LIMITS, "ft", "the public API's range of C; ISO 8608 class H tops at ~0.017 ft"),
-    "acceleration_g": Limit(-100.0, 100.0, "g", "beyond what a road vehicle's ride accelerometer records"),
-    "acceleration_rad/s^2": Limit(-1e4, 1e4, "rad/s^2", "100 g at 3.9 in from the axis"),
-    "acceleration_in/s^2": Limit(-100.0 * G_IN_S2, 100.0 * G_IN_S2, "in/s^2",
-                                 "100 g: beyond what a road vehicle's ride accelerometer records"),
-    "rms_g": Limit(1e-9, 100.0, "g", "from below any accelerometer's noise floor to beyond a road vehicle's "
-                                     "ride accelerometer"),
-    "rms_rad/s^2": Limit(1e-9, 1e4, "rad/s^2", "from below any sensor's noise floor to 100 g at 3.9 in from "
-                                             "the axis"),
-    "rms_in/s^2": Limit(1e-9, 100.0 * G_IN_S2, "in/s^2", "from below any accelerometer's noise floor to 100 g"),
-    "t_s": Limit(-1e10, 1e10, "s", "covers Unix time stamps"),
-    "sample_rate_hz": Limit(1.0, 2e4, "Hz", "below 1 Hz no band of the ride analysis is sampled; above 20 kHz "
-                                            "the Nyquist frequency leaves the public API's frequency range"),
-    "f_hz": Limit(0.0, FREQ_HZ_LIMITS[1], "Hz", "the public API's frequency range"),
-    "psd": Limit(0.0, 1e8, "unit^2/Hz", "a 100 g sine in a 1e-4 Hz bin is 5e7 g^2/Hz"),
-    "x_ft": Limit(-1e7, 1e7, "ft", "1,900 miles of road"),
-    "height_ft": Limit(-3e4, 3e4, "ft", "elevations on Earth (Everest is 29,032 ft)"),
-    "spacing_ft": Limit(1e-3, 100.0, "ft", "profilometers sample every 0.01 to 1 ft, the seed every 5 and 15 in"),
-    "k_lb_in": Limit(1.0, 1e7, "lb/in", "the seed's soils are 715 and 995 lb/in; 1e7 lb/in is rigid for a tire"),
-    "c_lb_s_in": Limit(0.0, 1e5, "lb*s/in", "the seed's soils are 29 and 37 lb*s/in"),
-    "m_e_lb_s2_in": Limit(1e-6, 100.0, "lb*s^2/in", "the seed's soils are 0.007 and 0.010 lb*s^2/in; "
-                                                    "100 lb*s^2/in is 38,600 lb"),
-    "shake_freq_hz": Limit(*FREQ_HZ_LIMITS, "Hz", "the public API's frequency range"),
-    "input_disp_pp_in": Limit(1e-9, 100.0, "in", "from 0.025 nm to a shaker's stroke"),
-    "gain": Limit(1e-9, 1e4, "per g", "output over input acceleration, from below any noise floor"),
-    "phase_deg": Limit(-3600.0, 3600.0, "deg", "ten turns of unwrapped phase"),
-}
-
 
 # ----------------------------------------------------------------------------- objects
 @dataclass
@@ -446,7 +413,6 @@ class MeasurementSet:
 
     def save(self, path, overwrite=False):
         """Write the set to folder ``path`` (see :func:`linveh.io.writer.save_measurements`)."""
-        from .writer import save_measurements
         return save_measurements(self, path, overwrite=overwrite)
 
     def __repr__(self):
@@ -628,29 +594,6 @@ def _check_keys(obj, allowed, required, file, where):
 def _json_type(v):
     return {dict: "an object", list: "a list", str: "text", bool: "true/false", type(None): "null",
             int: "a number", float: "a number"}.get(type(v), type(v).__name__)
-
-
-def relative_name_problem(name):
-    """What is wrong with ``name`` as the path of a file inside a set folder, or None.
-
-    Refused: more than :data:`MAX_PATH_CHARS` characters, a component over 255
-    bytes, control characters, backslashes, absolute paths (``/x``, ``C:x``) and
-    ``..`` components. (Links are checked where the file is opened.)
-    """
-    parts = PurePosixPath(name).parts
-    if len(name) > MAX_PATH_CHARS:
-        return f"{len(name)} characters; expected a file name of at most {MAX_PATH_CHARS}"
-    if _CONTROL.search(name):
-        return "a file name with a control character; expected a plain relative path"
-    if "\\" in name:
-        return f"{name!r}: use '/' between folder names (a backslash is not portable)"
-    if name.startswith("/") or re.match(r"[A-Za-z]:", name):
-        return f"{name!r} is an absolute path; expected a path relative to the set folder"
-    if ".." in parts:
-        return f"{name!r} leaves the set folder ('..'); expected a file inside it"
-    if any(len(part.encode("utf-8", "replace")) > 255 for part in parts):
-        return "a path component longer than 255 bytes; expected a file name of at most 255"
-    return None
 
 
 class _Files:

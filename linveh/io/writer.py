@@ -22,7 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .manifest import MeasurementSet, _vehicle, relative_name_problem
+from linveh.vehicles import get_vehicle
+
+from .names import relative_name_problem
 
 __all__ = ["save_measurements"]
 
@@ -46,7 +48,7 @@ def _description_file(mset):
     return name
 
 
-def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
+def save_measurements(mset, path, overwrite=False) -> Path:
     """Write ``mset`` as a measurement-set folder.
 
     Parameters
@@ -72,11 +74,11 @@ def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
         has not one profile per track of the vehicle, or a non-shipped vehicle has
         no description to write.
     """
-    if not isinstance(mset, MeasurementSet):
+    if not all(hasattr(mset, a) for a in ("vehicle", "surfaces", "runs", "vehicle_file")):  # a MeasurementSet
         raise ValueError(f"mset: expected a MeasurementSet, got {type(mset).__name__}")
     folder = Path(path)
     plan = {}          # file name -> writer
-    v = _vehicle(mset.vehicle)
+    v = get_vehicle(mset.vehicle)
 
     def claim(name, what, fn):
         problem = relative_name_problem(name)

@@ -46,8 +46,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from linveh._validate import fmt
-from linveh.shake.result import ShakeResult
+from linveh.models import VehicleStructure
+from linveh.shake.linear import _linear_complex_gain, is_shake_result
 from linveh.shake.sequence import tire_name
+from linveh.vehicles import get_vehicle
 
 __all__ = ["AmplitudeDiagnosis", "diagnose_amplitude", "homogeneity", "resonances", "refit_levels",
            "suspension_groups"]
@@ -93,7 +95,7 @@ def suspension_groups(struct):
 
 
 # ------------------------------------------------------------ homogeneity
-def _within_sigma(res: ShakeResult):
+def _within_sigma(res):
     """Pooled within-level sd of ln gain over repeated rows, and the number of repeat dof."""
     keys = {}
     for i in range(len(res)):
@@ -108,7 +110,7 @@ def _within_sigma(res: ShakeResult):
     return (math.sqrt(ss / dof) if dof else None), dof
 
 
-def _mean_curve(sub: ShakeResult):
+def _mean_curve(sub):
     """(f, mean ln g) over unique frequencies, sorted."""
     f = np.round(sub.freq_hz, 9)
     uf = np.unique(f)
@@ -116,7 +118,7 @@ def _mean_curve(sub: ShakeResult):
     return uf, lg
 
 
-def homogeneity(res: ShakeResult, rel_tol: float = 0.05):
+def homogeneity(res, rel_tol: float = 0.05):
     """Homogeneity check; returns (homogeneous, threshold_ln, sigma_within, rows).
 
     ``rows``: one dict per (level, input, channel) with ``max_dev_pct`` (largest
@@ -152,7 +154,7 @@ def homogeneity(res: ShakeResult, rel_tol: float = 0.05):
 
 
 # -------------------------------------------------------------- resonance
-def resonances(res: ShakeResult):
+def resonances(res):
     """Peak frequency (Hz) and peak gain per (level, input, channel), parabola-refined."""
     out = []
     for lev in res.levels():
@@ -179,7 +181,6 @@ def resonances(res: ShakeResult):
 # ------------------------------------------------------------------ refit
 def _model_gains(struct, f, tires, channels):
     """|gain| for rows (f_i, tire_i, channel_i) of the linear struct (vectorized per tire)."""
-    from linveh.shake.simulate import _linear_complex_gain
     g = np.empty(len(f))
     for t in set(tires):
         mt = np.array([x == t for x in tires])
@@ -209,7 +210,7 @@ def _tire(name, struct):
     return t if t in struct.tires else tire_name(name)
 
 
-def refit_levels(res: ShakeResult, struct, bound_factor: float = 30.0):
+def refit_levels(res, struct, bound_factor: float = 30.0):
     """Per-level refit of suspension stiffness and damping (see module docstring).
 
     Returns a list of dicts (one per level, increasing amplitude) with, per group
@@ -324,7 +325,7 @@ class AmplitudeDiagnosis:
         return "\n".join(L)
 
 
-def diagnose_amplitude(res: ShakeResult, vehicle="trailer", *, params=None, model=None, rel_tol=0.05,
+def diagnose_amplitude(res, vehicle="trailer", *, params=None, model=None, rel_tol=0.05,
                        min_rel_change=0.10, n_se=3.0) -> AmplitudeDiagnosis:
     """Amplitude diagnostics of multi-level shake data.
 
@@ -346,13 +347,11 @@ def diagnose_amplitude(res: ShakeResult, vehicle="trailer", *, params=None, mode
     n_se : float
         Significance: the change must exceed ``n_se`` standard errors (default 3).
     """
-    if not isinstance(res, ShakeResult):
+    if not is_shake_result(res):
         raise ValueError(f"res: expected a ShakeResult, got {type(res).__name__}")
     if len(res.levels()) < 2:
         raise ValueError(f"res: amplitude diagnostics need at least 2 levels, got {res.levels()}")
     if model is None:
-        from linveh.models import VehicleStructure
-        from linveh.vehicles import get_vehicle
         struct = vehicle if isinstance(vehicle, VehicleStructure) and params is None else \
             get_vehicle(vehicle).structure(params)
     else:

@@ -17,9 +17,9 @@ the columns ``level,input,freq_hz,input_disp_pp_in,channel,gain`` and optionally
   acceleration, degrees (optional; empty cells allowed, read as NaN).
 
 Extra columns are an error (nothing is silently dropped). The file is read by
-linveh's one strict CSV reader (:mod:`linveh.io.csvread`: UTF-8 with or without
+linveh's one strict CSV reader (:mod:`linveh.csvread`: UTF-8 with or without
 BOM, size limits, strict numbers, blank lines refused); values must lie within
-the ranges of :data:`linveh.io.manifest.LIMITS` and a (level, input, freq_hz,
+the ranges of :data:`linveh.limits.LIMITS` and a (level, input, freq_hz,
 channel) must not repeat (:func:`read_shake_csv`).
 """
 
@@ -31,14 +31,21 @@ from pathlib import Path
 
 import numpy as np
 
+from linveh.channels import GAIN_UNITS, SEED_CHANNELS
+from linveh.csvread import MeasurementError, read_table
+from linveh.limits import LIMITS
+from linveh.shake.diagnostics import diagnose_amplitude
+from linveh.shake.figure import shake_figure
+from linveh.shake.sequence import parse_level
+
 __all__ = ["ShakeResult", "read_shake_csv", "CSV_COLUMNS", "CHANNELS", "INPUTS", "CHANNEL_UNITS"]
 
 CSV_COLUMNS = ("level", "input", "freq_hz", "input_disp_pp_in", "channel", "gain")
 OPTIONAL_COLUMNS = ("phase_deg",)
-CHANNELS = ("bounce", "pitch", "roll", "wheel")
+CHANNELS = SEED_CHANNELS
 INPUTS = ("tire", "rf", "lf", "rr", "lr")
-#: Gain unit of each channel (output per input g).
-CHANNEL_UNITS = {"bounce": "g/g", "wheel": "g/g", "pitch": "(rad/s²)/g", "roll": "(rad/s²)/g"}
+#: Gain unit of each channel (output per input g; the table is :data:`linveh.channels.GAIN_UNITS`).
+CHANNEL_UNITS = GAIN_UNITS
 
 
 @dataclass
@@ -93,7 +100,6 @@ class ShakeResult:
         """Levels by increasing amplitude: parsed label size when every label of one
         kind parses (``0.1in`` < ``0.25in``, ``0.1g`` < ``0.3g``), else by the median
         applied displacement."""
-        from linveh.shake.sequence import parse_level
         labels = list(dict.fromkeys(self.level.tolist()))
         try:
             parsed = [parse_level(lab) for lab in labels]
@@ -183,13 +189,12 @@ class ShakeResult:
 
     # ---------------------------------------------------------------- helpers
     def plot(self, model=None, **kw):
-        """Plot these points (against ``model`` curves if given); see :func:`linveh.shake.plot_shake`."""
-        from linveh.shake.plot import plot_shake
-        return plot_shake(self, model=model, **kw)
+        """Plot these points (against ``model`` curves if given); see :func:`linveh.shake.figure.shake_figure`
+        (:func:`linveh.shake.plot_shake` without reading a path)."""
+        return shake_figure(self, model=model, **kw)
 
     def diagnose(self, vehicle, **kw):
         """Amplitude diagnostics; see :func:`linveh.shake.diagnose_amplitude`."""
-        from linveh.shake.diagnostics import diagnose_amplitude
         return diagnose_amplitude(self, vehicle, **kw)
 
     def __repr__(self):
@@ -198,7 +203,7 @@ class ShakeResult:
 
 
 def read_shake_csv(path, label=None, vehicle=None, inputs=INPUTS, channels=CHANNELS, follow_links=True):
-    """Read a shake CSV with the one strict reader of linveh (:func:`linveh.io.csvread.read_table`).
+    """Read a shake CSV with the one strict reader of linveh (:func:`linveh.csvread.read_table`).
 
     Parameters
     ----------
@@ -211,7 +216,7 @@ def read_shake_csv(path, label=None, vehicle=None, inputs=INPUTS, channels=CHANN
     inputs, channels : sequence of str
         Accepted ``input`` and ``channel`` values (default: every vehicle's).
     follow_links : bool
-        See :func:`linveh.io.csvread.read_bytes`.
+        See :func:`linveh.csvread.read_bytes`.
 
     Returns
     -------
@@ -222,12 +227,10 @@ def read_shake_csv(path, label=None, vehicle=None, inputs=INPUTS, channels=CHANN
     linveh.io.MeasurementError
         A ``ValueError`` naming file, row (1 = header) and column: encoding, size,
         header, ragged or blank rows, bad or out-of-range numbers (ranges of
-        :data:`linveh.io.manifest.LIMITS`: ``freq_hz``, ``input_disp_pp_in``,
+        :data:`linveh.limits.LIMITS`: ``freq_hz``, ``input_disp_pp_in``,
         ``gain``, ``phase_deg``), unknown input or channel, a repeated
         (level, input, freq_hz, channel) row.
     """
-    from linveh.io.csvread import MeasurementError, read_table
-    from linveh.io.manifest import LIMITS
     name = label or str(path)
     of = f" of the {vehicle}" if vehicle else ""
     limits = {"freq_hz": LIMITS["shake_freq_hz"], "input_disp_pp_in": LIMITS["input_disp_pp_in"],

@@ -17,8 +17,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from linveh._validate import finite_1d, positive
-from linveh.io.csvread import MAX_FILE_BYTES, MeasurementError, csv_rows, number_cell
-from linveh.io.manifest import LIMITS
+from linveh.csvread import MAX_FILE_BYTES, MeasurementError, csv_rows, number_cell
+from linveh.limits import LIMITS
 
 __all__ = ["Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS"]
 
@@ -253,8 +253,8 @@ def parse_profile_csv(text, fname="<csv>"):
         Rows must be consecutive indices from 0 with increasing, evenly spaced
         x_ft; numbers are strict decimals (no ``1_000`` or non-ASCII digits),
         finite, within the format's ranges (``x_ft`` and heights, see
-        :data:`linveh.io.manifest.LIMITS`); cells, rows and the text are bounded
-        as in :mod:`linveh.io.csvread`. Blank lines are skipped.
+        :data:`linveh.limits.LIMITS`); cells, rows and the text are bounded
+        as in :mod:`linveh.csvread`. Blank lines are skipped.
     """
     if not isinstance(text, str):
         raise MeasurementError(f"{fname}: expected the CSV text (str), got {type(text).__name__}")

@@ -17,6 +17,7 @@ import numpy as np
 from .. import _generated
 from .._validate import ArgumentError, ArgumentTypeError, fmt
 from ..params import Parameter, ParameterSet
+from ..channels import COLUMN_SUFFIX
 from ..units import G_IN_S2
 from .derive import check_function, model_function
 from .description import VehicleDescription, load_description
@@ -25,8 +26,7 @@ from .structure import VehicleStructure, structure_from_matrices
 
 __all__ = ["Vehicle", "get_vehicle", "shipped_vehicles", "shipped_description", "COLUMN_SUFFIX", "DATA_DIR"]
 
-#: CSV column suffix of each acceleration unit.
-COLUMN_SUFFIX = {"g": "g", "rad/s^2": "rad_s2", "in/s^2": "in_s2"}
+# COLUMN_SUFFIX (CSV column suffix of each acceleration unit): linveh.channels, re-exported.
 
 
 class Vehicle:
