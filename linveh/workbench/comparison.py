@@ -76,7 +76,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from linveh.stats import third_octave_bands, welch_psd
-from linveh.workbench.effects.constant_q_processing import constant_q_smooth
+from linveh.workbench.processing import constant_q_smooth
 
 __all__ = ["compare", "ComparisonError", "residual_vector", "Comparison", "ErrorMap", "ride_segment_length", "band_powers", "band_matrix",
            "SEED_BAND_HZ"]

@@ -51,11 +51,11 @@ from linveh.nonlinear.soil import SoilParams
 from linveh.shake.sequence import tire_name
 from linveh.terrain.input_spectrum import cached_profile_spectrum
 from linveh.units import G_IN_S2
-from linveh.workbench.effects.constant_q_processing import constant_q_smooth
 from linveh.workbench.hypothesis import (CHANNELS, INTERNAL_PREFIX, SEED_BAND_HZ, Effect, catalog, get,  # noqa: F401
                                          register, vehicle_of)                  # (CHANNELS: compatibility)
 from linveh.workbench.model_json import load_model, save_model
 from linveh.workbench.parameters import is_parameter, parameter_hypothesis
+from linveh.workbench.processing import constant_q_smooth
 
 __all__ = ["VehicleModel", "SEED_BAND_HZ", "with_series_soil", "seed_soil", "INTERNAL_PREFIX",
            "fresh_warm_starts", "Effect", "catalog", "get", "register"]
