@@ -48,6 +48,9 @@ import numpy as np
 from ._validate import finite_1d
 from .units import G_IN_S2
 from .weighting import WEIGHTINGS, G_M_S2, comfort_reaction, weighted_rms, weighting
+from .frequency import predict_psd
+from .models import structure as models_structure, VehicleStructure
+from .vehicles import get_vehicle
 
 __all__ = ["WEIGHTINGS", "weighting", "weighted_rms", "comfort_reaction", "G_M_S2", "point_psd",
            "point_acceleration", "point_structure", "weight_time_history", "evaluate", "evaluate_point", "Evaluation",
@@ -130,8 +133,6 @@ def point_psd(C, speed, vehicle="trailer", x_in=0.0, y_in=0.0, params=None, stru
     linveh.frequency.PredictedPSD
         The vehicle's channels plus ``point`` (g²/Hz), e.g. ``.weighted_rms("point", "Wk")``.
     """
-    from .frequency import predict_psd
-    from .models import VehicleStructure, structure as models_structure
     if structure is None and isinstance(vehicle, VehicleStructure):
         structure = vehicle
     st = structure if structure is not None else models_structure(vehicle, params)
@@ -164,7 +165,6 @@ def point_acceleration(result, x_in=0.0, y_in=0.0):
     sign = 1.0
     st = getattr(result, "structure", None)
     if st is None:
-        from .vehicles import get_vehicle
         try:
             st = get_vehicle(vehicle).structure()
         except ValueError:

@@ -69,6 +69,9 @@ from linveh._validate import (ArgumentError, ArgumentTypeError, FREQ_HZ_LIMITS, 
 from .spectral_inputs import coherence_function, tire_tracks
 from .vehicles import get_vehicle
 from .weighting import weighted_rms
+from .units import IN_PER_FT, mph_to_ft_s
+from . import models
+from ._frame import to_frame
 
 __all__ = ["FrequencyModel", "frequency_model", "default_grid", "PredictedPSD",
            "predict_psd", "predict_rms", "SEED_BAND_HZ", "VEHICLES"]
@@ -280,7 +283,6 @@ class FrequencyModel:
         :func:`linveh.spectral_inputs.input_csd` (tested), at nout·ntire cost per
         frequency and speed.
         """
-        from .units import IN_PER_FT, mph_to_ft_s
         v = mph_to_ft_s(np.asarray(speeds_mph, dtype=float))[:, None]     # ft/s, (ns, 1)
         omega = f[None, :] / v                                             # cycles/ft, (ns, nf)
         Y = np.zeros((v.size,) + Hpt.shape[:2] + Hpt.shape[3:], dtype=complex)  # (ns, nf, nout, ntr)
@@ -407,7 +409,6 @@ class FrequencyModel:
         ndarray, shape (ns, nout)
             ∫ PSD df (output unit²) per ft of C.
         """
-        from .units import IN_PER_FT, mph_to_ft_s
         f = np.asarray(f_hz, dtype=float).ravel()
         sp = np.atleast_1d(np.asarray(speeds_mph, dtype=float)).ravel()
         if sp.size == 0 or not np.all(np.isfinite(sp)) or np.any(sp <= 0):
@@ -580,7 +581,6 @@ def frequency_model(vehicle="trailer", params=None, structure=None) -> Frequency
     FrequencyModel
         Built once per distinct parameter values (cache of 64 entries).
     """
-    from . import models
     if structure is None and isinstance(vehicle, models.VehicleStructure):
         if params is not None:
             raise ArgumentError("params: must be None when vehicle is a VehicleStructure")
@@ -735,7 +735,6 @@ class PredictedPSD:
         Returns a pandas DataFrame when pandas is installed, else a numpy structured
         array (:func:`linveh._frame.to_frame`).
         """
-        from ._frame import to_frame
         cols = {"f_hz": self.f_hz}
         for ch, p in self.psd.items():
             cols[f"{ch}_{_unit_suffix(self.units[ch])}"] = p
@@ -1002,7 +1001,6 @@ class RmsPrediction(dict):
 
         A pandas DataFrame when pandas is installed, else a numpy structured array.
         """
-        from ._frame import to_frame
         cols = {"C_ft": self.C_ft.ravel(), "speed_mph": self.speed_mph.ravel()}
         for ch, v in self.items():
             cols[f"{ch}_rms_{_unit_suffix(self.units[ch])}"] = np.ravel(v)

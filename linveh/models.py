@@ -68,6 +68,7 @@ from ._validate import ArgumentError
 from .params import ParameterSet
 from .vehicles.registry import get_vehicle, shipped_vehicles
 from .vehicles.structure import VehicleStructure, structure_from_matrices
+from ._frame import to_frame
 
 __all__ = ["VehicleStructure", "VEHICLES", "default_params", "check_params", "resolve_params", "structure",
            "structure_from_matrices",
@@ -333,7 +334,6 @@ class ModalTable:
     def to_frame(self):
         """One row per mode (frequencies in Hz; no shapes): a pandas DataFrame when pandas is
         installed, else a numpy structured array (:func:`linveh._frame.to_frame`)."""
-        from ._frame import to_frame
         return to_frame([dict(mode=r.mode, dof=r.dof, undamped_hz=r.undamped_hz, damped_hz=r.damped_hz,
                               damping_ratio=r.damping_ratio, uncoupled_hz=r.uncoupled_hz,
                               uncoupled_clamped_hz=r.uncoupled_clamped_hz, seed_hz=r.seed_hz)

@@ -34,6 +34,8 @@ import os
 import shutil
 import tempfile
 from pathlib import Path
+from linveh import __version__
+import sys
 
 __all__ = ["OutputPathError", "OwnershipError", "check_dir", "check_file", "write_file", "OwnedFolder",
            "RUN_LOG", "PNG_METADATA", "sha256_file"]
@@ -232,7 +234,6 @@ class OwnedFolder:
         if self._say is not None:
             self._say(msg)
         else:
-            import sys
             print(f"{self.tool}: {msg}", file=sys.stderr, flush=True)
 
     def _read_json_of_tool(self, p: Path):
@@ -383,7 +384,6 @@ class OwnedFolder:
                 f"or pass --force)")
         hashes = {r: sha256_file(st / r) for r in new}
         base = {"written_by": self.tool}
-        from linveh import __version__
         base["linveh"] = __version__
         # interim marker: old and new hashes both count as this tool's, so an interruption
         # while the files move leaves every file recognizable

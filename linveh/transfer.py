@@ -29,6 +29,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validate import positive
+from .models import output_units, state_space, structure
+from .plotstyle import decade_labels, phase_axis, unit_label
+from .spectral_inputs import elevation_psd_in2, input_csd
 
 __all__ = ["elevation_response", "road_tf", "road_tfs", "bode", "coupling_check", "CouplingRow", "BodeData", "symmetric_tire_groups", "as_system", "acceleration_output_names"]
 
@@ -37,7 +40,6 @@ _CHUNK = 4096
 
 def _structure_of(vehicle):
     """The VehicleStructure of a structure, a vehicle name, a description path or a Vehicle."""
-    from .models import structure
     return structure(vehicle)
 
 
@@ -47,7 +49,6 @@ def as_system(sys_or_struct):
     import control
     if isinstance(sys_or_struct, control.StateSpace):
         return sys_or_struct
-    from .models import state_space
     return state_space(_structure_of(sys_or_struct))
 
 
@@ -236,7 +237,6 @@ class BodeData:
             above the panels, off the data.
         """
         from matplotlib.figure import Figure
-        from .plotstyle import decade_labels, phase_axis, unit_label
         outs = self.outputs if output is None else ([output] if isinstance(output, str) else list(output))
         trs = self.tires if tire is None else ([tire] if isinstance(tire, str) else list(tire))
         for o in outs:
@@ -337,7 +337,6 @@ def bode(vehicle_or_struct, f_hz=None, outputs=None, tires=None):
 
 def _units(vehicle_or_struct, sys, outputs):
     import control
-    from .models import output_units
     try:
         u = output_units(_structure_of(vehicle_or_struct if not isinstance(vehicle_or_struct, control.StateSpace)
                                        else sys.name))
@@ -408,8 +407,6 @@ def coupling_check(speed_mph=3.0, C_ft=0.000232, band_hz=(0.318, 31.8), n_f=8000
     -------
     list of CouplingRow
     """
-    from .models import structure
-    from .spectral_inputs import elevation_psd_in2, input_csd
     speed_mph = positive(speed_mph, "speed_mph", "mph")
     C_ft = positive(C_ft, "C_ft", "ft")
     lo, hi = band_hz

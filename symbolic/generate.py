@@ -27,7 +27,12 @@ import argparse
 import sys
 from pathlib import Path
 
+import numpy as np
 import sympy as sp
+
+from linveh.vehicles.shipped import shipped_description
+
+from .description import derive
 
 OUT = Path(__file__).resolve().parent.parent / "linveh" / "_generated.py"
 
@@ -97,7 +102,6 @@ def function_source(d, func_name=None) -> str:
 
 def compile_function(d, func_name=None):
     """Compile :func:`function_source` of ``d`` and return the function (for user-built systems)."""
-    import numpy as np
     src = function_source(d, func_name)
     ns = {"np": np}
     exec(compile(src, f"<generated {d.name}>", "exec"), ns)
@@ -110,9 +114,7 @@ SHIPPED = ("truck", "trailer")
 
 def module_source() -> str:
     """Full text of ``linveh/_generated.py``."""
-    from linveh.vehicles.shipped import shipped_description
-    from . import coupled
-    from .description import derive
+    from . import coupled         # builds the seed's truck (and trailer) systems at import: only needed here
     parts = [HEADER]
     for d in [derive(shipped_description(name)) for name in SHIPPED] + [coupled.derive()]:
         parts.append(function_source(d))

@@ -123,3 +123,18 @@ def test_function_local_imports_are_seen(graph):
     src = (ROOT / "linveh" / "cli.py").read_text(encoding="utf-8").splitlines()
     indented = [d for d in details if src[d["line_number"] - 1].startswith((" ", "\t"))]
     assert indented, "no function-local import of linveh.cli found in grimp's graph"
+
+
+def test_every_function_local_import_has_a_reason():
+    """Imports are at the top of modules unless tools/count_imports.py's REASONS (ARCHITECTURE.md,
+    "Function-local imports") says why one stays in its function: start-up cost, an optional or heavy
+    package."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("count_imports", ROOT / "tools" / "count_imports.py")
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    missing = [f"{path.relative_to(ROOT)}:{line}: {func}: {src}"
+               for path in tool.python_files([ROOT / "linveh", ROOT / "symbolic"])
+               for kind, line, func, src, why in tool.imports(path) if kind == "local" and why is None]
+    assert not missing, ("function-local imports without a reason (move them to the top of the module, or add "
+                         "the reason to REASONS in tools/count_imports.py):\n" + "\n".join(missing))

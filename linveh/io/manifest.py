@@ -147,6 +147,9 @@ from linveh.limits import LIMITS
 
 from .names import MAX_PATH_CHARS, relative_name_problem
 from .writer import save_measurements
+from linveh.vehicles import get_vehicle, shipped_vehicles
+from linveh.vehicles.description import load_description
+from linveh.shake.result import read_shake_csv
 
 __all__ = ["VEHICLE_CHANNELS", "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "LIMITS",
            "SOIL_KEYS", "DESCRIPTION_SUFFIXES", "MAX_DESCRIPTION_BYTES", "relative_name_problem", "set_vehicle",
@@ -422,12 +425,10 @@ class MeasurementSet:
 
 # ----------------------------------------------------------------------------- vehicle
 def _vehicle(vehicle):
-    from linveh.vehicles import get_vehicle
     return get_vehicle(vehicle)
 
 
 def _shipped():
-    from linveh.vehicles import shipped_vehicles
     return tuple(shipped_vehicles())
 
 
@@ -469,7 +470,6 @@ def _load_vehicle(files, value, mfile):
     if not value.lower().endswith(DESCRIPTION_SUFFIXES):
         raise MeasurementError(f"unknown vehicle {_show(value)}; {expected}", mfile, where, key="vehicle")
     real, label = files.resolve(value, mfile, where, "vehicle")
-    from linveh.vehicles.description import load_description
     try:
         text = read_text(real, label, MAX_DESCRIPTION_BYTES, follow_links=False)      # size and encoding
         if value.lower().endswith(".json"):
@@ -764,7 +764,6 @@ def _load_psd(path, label, vehicle):
 
 
 def _load_shake(path, label, vehicle):
-    from linveh.shake.result import read_shake_csv
     v = _vehicle(vehicle)
     return read_shake_csv(path, label=label, vehicle=v.name, inputs=tuple(v.shake_inputs),
                           channels=tuple(v.channels), follow_links=False)

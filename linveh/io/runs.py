@@ -30,6 +30,8 @@ import numpy as np
 from .csvread import MeasurementError
 from .manifest import MeasurementSet, RideData, Run, Surface, _vehicle, load_measurements, set_vehicle
 from .writer import _safe_name, _write_columns, save_measurements
+from linveh.shake.result import ShakeResult
+from linveh._validate import ArgumentError
 
 __all__ = ["save_run", "write_time_history", "RunExistsError"]
 
@@ -40,14 +42,12 @@ class RunExistsError(FileExistsError):
 
 # ----------------------------------------------------------------------------- result kinds
 def _is_shake(result):
-    from linveh.shake.result import ShakeResult
     return isinstance(result, ShakeResult)
 
 
 def _result_vehicle(claimed, given, existing=None):
     """The set vehicle of a result: ``given`` (the ``vehicle`` argument), else the result's own
     (``claimed``: a shipped name or a Vehicle), else the existing set's vehicle of that name."""
-    from linveh._validate import ArgumentError
     if given is not None:
         v = set_vehicle(given)
         if claimed is not None and _name_of(claimed) != _vehicle(v).name:
@@ -124,7 +124,6 @@ def write_time_history(result, path, overwrite=False, vehicle=None) -> Path:
 # ----------------------------------------------------------------------------- surfaces
 def _seed_soil_of(vehicle):
     """The seed soil of the vehicle's tires (SoilParams or one per tire), or None without soil tire data."""
-    from linveh._validate import ArgumentError
     from linveh.nonlinear import soil as soil_mod
     v = _vehicle(vehicle)
     if v.soil_tire is None:

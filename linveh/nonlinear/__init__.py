@@ -9,11 +9,11 @@
 from .core import run, SimData, SimulationError
 from .soil import SoilParams, table_2_check
 from .simulate import simulate
+from .nlsys import vehicle_nlsys
 
 
 def __getattr__(name):
     if name == "vehicle_nlsys":
-        from .nlsys import vehicle_nlsys
         return vehicle_nlsys
     raise AttributeError(name)
 

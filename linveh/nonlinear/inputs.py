@@ -58,6 +58,7 @@ import scipy.signal
 
 from ..units import IN_PER_FT, mph_to_ft_s
 from ..spectral_inputs import tire_tracks
+from ..terrain import random_profile
 
 __all__ = ["lag", "mimic_random_track", "spectral_random_tracks", "profile_track", "road_inputs", "LAG_RAD_S",
            "DT_HOLD_S", "GENERATORS"]
@@ -266,7 +267,6 @@ def road_inputs(struct, speed_mph, t_s, surface, rng=None, generator="mimic", la
             if generator == "mimic":
                 tk, yk = mimic_random_track(C, speed_mph, -tmax_delay, T1, rng)
             elif generator == "random_profile":
-                from ..terrain import random_profile
                 Vft = mph_to_ft_s(speed_mph)
                 spacing_ft = Vft * DT_HOLD_S
                 L = Vft * (T1 + tmax_delay) + 2 * spacing_ft

@@ -27,6 +27,9 @@ from .core import run, SimulationError, check_run_options
 from .inputs import road_inputs
 from .soil import SoilParams, seed_soil
 from ..vehicles import get_vehicle
+from ..spectral_inputs import tire_tracks
+from .nlsys import vehicle_nlsys
+from linveh import stats
 
 __all__ = ["simulate", "resolve_soil"]
 
@@ -99,7 +102,6 @@ def _track_profiles(veh, st, surface):
     takes ``left`` / ``right`` (today's format; the truck's tracks are named so). A one-track
     vehicle given ``left`` / ``right`` runs on ``left`` (as before).
     """
-    from ..spectral_inputs import tire_tracks
     n_tr = int(tire_tracks(st.tire_y_in).max()) + 1
     if isinstance(surface, dict):
         names = tuple(veh.tracks) if len(veh.tracks) == n_tr else ()
@@ -244,7 +246,6 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
         unsupported = sorted(set(run_kwargs) - _IVP_OPTIONS)
         if unsupported:
             raise check.ArgumentError(f"method: 'ivp' supports {sorted(_IVP_OPTIONS)}, not {unsupported}")
-        from .nlsys import vehicle_nlsys
         sysn = vehicle_nlsys(st, sp, V, lift_off=lift_off, **run_kwargs)
         U = [zr, vr]
         if sp is not None and sim.old_in is not None and sim.old_in.shape[0]:
@@ -301,7 +302,6 @@ def _attach_statistics(out, names, Y, dt_s, units):
     ``out.constant_q_psd(channel, f_centers_hz, q=10)`` -> the seed's constant-Q analog scan (Appendix C).
     The same functions process measurements, so simulation and field data are compared alike.
     """
-    from linveh import stats
     fs = 1.0 / dt_s
     rows = dict(zip(names, Y))
 

@@ -30,6 +30,7 @@ from dataclasses import dataclass, replace
 
 from .._validate import ArgumentError, fmt
 from ..data import seed_values as sv
+from ..vehicles import get_vehicle
 
 __all__ = ["SoilParams", "TireSoils", "seed_soil", "table_2_check", "E_MID_LB_FT2"]
 
@@ -161,7 +162,6 @@ class SoilParams:
         ArgumentError
             The vehicle has no soil tire data (named).
         """
-        from ..vehicles import get_vehicle
         v = get_vehicle(vehicle)
         data = v.soil_tire
         if data is None:
@@ -206,7 +206,6 @@ class TireSoils:
     @classmethod
     def from_seed(cls, vehicle, E_lb_ft2=E_MID_LB_FT2):
         """Per-tire seed soil from a vehicle whose ``soil_tire`` maps tire -> tire data."""
-        from ..vehicles import get_vehicle
         v = get_vehicle(vehicle)
         data = v.soil_tire or {}
         return cls({t: SoilParams.from_tire(d["diameter_in"], d["deflection_in"], d["width_in"],
@@ -219,7 +218,6 @@ def seed_soil(vehicle, E_lb_ft2=E_MID_LB_FT2):
 
     ``vehicle.soil_tire`` is either one dict of tire data (every tire) or tire name -> dict.
     """
-    from ..vehicles import get_vehicle
     v = get_vehicle(vehicle)
     data = v.soil_tire
     if data is not None and data and all(isinstance(d, dict) for d in data.values()):

@@ -18,6 +18,7 @@ import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 
+from linveh import __version__
 from linveh.outputs import RUN_LOG, OwnedFolder
 
 from .core import Context, Figure, Table
@@ -350,7 +351,6 @@ def write_report(outdir="reports", force=False, sections=None, quick=False, jobs
                     (staging / "tables").mkdir(exist_ok=True)
                     item.write_csv(staging / "tables")
         (staging / "index.md").write_text("\n".join(_index_lines(built)), encoding="utf-8")
-        from linveh import __version__
         run_log = {"date_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
                    "linveh": __version__, "python": platform.python_version(), "machine": platform.machine(),
                    "cpu_count": os.cpu_count(), "jobs": jobs, "quick": bool(quick),

@@ -27,6 +27,10 @@ import time
 import numpy as np
 
 from .core import Part, Section, Table
+from linveh.io import seed_measurements
+from linveh.data.seed_values import TABLE_D5
+from .frequency import lane_consistency_note
+from linveh.units import mph_to_ft_s
 
 __all__ = ["build", "build_item", "work_items", "SYNTHETIC_CASES", "ITEM_TYPICAL_S"]
 
@@ -129,8 +133,6 @@ def build_item(ctx, key) -> Part:
 def _seed_part(ctx, veh) -> Part:
     """The diagnosis of the seed's Table C-1 for ``veh``: finding, text, tables, figures."""
     from linveh.workbench.diagnosis import diagnose
-    from linveh.io import seed_measurements
-    from linveh.data.seed_values import TABLE_D5
     sec = Part(f"seed_{veh}")
     ctx.progress(f"diagnosis: seed Table C-1, {veh}")
     t0 = time.perf_counter()
@@ -155,7 +157,6 @@ def _seed_part(ctx, veh) -> Part:
     sec.text(f"### Seed Table C-1, {veh}\n\n" + _selection_text(d))
     lc = next((r for r in d.ranking if r.effect == "lane_coherence"), None)
     if "lane_coherence" in d.selected and lc is not None:    # a second conclusion on lane correlation
-        from .frequency import lane_consistency_note
         note = lane_consistency_note(float(lc.params["gamma"]), d.n_cells)
         if note:
             sec.text(note[0])
@@ -282,9 +283,7 @@ def _traces_table(ctx, sec):
     """Table C-1 against the linear baseline on C·Ω⁻² and on the surveyed traces' own spectra."""
     from linveh.workbench.comparison import compare
     from linveh.workbench import VehicleModel
-    from linveh.io import seed_measurements
     from linveh.terrain import seed_profile
-    from linveh.units import mph_to_ft_s
     ctx.progress("diagnosis: Table C-1 on the surveyed traces")
     t = Table("table_C1_on_traces", "Table C-1 against linveh's linear model driven by C·Ω⁻² and by the surveyed "
               "traces' own spectra (no added effect)",

@@ -12,6 +12,12 @@ from __future__ import annotations
 import numpy as np
 
 from .core import Section, Table, ratio
+from linveh.models import structure
+from linveh.plotstyle import decade_labels, psd_unit, unit_label
+from linveh.units import mph_to_in_s
+from linveh.data import seed_values as sv
+from linveh.frequency import predict_psd, predict_rms
+from linveh.comfort import comfort_reaction
 
 TITLE = "Frequency-domain random response (Appendix D)"
 
@@ -200,7 +206,6 @@ _ZOOM_HZ = (5.0, 12.0)
 
 
 def _wheelbase_in():
-    from linveh.models import structure
     x = structure("truck").tire_x_in
     return float(np.max(x) - np.min(x))
 
@@ -208,8 +213,6 @@ def _wheelbase_in():
 def _psd_figure(ctx, sv, predict_psd, num, veh, ch, runs, wheelbase_in):
     """One "after Figure D-n" PSD figure; truck figures get a linear-frequency zoom of the notches."""
     from matplotlib.figure import Figure
-    from linveh.plotstyle import decade_labels, psd_unit, unit_label
-    from linveh.units import mph_to_in_s
     zoom = veh == "truck"
     fig = Figure(figsize=(6.4, 5.6 if zoom else 3.6))
     axes = fig.subplots(2, 1, height_ratios=[1.25, 1]) if zoom else [fig.add_subplot(1, 1, 1)]
@@ -259,7 +262,6 @@ def _psd_figure(ctx, sv, predict_psd, num, veh, ch, runs, wheelbase_in):
 
 def _figures(ctx, sv, predict_psd, cs):
     from matplotlib.figure import Figure
-    from linveh.plotstyle import decade_labels, psd_unit
     wb = _wheelbase_in()
     figs = [_psd_figure(ctx, sv, predict_psd, num, veh, ch, runs, wb) for num, veh, ch, runs in _FIGS]
     if cs is None:
@@ -301,8 +303,6 @@ def _figures(ctx, sv, predict_psd, cs):
 
 def build(ctx) -> Section:
     """Build the section (tables and figures listed in the module docstring)."""
-    from linveh.data import seed_values as sv
-    from linveh.frequency import predict_psd, predict_rms
 
     sec = Section(TITLE)
     sec.text(
@@ -378,8 +378,6 @@ def lane_correlation_summary():
     For other sections (the diagnosis) that must compare their conclusion with this one; the
     sections may be built in separate processes, so nothing is shared at run time.
     """
-    from linveh.data import seed_values as sv
-    from linveh.frequency import predict_rms
     got = {("truck", s, v): predict_rms(sv.C_LINEAR[s], v, vehicle="truck") for s, v in sv.RUNS}
     _, lanes, cs = _table_lanes(_Quiet(), sv, predict_rms, got)
     return _lane_verdict(lanes.records(), cs)
@@ -403,7 +401,6 @@ def lane_consistency_note(gamma_fit, n_values, summary=None):
     (str, str) or None
         The paragraph and a one-sentence finding.
     """
-    from linveh.data import seed_values as sv
     v = summary or lane_correlation_summary()
     if v["explains"]:
         return None
@@ -475,8 +472,6 @@ def _findings(sec, sv, t5, got, lanes, cs=None):
 
 def _comfort_table(sec, sv):
     """ISO 2631-1 Wk-weighted body acceleration at the seed's Table D-5 conditions (beyond the seed)."""
-    from linveh.comfort import comfort_reaction
-    from linveh.frequency import predict_psd, predict_rms
     f = np.geomspace(0.5, 80.0, 4000)
     t = Table("iso2631_comfort", "ISO 2631-1 frequency-weighted vertical body acceleration (Wk) at the seed's "
               "Table D-5 conditions (linear model, uncorrelated tracks)",

@@ -13,6 +13,11 @@ from __future__ import annotations
 import numpy as np
 
 from .core import Section, Table, ratio
+from ..models import VEHICLES, check_model, default_params, modal_table, output_units, structure
+from ..transfer import bode, coupling_check, road_tfs, symmetric_tire_groups
+from ..plotstyle import unit_label
+from ..data import seed_values as sv
+from ..frequency import predict_rms
 
 _DEFS = ("undamped_hz", "damped_hz", "uncoupled_hz")
 
@@ -32,7 +37,6 @@ def _best(row):
 
 
 def _modal_table(vehicle, name, title, seed_table):
-    from ..models import modal_table
     mt = modal_table(vehicle)
     cols = ["mode", "undamped_hz", "damped_hz", "damping_ratio", "uncoupled_hz", "clamped_hz",
             f"seed_hz ({seed_table})", "ratio_undamped", "ratio_damped", "ratio_uncoupled", "best_match",
@@ -52,10 +56,6 @@ def _modal_table(vehicle, name, title, seed_table):
 
 def build(ctx) -> Section:
     """Build the section (see the module docstring)."""
-    from ..models import default_params, structure, check_model, output_units, VEHICLES
-    from ..transfer import bode, coupling_check, symmetric_tire_groups
-    from ..plotstyle import unit_label
-    from ..data import seed_values as sv
 
     sec = Section("Linear models (Appendix D)")
     sec.text(
@@ -190,7 +190,6 @@ def build(ctx) -> Section:
                 "The 15 road-elevation transfer functions (control.TransferFunction, linveh.transfer.road_tfs)",
                 ["vehicle", "output", "tire", "unit", "num_degree", "den_degree", "peak_hz", "peak_gain_per_in",
                  "gain_at_1hz_per_in"])
-    from ..transfer import road_tfs
     fgrid = np.logspace(-1, np.log10(50.0), 2000)
     for vehicle in ("truck", "trailer"):
         units = output_units(vehicle)
@@ -285,9 +284,6 @@ def _ab_swap_table(mt_printed):
     Returns the Table and the vote count {"printed": n, "swapped": n} (which geometry comes closer to
     each seed number: Table D-2 body modes, Table D-5 truck RMS).
     """
-    from ..frequency import predict_rms
-    from ..models import modal_table, structure
-    from ..data import seed_values as sv
     st = structure("truck")
     a, b = st.params.value("a"), st.params.value("b")
     swapped = st.params.replace(a=b, b=a)

@@ -32,6 +32,11 @@ import numpy as np
 
 from linveh.units import G_IN_S2
 from .core import Section, Table
+from linveh.shake import (ShakeResult, diagnose_amplitude, plot_shake, run_sequence, seed_test_sequence,
+                          shake_test)
+from linveh.data import seed_values as SV
+from linveh.shake.diagnostics import resonances
+from linveh import models
 
 __all__ = ["build", "build_item", "work_items", "FRICTION_LB", "BUMP_STOP", "ITEM_TYPICAL_S"]
 
@@ -56,7 +61,6 @@ ITEM_TYPICAL_S = {f"{v}:{m}:{i}:{lev}": t for v, m, ins, levs, t in
 
 def _sequence(vehicle, quick):
     """The seed's shake sequence of ``vehicle`` (quick: every other frequency)."""
-    from linveh.shake import seed_test_sequence
     seq = seed_test_sequence(vehicle)
     if quick:
         seq = type(seq)(seq.vehicle, seq.inputs, seq.levels, seq.freqs_hz[::2], seq.note)
@@ -81,7 +85,6 @@ def work_items(quick=False) -> list:
 
 def build_item(ctx, key):
     """Simulate one piece of a sequence (:func:`work_items`); returns its ShakeResult."""
-    from linveh.shake import shake_test
     try:
         vehicle, m, inp, lev_label = key.split(":")
         seq = _sequence(vehicle, ctx.quick)
@@ -96,7 +99,6 @@ def build_item(ctx, key):
 def _simulated(vehicle, m, seq, pieces):
     """The sequence's result of model ``m`` joined from its pieces in sequence order (inputs, then levels),
     as :func:`linveh.shake.run_sequence` orders its rows; lift-off dwells joined likewise."""
-    from linveh.shake import ShakeResult
     parts = [pieces[f"{vehicle}:{m}:{inp}:{lev.label}"] for inp in seq.inputs for lev in seq.levels]
     res = ShakeResult.concat(parts)
     res.meta["lift_off_dwells"] = [x for p in parts for x in p.meta.get("lift_off_dwells", [])]
@@ -147,7 +149,6 @@ def build(ctx, parts=None) -> Section:
     """The section; ``parts``: {work item key: ShakeResult} (:func:`work_items`; None: simulated here)."""
     import matplotlib
     matplotlib.use("Agg")
-    from linveh.shake import run_sequence, diagnose_amplitude, plot_shake, shake_test
     if parts is None:
         parts = {k: build_item(ctx, k) for k in work_items(ctx.quick)}
 
@@ -212,9 +213,6 @@ def build(ctx, parts=None) -> Section:
                                       r[f"se_ln_{q}_{gname}"], r[f"at_bound_{q}_{gname}"], r["rms_ln_resid"])
             results[(vehicle, name)] = (res, d)
     sec.table(lin_tab)
-    from linveh.data import seed_values as SV
-    from linveh.shake.diagnostics import resonances
-    from linveh import models
     st = models.structure("trailer")
     dense = shake_test("trailer", np.geomspace(0.5, 15.0, 1500), ["1in"], channels=["bounce", "wheel"])
     pk = {r["channel"]: r for r in resonances(dense)}

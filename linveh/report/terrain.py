@@ -32,6 +32,7 @@ from linveh.data import seed_values as S
 from linveh.plotstyle import decade_labels
 from linveh.terrain.spikes import interpolate_spikes, isolated_spikes
 from .core import Section, Table, ratio
+from linveh.terrain import seed_cross as SC
 
 __all__ = ["build", "a4_profile", "table_a5_pairs", "correlation"]
 
@@ -530,7 +531,6 @@ def _findings(sec, a4res, hd, trand, tfilt, ends):
 
 def _table_a14_a15():
     """Tables A-14/A-15: linveh's normalized cross spectra of the lane pairs against the seed's."""
-    from linveh.terrain import seed_cross as SC
     t = Table("table_A14_A15", "Tables A-14/A-15: normalized cross spectral densities of the lane pairs, "
               "linveh against the seed (frequency by frequency, f = k/300 cycle/ft, k = 1..120)",
               ["surface", "seed_table", "pair", "n_co", "n_quad", "median_abs_dco", "median_abs_dquad",
@@ -578,7 +578,6 @@ def _figure_a14_a15(ctx, sec, cmps):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from linveh.terrain import seed_cross as SC
 
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5), sharex=True, sharey=True)
     for i, surface in enumerate(("soft", "hard")):

@@ -12,6 +12,9 @@ import numpy as np
 from ..data import seed_values as sv
 from ..units import mph_to_ft_s
 from .core import Section, Table, ratio
+from ..frequency import predict_psd, predict_rms
+from ..stats import constant_q_smooth, welch_psd
+from ..plotstyle import decade_labels, psd_unit
 
 __all__ = ["build", "run_table_e3"]
 
@@ -166,9 +169,6 @@ def _fig55(ctx, act):
 
 def _psd_fig(ctx, rand):
     from matplotlib.figure import Figure
-    from ..frequency import predict_psd
-    from ..stats import welch_psd, constant_q_smooth
-    from ..plotstyle import decade_labels, psd_unit
     cases = [("trailer", "soft-nosoil", 3.0, "soft"), ("trailer", "soft", 3.0, "soft"),
              ("truck", "hard", 3.0, "hard")]
     fig = Figure(figsize=(11, 8))
@@ -222,7 +222,6 @@ def _psd_fig(ctx, rand):
 
 def _fd_actual_table(act):
     """Frequency-domain prediction on the actual traces beside the simulation on them (rigid runs)."""
-    from ..frequency import predict_rms
     from ..terrain import seed_profile
     from ..terrain.input_spectrum import cached_profile_spectrum
     t = Table("actual_profile_frequency_domain", "Trailer on the seed's traces, rigid ground: frequency-domain "

@@ -16,10 +16,10 @@ Submodules: ``sequence`` (levels, sequences), ``simulate``, ``result`` (CSV),
 from linveh.shake.sequence import (ShakeLevel, ShakeSequence, parse_level, seed_test_sequence,
                                    default_test_sequence, shake_sequence)
 from linveh.shake.result import ShakeResult
+import importlib
 
 
 def __getattr__(name):
-    import importlib
     where = {"shake_test": "simulate", "linear_gains": "simulate", "run_sequence": "simulate",
              "steady_sine": "simulate", "plot_shake": "plot", "diagnose_amplitude": "diagnostics",
              "AmplitudeDiagnosis": "diagnostics"}

@@ -35,6 +35,9 @@ import numpy as np
 
 from linveh._validate import ArgumentError, fmt, in_range
 from linveh.units import G_IN_S2
+from linveh.vehicles import get_vehicle
+from linveh.data.seed_values import SHAKE_TESTS as st
+from linveh.models import structure
 
 __all__ = ["ShakeLevel", "parse_level", "ShakeSequence", "seed_test_sequence", "default_test_sequence",
            "shake_sequence", "DEFAULT_LEVELS_G_PP", "DEFAULT_FREQS_HZ",
@@ -51,7 +54,6 @@ def _input_maps(vehicle):
     """(input -> tire, tire -> input) of a vehicle (None: the legacy seed map)."""
     if vehicle is None:
         return CSV_TO_TIRE, TIRE_TO_CSV
-    from linveh.vehicles import get_vehicle
     v = get_vehicle(vehicle)
     to_tire = dict(v.shake_input_tire)
     return to_tire, {t: i for i, t in to_tire.items()}
@@ -207,7 +209,6 @@ TRUCK_FREQS_HZ = (0.5, 0.7, 1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.3, 2.6, 3.0, 3.5, 4.
 
 def _seed_sequences():
     """The seed's Section 5.2 sequences, keyed by the seed vehicle they were run on (seed data)."""
-    from linveh.data.seed_values import SHAKE_TESTS as st
     return {
         "trailer": ShakeSequence(
             "trailer", ("tire",),
@@ -237,7 +238,6 @@ def seed_test_sequence(vehicle) -> ShakeSequence:
         A vehicle the seed tested (``"trailer"``, ``"truck"``); any other is refused, named
         (use :func:`shake_sequence` for any vehicle).
     """
-    from linveh.vehicles import get_vehicle
     seqs = _seed_sequences()
     name = get_vehicle(vehicle).name if not (isinstance(vehicle, str) and vehicle in seqs) else vehicle
     if name not in seqs:
@@ -269,8 +269,6 @@ def default_test_sequence(vehicle) -> ShakeSequence:
     ----------
     vehicle : str, path, Vehicle or VehicleStructure
     """
-    from linveh.vehicles import get_vehicle
-    from linveh.models import structure
     v = get_vehicle(vehicle)
     st = structure(vehicle)
     w2 = np.linalg.eigvals(np.linalg.solve(np.asarray(st.M, float), np.asarray(st.K, float))).real
@@ -289,6 +287,5 @@ def default_test_sequence(vehicle) -> ShakeSequence:
 def shake_sequence(vehicle) -> ShakeSequence:
     """The shake-test sequence of a vehicle: the seed's for a vehicle the seed tested
     (:func:`seed_test_sequence`), else :func:`default_test_sequence`."""
-    from linveh.vehicles import get_vehicle
     name = vehicle if isinstance(vehicle, str) and vehicle in _seed_sequences() else get_vehicle(vehicle).name
     return seed_test_sequence(name) if name in _seed_sequences() else default_test_sequence(vehicle)

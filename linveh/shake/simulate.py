@@ -42,6 +42,7 @@ from linveh.shake.linear import (_as_struct, _channels, _check_freqs, _check_inp
                                  _vehicle_or_none)
 from linveh.shake.result import ShakeResult
 from linveh.shake.sequence import ShakeSequence, tire_name
+import inspect
 
 __all__ = ["shake_test", "linear_gains", "run_sequence", "steady_sine", "fit_fundamental"]
 
@@ -361,7 +362,6 @@ def _call_hook(model, f, levels, input, channels):
     """Gains from ``model.shake_gains``: either ``shake_gains(rows)`` -> gain per row
     (the workbench's :class:`linveh.workbench.VehicleModel`, describing-function
     linearization; no phase) or ``shake_gains(freqs_hz, levels, input)`` -> ShakeResult."""
-    import inspect
     try:
         n_args = len([p for p in inspect.signature(model.shake_gains).parameters.values()
                       if p.default is inspect.Parameter.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)])

@@ -40,6 +40,10 @@ import time
 import numpy as np
 
 from linveh.vehicles import get_vehicle
+from linveh.frequency import default_grid, predict_psd, predict_rms
+from linveh.comfort import weighted_rms
+from linveh.stats import band_rms
+from linveh.shake import shake_test
 
 __all__ = ["OUTPUT_FUNCTIONS", "compute_case"]
 
@@ -129,7 +133,6 @@ def _check_coherence(values):
 
 # ----------------------------------------------------------------------------- outputs
 def predict_rms_rows(spec, values, options, seed):
-    from linveh.frequency import predict_rms
     band = tuple(options.get("band_hz", _SEED_BAND_HZ))
     road = _road(values)
     _check_coherence(values)
@@ -148,9 +151,6 @@ def _band_label(lo, hi):
 
 
 def predict_psd_rows(spec, values, options, seed):
-    from linveh.comfort import weighted_rms
-    from linveh.frequency import default_grid, predict_psd
-    from linveh.stats import band_rms
     bands = [tuple(b) for b in options.get("bands_hz", [_SEED_BAND_HZ])]
     weighting = options.get("weighting", "Wk")
     road = _road(values)
@@ -176,7 +176,6 @@ def predict_psd_rows(spec, values, options, seed):
 
 
 def simulate_rows(spec, values, options, seed):
-    from linveh.comfort import weighted_rms
     from linveh.nonlinear import simulate
     stats = options.get("statistics", ["rms", "peak", "separation", "iso2631"])
     weighting = options.get("weighting", "Wk")
@@ -220,7 +219,6 @@ def simulate_rows(spec, values, options, seed):
 
 
 def shake_test_rows(spec, values, options, seed):
-    from linveh.shake import shake_test
     freqs = options.get("freqs_hz", [1.0, 2.0, 3.0, 5.0, 8.0, 12.0])
     levels = options.get("levels", ["0.1in"])
     inp = options.get("input", list(get_vehicle(spec.vehicle).shake_inputs))

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .spec import StudySpec, load_spec
+from .spec import load_spec, SpecError, StudySpec
 
 __all__ = ["LHS_STREAM", "Case", "case_key", "case_seed", "cases"]
 
@@ -150,7 +150,6 @@ def cases(spec) -> list:
     keys = {}
     for c in out:
         if c.key in keys:
-            from .spec import SpecError
             raise SpecError("cases" if spec.sampling == "list" else "vary",
                             "distinct cases (two cases have the same values)",
                             f"cases {keys[c.key]} and {c.index}: {c.values}")

@@ -57,6 +57,8 @@ import math
 import numbers
 from dataclasses import dataclass, field
 from pathlib import Path
+from linveh.vehicles import get_vehicle, shipped_vehicles
+from linveh.comfort import WEIGHTINGS
 
 __all__ = ["OUTPUT_KINDS", "SAMPLINGS", "SpecError", "StudySpec", "load_spec"]
 
@@ -245,7 +247,6 @@ def load_spec(spec) -> StudySpec:
 def _check_vehicle(vehicle, base_dir):
     """The spec's vehicle: a shipped name, or a ``.toml``/``.json`` description path (relative to the
     spec file's folder when the spec is a file), returned as the name or the resolved absolute path."""
-    from linveh.vehicles import get_vehicle, shipped_vehicles
     expected = (f"a shipped vehicle name ({', '.join(repr(n) for n in shipped_vehicles())}) or a .toml/.json "
                 "vehicle description path (relative to the spec file's folder)")
     if not isinstance(vehicle, str) or not vehicle:
@@ -397,7 +398,6 @@ def _check_value(vehicle, name, v, key, name_key=None):
             raise SpecError(key, "a measurement-set folder (string path)", v)
         return v
     if name.startswith("param."):
-        from linveh.vehicles import get_vehicle
         pname = name[len("param."):]
         veh = get_vehicle(vehicle)
         ps = veh.default_params()
@@ -444,7 +444,6 @@ def _check_effect_param(vehicle, effect, par, key):
     if effect not in cat:
         raise SpecError(key, f"a workbench effect: one of {sorted(cat)}", effect)
     e = cat[effect]()
-    from linveh.vehicles import get_vehicle
     veh = get_vehicle(vehicle)
     if not e.applies_to(veh):
         needs = [*getattr(e, "requires", ()), *(f"channel {c}" for c in getattr(e, "requires_channels", ()))]
@@ -499,7 +498,6 @@ def _check_option(kind, k, v, key):
         for j, b in enumerate(v):
             _band(b, f"{key}[{j}]")
     elif k == "weighting":
-        from linveh.comfort import WEIGHTINGS
         if not (v is None and kind == "predict_psd") and v not in WEIGHTINGS:
             raise SpecError(key, f"one of {sorted(WEIGHTINGS)}" + (" or null" if kind == "predict_psd" else ""), v)
     elif k in ("duration_s", "dt_out"):

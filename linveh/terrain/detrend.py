@@ -50,6 +50,8 @@ import math
 import numpy as np
 
 from linveh._validate import positive
+from linveh.stats import as_finite_1d
+from .profile import Profile
 
 __all__ = ["detrend", "detrend_heights", "highpass_gain", "METHODS", "LAMBDA_SEED_FT",
            "variance_from_C", "C_from_variance"]
@@ -97,7 +99,6 @@ def detrend_heights(z_ft, spacing_ft, lam_ft=LAMBDA_SEED_FT, method="kernel"):
         Detrended heights, ft, same length.
     """
     from scipy.signal import lfilter
-    from linveh.stats import as_finite_1d
 
     z = as_finite_1d(z_ft, "z_ft", min_len=3)
     h = positive(spacing_ft, "spacing_ft", "ft")
@@ -140,7 +141,6 @@ def detrend(profile, lam_ft=LAMBDA_SEED_FT, method="kernel"):
         last ~2λ are contaminated by the ends (trim them with ``Profile.trim`` or
         ``roughness(..., trim_ft=...)``).
     """
-    from .profile import Profile
     if not isinstance(profile, Profile):
         raise ValueError(f"profile: expected a linveh.terrain.Profile, got {type(profile).__name__}")
     lam = _lam(lam_ft)

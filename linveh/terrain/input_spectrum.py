@@ -38,6 +38,9 @@ import numpy as np
 
 from .._validate import positive
 from .profile import Profile
+from .roughness import roughness
+from ..units import mph_to_ft_s
+import hashlib
 
 __all__ = ["ProfileSpectrum", "profile_spectrum", "cached_profile_spectrum", "is_profile_input",
            "DEFAULT_SEGMENT_FT"]
@@ -91,7 +94,6 @@ class ProfileSpectrum:
 
     def __init__(self, profiles, segment_ft=DEFAULT_SEGMENT_FT):
         from scipy import signal
-        from .roughness import roughness
 
         pr = _as_pair(profiles)
         seg = positive(segment_ft, "segment_ft", "ft")
@@ -187,7 +189,6 @@ class ProfileSpectrum:
         # lag corner as a wavenumber (cycles/ft): 1/(1 + (2πΩV/ω_c)²) = 1/(1 + (Ω/Ω_c)²)
         omega_c = None
         if lag_rad_s is not None:
-            from ..units import mph_to_ft_s
             v = mph_to_ft_s(positive(speed_mph, "speed_mph", "mph"))
             omega_c = positive(lag_rad_s, "lag_rad_s", "rad/s") / (2 * np.pi * v)
         C = self.C_ft
@@ -222,7 +223,6 @@ def cached_profile_spectrum(profiles, segment_ft=DEFAULT_SEGMENT_FT) -> ProfileS
     the height bytes (not object identity), so a changed or new trace is never served
     a stale spectrum.
     """
-    import hashlib
     pr = _as_pair(profiles)
     h = hashlib.blake2b(digest_size=16)
     for p in pr:

@@ -41,6 +41,7 @@ import scipy.linalg
 import scipy.signal
 
 from linveh._validate import positive
+from linveh._frame import to_frame
 
 __all__ = ["iri", "Iri", "golden_car", "GOLDEN_CAR", "IRI_SPEED_M_S", "BASE_LENGTH_M", "IN_MI_PER_M_KM"]
 
@@ -106,7 +107,6 @@ class Iri:
 
     def to_frame(self):
         """The segments (or the whole profile) as a table (pandas DataFrame if installed)."""
-        from linveh._frame import to_frame
         rows = self.segments or [dict(start_ft=None, end_ft=None, m_km=self.m_km, in_mi=self.in_mi)]
         return to_frame(rows)
 

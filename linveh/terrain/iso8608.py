@@ -22,6 +22,9 @@ from __future__ import annotations
 import math
 
 from linveh._validate import positive
+from .profile import Profile
+from .detrend import LAMBDA_SEED_FT
+from .roughness import roughness
 
 __all__ = ["N0_CYC_M", "CLASSES", "C_to_Gd", "Gd_to_C", "iso8608_class"]
 
@@ -71,10 +74,7 @@ def iso8608_class(x, lam_ft=None, trim_ft=0.0):
     str
         The class whose Gd(n₀) range contains ``C_to_Gd(C)`` (lower limit inclusive).
     """
-    from .profile import Profile
     if isinstance(x, Profile):
-        from .detrend import LAMBDA_SEED_FT
-        from .roughness import roughness
         C = roughness(x, LAMBDA_SEED_FT if lam_ft is None else lam_ft, trim_ft).C_ft
     else:
         C = x

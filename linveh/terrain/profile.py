@@ -19,6 +19,7 @@ import numpy as np
 from linveh._validate import finite_1d, positive
 from linveh.csvread import MAX_FILE_BYTES, MeasurementError, csv_rows, number_cell
 from linveh.limits import LIMITS
+from importlib import resources
 
 __all__ = ["Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS"]
 
@@ -216,7 +217,6 @@ def _check_choice(value, name, choices):
 
 
 def _read_csv(fname):
-    from importlib import resources
     res = resources.files("linveh").joinpath("data").joinpath("profiles").joinpath(fname)
     if not res.is_file():
         raise FileNotFoundError(f"linveh/data/profiles/{fname}: seed profile data file missing")

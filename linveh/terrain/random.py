@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from linveh._validate import ArgumentError, fmt, number, positive, rng as as_rng, roughness_C, sample_count
+from .profile import MIN_POINTS, Profile
 
 __all__ = ["random_profile"]
 
@@ -50,7 +51,6 @@ def random_profile(C_ft, length_ft, spacing_ft, seed=None, coherence=None):
     Profile or (Profile, Profile)
         Heights in ft, starting at 0; ``source`` records C, the seed and γ.
     """
-    from .profile import MIN_POINTS, Profile
 
     C = roughness_C(C_ft, "C_ft")
     L = positive(length_ft, "length_ft", "ft")

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .detrend import LAMBDA_SEED_FT, C_from_variance, detrend
+from .profile import Profile
 
 __all__ = ["Roughness", "roughness"]
 
@@ -82,7 +83,6 @@ def roughness(profile, lam_ft=LAMBDA_SEED_FT, trim_ft=0.0, method="kernel") -> R
     -------
     Roughness
     """
-    from .profile import Profile
     if not isinstance(profile, Profile):
         raise ValueError(f"profile: expected a linveh.terrain.Profile, got {type(profile).__name__}")
     profile.trim(trim_ft)  # validate trim_ft before filtering (raises ValueError naming trim_ft)

@@ -37,6 +37,7 @@ import numpy as np
 from .detrend import LAMBDA_SEED_FT, detrend
 from .profile import seed_profile
 from .spectra import cross_spectrum
+from importlib import resources
 
 __all__ = ["SeedCrossSpectra", "seed_cross_spectra", "pair_traces", "compare", "PAIRS",
            "SEED_QUAD_SIGN", "RECORD_FT", "SEED_TABLES"]
@@ -135,7 +136,6 @@ def seed_cross_spectra(surface) -> SeedCrossSpectra:
         Frequencies in cycles/ft, co/quad dimensionless (seed sign convention).
     """
     _check_surface(surface)
-    from importlib import resources
     table, fname, _ = SEED_TABLES[surface]
     res = resources.files("linveh").joinpath("data", "cross_spectra", fname)
     if not res.is_file():

@@ -21,6 +21,7 @@ import numpy as np
 
 from linveh import stats
 from linveh._validate import integer, positive
+from .profile import Profile
 
 __all__ = ["psd", "apd", "cross_spectrum", "CrossSpectrum", "PSD_UNITS", "F_UNITS"]
 
@@ -29,7 +30,6 @@ F_UNITS = "cycle/ft"
 
 
 def _profile(p, name="profile"):
-    from .profile import Profile
     if not isinstance(p, Profile):
         raise ValueError(f"{name}: expected a linveh.terrain.Profile, got {type(p).__name__}")
     return p

@@ -45,6 +45,7 @@ import numpy as np
 from scipy.stats import norm
 
 from linveh._validate import positive
+from .profile import Profile
 
 __all__ = ["Spikes", "isolated_spikes", "interpolate_spikes", "spike_threshold"]
 
@@ -112,7 +113,6 @@ class Spikes:
 
 
 def _check_profile(profile):
-    from .profile import Profile
     if not isinstance(profile, Profile):
         raise ValueError(f"profile: expected a linveh.terrain.Profile, got {type(profile).__name__}")
     return profile

@@ -88,6 +88,7 @@ from pathlib import Path
 from .._validate import ArgumentError, fmt
 from .expressions import Expr, ExpressionError, _ParseError, coordinate_degree, is_finite
 from .expressions import parse_expression as _parse_expression
+from ..units import G_IN_S2
 
 __all__ = ["VehicleDescription", "VehicleDescriptionError", "Expr", "ParameterSpec", "CoordinateSpec",
            "BodySpec", "Attachment", "SuspensionSpec", "TrackSpec", "TireSpec", "OutputSpec", "SoilSpec",
@@ -450,7 +451,6 @@ class VehicleDescription:
 
     def parameter_values(self) -> dict:
         """Default values ``name -> float``, with ``g``."""
-        from ..units import G_IN_S2
         return {**{p.name: p.value for p in self.parameters}, "g": G_IN_S2}
 
     def track_y(self, values=None) -> dict:
@@ -739,7 +739,6 @@ class _Validator:
         params = self.parameters()
         pnames = {p.name for p in params}
         values = {p.name: p.value for p in params}
-        from ..units import G_IN_S2
         values["g"] = G_IN_S2
         pallowed = pnames | {"g"}
         coords = self.coordinates(pnames)

@@ -54,7 +54,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from linveh.params import ParameterSet
-from linveh.workbench.hypothesis import FEATURES, SEED_VEHICLES, Effect, get, vehicle_of
+from linveh.workbench.hypothesis import FEATURES, SEED_VEHICLES, _declared_vehicles, get, vehicle_of, Effect
 from linveh.workbench.model import VehicleModel
 
 __all__ = ["check_hypothesis", "ConformanceError", "ConformanceReport", "KINDS", "IDENTITY_RTOL",
@@ -176,7 +176,6 @@ def _check_declaration(h, rep):
     rch = getattr(h, "requires_channels", ())
     if not isinstance(rch, (tuple, list)) or not all(isinstance(c, str) and c for c in rch):
         bad.append(f"requires_channels: expected a tuple of channel names, got {rch!r}")
-    from linveh.workbench.hypothesis import _declared_vehicles
     try:
         names = _declared_vehicles(h)
     except TypeError:

@@ -47,6 +47,7 @@ import math
 import numpy as np
 
 from linveh.params import ParameterSet
+from linveh.vehicles import get_vehicle
 
 __all__ = ["Effect", "catalog", "get", "register", "register_family", "SEED_BAND_HZ", "INTERNAL_PREFIX",
            "CHANNELS", "FEATURES", "SEED_VEHICLES", "vehicle_of"]
@@ -81,7 +82,6 @@ _FAMILIES: dict = {}
 
 def vehicle_of(vehicle):
     """The :class:`~linveh.vehicles.Vehicle` of ``vehicle`` (anything :func:`linveh.vehicles.get_vehicle` takes)."""
-    from linveh.vehicles import get_vehicle
     return get_vehicle(vehicle)
 
 

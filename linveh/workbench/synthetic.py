@@ -154,6 +154,16 @@ from scipy import signal
 from linveh import models
 from linveh.units import G_IN_S2, IN_PER_FT, mph_to_ft_s
 from linveh.vehicles import get_vehicle
+from linveh.terrain import random_profile
+from linveh.terrain.input_spectrum import _as_pair
+from linveh.nonlinear import soil as soil_mod
+from linveh.nonlinear.core import run
+from linveh.shake.result import ShakeResult
+from linveh.shake.sequence import parse_level
+from linveh.io import MeasurementSet, PsdData, RideData, RmsData, Run, Surface
+from linveh.workbench.comparison import ride_segment_length
+from linveh.stats import band_rms, welch_psd
+from linveh._validate import ArgumentError
 
 __all__ = ["make_set", "default_runs", "EFFECTS", "CATALOG_EFFECTS", "OUTSIDE_CATALOG", "DEFAULT_PARAMS",
            "REQUIRES", "SIM_RATE_HZ", "OMEGA0_CYC_FT", "constant_q_scan", "integrate_trailer",
@@ -314,7 +324,6 @@ def _shape_tracks(zs, spacing_ft, dw):
 def _tracks(vehicle, C_ft, length_ft, spacing_ft, rng, eff):
     """Road tracks (ft) after the hidden road effects ``eff``: x (ft) and a list of heights, one per track
     of the vehicle (in its track order, left-most first)."""
-    from linveh.terrain import random_profile
     sc = eff.get("input_scale", {})
     C = C_ft * sc.get("C_scale", 1.0)
     dw = sc.get("exponent_change", 0.0)
@@ -333,7 +342,6 @@ def _tracks(vehicle, C_ft, length_ft, spacing_ft, rng, eff):
 def _many_tracks(C_ft, length_ft, spacing_ft, rng, gamma, ntrack):
     """Three or more random tracks with pairwise coherency γ >= 0: increments √γ·c + √(1 − γ)·e_k
     of a common white sequence c and independent e_k, the walk of :func:`linveh.terrain.random_profile`."""
-    from linveh.terrain import random_profile
     if gamma < 0:
         raise ValueError(f"params: lane_coherence.gamma must be >= 0 for a vehicle of {ntrack} tracks (a "
                          f"negative coherency between every two of three or more tracks is not a valid "
@@ -373,7 +381,6 @@ def _profile_tracks(vehicle, profile, length_ft, spacing_ft, eff, name):
     input_scale (heights × √C_scale, increments reshaped by exponent_change) and
     tire_envelopment. lane_coherence cannot be hidden in a measured pair.
     """
-    from linveh.terrain.input_spectrum import _as_pair
     if "lane_coherence" in eff:
         raise ValueError(f"effect: lane_coherence needs random surfaces; surface {name!r} is a measured profile")
     v = get_vehicle(vehicle)
@@ -427,7 +434,6 @@ def _tire_track(z, start, n):
 
 def _seed_soil(vehicle):
     """The seed soil under the vehicle's tires (SoilParams, or one per tire where its data are per tire)."""
-    from linveh.nonlinear import soil as soil_mod
     v = get_vehicle(vehicle)
     if v.soil_tire is None:
         raise ValueError(f"surfaces: a soil of the seed's kind needs the tire data of the seed-soil derivation; the "
@@ -641,7 +647,6 @@ def _simulate(struct, t, zr, vr, eff, *, soil, lift_off, dt_int, speed_mph=None)
         return integrate_trailer(struct, t, zr, vr, c_compression_lb_s_in=ad.get("c_compression_lb_s_in"),
                                  c_rebound_lb_s_in=ad.get("c_rebound_lb_s_in"),
                                  k3_lb_in3=eff.get("progressive_spring", {}).get("k3_lb_in3", 0.0), lift_off=lift_off)
-    from linveh.nonlinear.core import run
     kw = {"speed_mph": speed_mph} if speed_mph is not None else {}
     return run(struct, t, zr, vr, soil=soil, lift_off=lift_off, dt_int=dt_int, **kw, **_run_options(eff))
 
@@ -796,8 +801,6 @@ def constant_q_scan(x, fs_hz, q=10.0, f_hz=None, settle_tau=3.0):
 
 # ----------------------------------------------------------------------------- shake
 def _shake(vehicle, struct, spec, rng, eff, noise, lift_off):
-    from linveh.shake.result import ShakeResult
-    from linveh.shake.sequence import parse_level
     v = get_vehicle(vehicle)
     dflt_freqs, dflt_levels = _shake_defaults(v)
     ceiling = float(spec.get("ceiling_g_peak", 0.5))
@@ -1028,11 +1031,7 @@ def make_set(vehicle, effect=None, params=None, runs=None, noise=0.005, seed=0, 
         record: lift-off fraction, suspension RMS deflection, bump-stop engaged
         fraction), timings) that is not written to disk.
     """
-    from linveh.io import MeasurementSet, PsdData, RideData, RmsData, Run, Surface
-    from linveh.workbench.comparison import ride_segment_length
-    from linveh.stats import welch_psd, band_rms
     t_start = time.perf_counter()
-    from linveh._validate import ArgumentError
     try:
         veh = get_vehicle(vehicle)
     except ArgumentError as err:

@@ -46,6 +46,9 @@ import numpy as np
 
 from linveh.params import Parameter, ParameterSet
 from linveh.workbench.hypothesis import Effect, register
+from dataclasses import replace
+from linveh.frequency import predict_psd
+from linveh.workbench.model import VehicleModel, _surface_C
 
 #: Distance of the truck's pintle behind its rear axle (in), as symbolic/coupled.py (choice).
 HITCH_BEHIND_REAR_AXLE_IN = 40.0
@@ -61,9 +64,6 @@ def truck_hitch_acc_psd(surface, speed_mph, f_hz):
     The truck is the seed's linear model (with the surface's soil linearized as in
     :class:`linveh.workbench.VehicleModel`), on the same surface and speed.
     """
-    from dataclasses import replace
-    from linveh.frequency import predict_psd
-    from linveh.workbench.model import VehicleModel, _surface_C  # cycle: model imports the catalog
     f = np.asarray(f_hz, float)
     C = _surface_C(surface)
     soil = surface.get("soil") if isinstance(surface, dict) else getattr(surface, "soil", None)
