@@ -38,6 +38,11 @@ REASONS = (
     ("target", "distributed", "optional dist extra (Dask clusters)"),
     ("target", "threadpoolctl", "optional dist extra (BLAS threads of study workers)"),
     ("target", "sympy", "sympy (~0.8 s to import): only a run-time derivation needs it"),
+    # optional or heavy packages of modules added beside this one (issues of the same session)
+    ("target", "asammdf", "optional asammdf (DAQ recordings, linveh/io/recording.py)"),
+    ("target", "h5py", "optional h5py (DAQ recordings, linveh/io/recording.py)"),
+    ("target", "numba", "numba: start-up (the JIT compiler is imported on the first kernel call)"),
+    ("target", "pint", "pint: start-up (imported where units are parsed)"),
     ("target", "symbolic.coupled", "builds the seed's truck and trailer systems at import; only module_source "
                                    "needs them"),
     ("target", "symbolic", "sympy (~0.8 s to import): only a run-time derivation needs it"),
