@@ -127,8 +127,8 @@ def test_function_local_imports_are_seen(graph):
 
 def test_every_function_local_import_has_a_reason():
     """Imports are at the top of modules unless tools/count_imports.py's REASONS (ARCHITECTURE.md,
-    "Function-local imports") says why one stays in its function: start-up cost, an optional or heavy
-    package."""
+    "Function-local imports") or a comment on the import line says why one stays in its function:
+    start-up cost, an optional or heavy package."""
     import importlib.util
     spec = importlib.util.spec_from_file_location("count_imports", ROOT / "tools" / "count_imports.py")
     tool = importlib.util.module_from_spec(spec)
@@ -137,4 +137,4 @@ def test_every_function_local_import_has_a_reason():
                for path in tool.python_files([ROOT / "linveh", ROOT / "symbolic"])
                for kind, line, func, src, why in tool.imports(path) if kind == "local" and why is None]
     assert not missing, ("function-local imports without a reason (move them to the top of the module, or add "
-                         "the reason to REASONS in tools/count_imports.py):\n" + "\n".join(missing))
+                         "the reason to REASONS in tools/count_imports.py or as a comment on the import line):\n" + "\n".join(missing))

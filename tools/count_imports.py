@@ -5,8 +5,8 @@ Usage: ``python3 tools/count_imports.py [--list] [paths...]`` (default: ``linveh
 blocks at module level and class bodies count as top); *local* when some enclosing node is a
 function. ``if TYPE_CHECKING:`` blocks are counted apart (they never run). ``--list`` prints each
 local import as ``path:line: function: statement -- reason`` with the reason it stays local
-(:data:`REASONS`, ARCHITECTURE.md "Function-local imports"); the exit status is 1 when one has no
-reason (``tests/test_layers.py`` checks that).
+(:data:`REASONS`, ARCHITECTURE.md "Function-local imports", else the import line's own comment); the
+exit status is 1 when one has no reason (``tests/test_layers.py`` checks that).
 """
 from __future__ import annotations
 
@@ -107,7 +107,12 @@ def imports(path: Path):
             if isinstance(child, (ast.Import, ast.ImportFrom)):
                 kind = "type_checking" if tc else ("local" if func else "top")
                 text = " ".join(x.strip() for x in lines[child.lineno - 1:child.end_lineno])
-                yield kind, child.lineno, func, text, (reason(path, child) if kind == "local" else None)
+                why = None
+                if kind == "local":
+                    why = reason(path, child)
+                    if why is None and "#" in text:            # the standard's "one comment saying why"
+                        why = text.split("#", 1)[1].strip() or None
+                yield kind, child.lineno, func, text, why
             elif isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
                 name = getattr(child, "name", "<lambda>")
                 yield from walk(child, f"{func}.{name}" if func else name, tc)
