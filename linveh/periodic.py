@@ -30,6 +30,7 @@ from linveh.frequency import SEED_BAND_HZ
 from linveh.terrain.profile import Profile, periodic_extension
 from linveh.transfer import elevation_response
 from linveh.units import IN_PER_FT, mph_to_ft_s
+from linveh.vehicles import get_vehicle
 
 __all__ = ["periodic_rms"]
 
@@ -54,7 +55,6 @@ def periodic_rms(tracks, speed, vehicle="trailer", band_hz=SEED_BAND_HZ):
     dict
         Channel -> RMS in its unit (g, rad/s², in/s²).
     """
-    from linveh.vehicles import get_vehicle
     veh = get_vehicle(vehicle)
     prs = (tracks,) if isinstance(tracks, Profile) else tuple(tracks)
     if len(prs) != veh.n_tracks or not all(isinstance(p, Profile) for p in prs):

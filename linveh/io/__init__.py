@@ -17,6 +17,7 @@ own field measurements of its trailer and truck.
 
 from __future__ import annotations
 
+import importlib
 from pathlib import Path
 
 from .csvread import MeasurementError, UNIFORM_RTOL
@@ -30,7 +31,6 @@ _LAZY = {"save_measurements": "writer", "RunExistsError": "runs", "save_run": "r
 def __getattr__(name):
     if name not in _LAZY:
         raise AttributeError(f"module 'linveh.io' has no attribute {name!r}")
-    import importlib
     value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
     globals()[name] = value
     return value

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from linveh.units import UnitError, kind, suffix_unit, to_internal
 
-from .csvread import HEADER_ROW, Limit, MeasurementError
+from linveh.csvread import HEADER_ROW, Limit, MeasurementError
 
 __all__ = ["suffix_unit", "UnitColumns", "ALTERNATIVE_SUFFIXES"]
 

@@ -10,11 +10,11 @@
 from .core import run, run_batch, SimData, SimulationError
 from .soil import SoilParams, table_2_check
 from .simulate import simulate, simulate_many
+from .nlsys import vehicle_nlsys
 
 
 def __getattr__(name):
     if name == "vehicle_nlsys":
-        from .nlsys import vehicle_nlsys
         return vehicle_nlsys
     raise AttributeError(name)
 

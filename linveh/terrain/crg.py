@@ -86,6 +86,7 @@ Units: OpenCRG is in metres; linveh profiles are in feet (converted with 0.3048 
 from __future__ import annotations
 
 import hashlib
+from importlib import resources
 import math
 import os
 import re
@@ -95,7 +96,8 @@ from pathlib import Path
 import numpy as np
 
 from linveh._validate import ArgumentError, fmt
-from linveh.io.csvread import MeasurementError, read_bytes
+from linveh.csvread import MeasurementError, read_bytes
+from linveh.vehicles import get_vehicle
 
 from .profile import MIN_POINTS, Profile, periodic_extension
 
@@ -357,7 +359,6 @@ class RoadSurface:
         """{track name: lateral offset (m, left positive)} of a vehicle's tracks when its centreline
         runs ``offset_m`` (m, left positive) from the reference line (tire y positions from the vehicle's
         description, in, left positive)."""
-        from linveh.vehicles import get_vehicle
         veh = get_vehicle(vehicle)
         s = veh.structure()
         ys = {}
@@ -846,7 +847,6 @@ def belgian_block() -> RoadSurface:
     ``NOTICE``, ``LICENSE`` and ``PROVENANCE.md`` beside it): 10 m × 3.4 m on a curved reference line,
     1 cm grid, KRBI, NaN at its borders.
     """
-    from importlib import resources
     res = resources.files("linveh").joinpath("data", "opencrg", BELGIAN_BLOCK)
     with resources.as_file(res) as p:
         return read_crg(p, label=f"linveh/data/opencrg/{BELGIAN_BLOCK}")

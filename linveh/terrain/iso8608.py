@@ -50,6 +50,10 @@ import scipy.stats
 
 from linveh._validate import ArgumentError, positive
 
+from .detrend import LAMBDA_SEED_FT
+from .profile import Profile
+from .roughness import roughness
+
 __all__ = ["N0_CYC_M", "CLASSES", "C_to_Gd", "Gd_to_C", "iso8608_class", "iso8608_fit", "Iso8608Fit",
            "ISO_BAND_CYC_M", "class_of"]
 
@@ -104,10 +108,7 @@ def iso8608_class(x, lam_ft=None, trim_ft=0.0):
     str
         The class whose Gd(n₀) range contains ``C_to_Gd(C)`` (lower limit inclusive).
     """
-    from .profile import Profile
     if isinstance(x, Profile):
-        from .detrend import LAMBDA_SEED_FT
-        from .roughness import roughness
         C = roughness(x, LAMBDA_SEED_FT if lam_ft is None else lam_ft, trim_ft).C_ft
     else:
         C = x
@@ -261,7 +262,6 @@ def iso8608_fit(profile, band_cyc_m=None, segment_m=None, confidence=0.95):
         Not a profile, a band outside what the record resolves or holding fewer than three
         1/3-octave bands, a bad segment or confidence.
     """
-    from .profile import Profile
     if not isinstance(profile, Profile):
         raise ArgumentError(f"profile: expected a linveh.terrain.Profile, got {type(profile).__name__}")
     z = np.asarray(profile.z_ft, float) * FT_M

@@ -17,8 +17,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from linveh._validate import finite_1d, positive
-from linveh.io.csvread import MAX_FILE_BYTES, MeasurementError, csv_rows, number_cell
-from linveh.io.manifest import LIMITS
+from linveh.csvread import MAX_FILE_BYTES, MeasurementError, csv_rows, number_cell
+from linveh.limits import LIMITS
+from importlib import resources
 
 __all__ = ["Profile", "seed_profile", "seed_profiles", "SEED_LANES", "MIN_POINTS", "periodic_extension"]
 
@@ -216,7 +217,6 @@ def _check_choice(value, name, choices):
 
 
 def _read_csv(fname):
-    from importlib import resources
     res = resources.files("linveh").joinpath("data").joinpath("profiles").joinpath(fname)
     if not res.is_file():
         raise FileNotFoundError(f"linveh/data/profiles/{fname}: seed profile data file missing")
@@ -253,8 +253,8 @@ def parse_profile_csv(text, fname="<csv>"):
         Rows must be consecutive indices from 0 with increasing, evenly spaced
         x_ft; numbers are strict decimals (no ``1_000`` or non-ASCII digits),
         finite, within the format's ranges (``x_ft`` and heights, see
-        :data:`linveh.io.manifest.LIMITS`); cells, rows and the text are bounded
-        as in :mod:`linveh.io.csvread`. Blank lines are skipped.
+        :data:`linveh.limits.LIMITS`); cells, rows and the text are bounded
+        as in :mod:`linveh.csvread`. Blank lines are skipped.
     """
     if not isinstance(text, str):
         raise MeasurementError(f"{fname}: expected the CSV text (str), got {type(text).__name__}")
