@@ -27,6 +27,7 @@ _LAZY = {
     "shake_test": ("linveh.shake", "shake_test"),
     "plot_shake": ("linveh.shake", "plot_shake"),
     "load_measurements": ("linveh.io", "load_measurements"),
+    "import_recording": ("linveh.io.recording", "import_recording"),
     "compare": ("linveh.workbench.comparison", "compare"),
     "diagnose": ("linveh.workbench.diagnosis", "diagnose"),
     "write_report": ("linveh.report", "write_report"),

@@ -328,6 +328,20 @@ def _cmd_campaign(args):
     return 0
 
 
+def _cmd_import(args):
+    from linveh.io.recording import import_recording
+    ms = import_recording(args.recording, args.map, args.into, force=args.force)
+    prov = ms.provenance or {}
+    src = prov.get("source", {})
+    print(f"imported {src.get('file')} ({src.get('format')}, SHA-256 {str(src.get('sha256'))[:12]}...) into "
+          f"{args.into}: the {ms.vehicle_name}, {len(ms.runs)} ride run(s) at "
+          f"{prov.get('resampling', {}).get('to_hz')} Hz")
+    for w in prov.get("windows", []):
+        print(f"  {w['id']}: {w['start_s']:.6g}-{w['end_s']:.6g} s, {w['samples']} samples, {w['surface']}, "
+              f"{w['speed_mph']:.4g} mph")
+    return 0
+
+
 def _cmd_iri(args):
     from linveh.terrain import iri
     pr = _seed_profiles(args.profile, option="PROFILE")
@@ -471,6 +485,18 @@ def build_parser() -> argparse.ArgumentParser:
                     help="also report consecutive segments of this length, ft (default: whole profile only)")
     ir.add_argument("--json", action="store_true", help="print JSON")
     ir.set_defaults(func=_cmd_iri)
+
+    im = _command(sub, "import", help="make a measurement set of a recording (ASAM MDF, CSV, HDF5, Parquet)",
+                  description="Convert a test-drive recording into a measurement set: channels, units, sign and "
+                              "axis convention, sensor positions, constant-speed windows, surface and rate from "
+                              "a TOML mapping (format: linveh.io.recording); the manifest keeps the source "
+                              "file's SHA-256, the mapping and the windows.")
+    im.add_argument("recording", metavar="RECORDING", help="recording file: .mf4/.mdf, .csv, .h5/.hdf5, .parquet")
+    im.add_argument("--map", required=True, metavar="MAP.toml", help="mapping file (TOML)")
+    im.add_argument("--into", required=True, metavar="SET", help="measurement-set folder to write")
+    im.add_argument("--force", action="store_true",
+                    help="write into a folder that 'linveh import' did not write (its other files are left alone)")
+    im.set_defaults(func=_cmd_import)
     return p
 
 

@@ -24,8 +24,10 @@ from .manifest import (CHANNEL_COLUMN, CHANNEL_UNITS, KINDS, SHAKE_INPUTS, VEHIC
                        MeasurementSet, PsdData, RideData, RmsData, Run, Surface, load_measurements)
 from .writer import save_measurements
 from .runs import RunExistsError, save_run, write_time_history
+from .recording import RecordingError, import_recording
 
 __all__ = ["load_measurements", "save_measurements", "save_run", "write_time_history", "RunExistsError",
+           "import_recording", "RecordingError",
            "seed_measurements", "MeasurementSet", "Surface",
            "Run", "RideData", "PsdData", "RmsData", "MeasurementError", "VEHICLE_CHANNELS",
            "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "UNIFORM_RTOL", "SEED_SET_DIR",

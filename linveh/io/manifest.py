@@ -15,8 +15,13 @@ Manifest rules
 --------------
 * Required keys: ``vehicle``, ``surfaces`` (an object, possibly empty for a
   shake-only set) and ``runs`` (a non-empty list). Optional: ``notes`` (any JSON
-  value, kept in :attr:`MeasurementSet.notes`). Any other key is an error (a
-  misspelt key must not be silently ignored).
+  value, kept in :attr:`MeasurementSet.notes`) and ``provenance`` (an object: where
+  the set's data come from, kept in :attr:`MeasurementSet.provenance`; ``linveh import``
+  (:mod:`linveh.io.recording`) writes ``written_by``, ``source`` (``file``, ``sha256``,
+  ``format``, ``bytes``), ``mapping`` (the mapping as read), ``mapping_file``,
+  ``mapping_sha256``, ``resampling`` (``from_hz``, ``to_hz``, ``method``) and ``windows``
+  (per run: ``id``, ``start_s``, ``end_s``, ``samples``, ``surface``, ``speed_mph``)).
+  Any other key is an error (a misspelt key must not be silently ignored).
 * ``vehicle`` is a shipped vehicle's name (:func:`linveh.vehicles.shipped_vehicles`:
   ``"trailer"``, ``"truck"``, ...) or the path of a vehicle description (``.toml`` or
   ``.json``, :mod:`linveh.vehicles`) **relative to the set folder and inside it**, under
@@ -165,7 +170,7 @@ DESCRIPTION_SUFFIXES = (".toml", ".json")
 #: Run kinds.
 KINDS = ("ride", "psd", "shake", "rms")
 
-_TOP_KEYS = {"vehicle", "surfaces", "runs", "notes"}
+_TOP_KEYS = {"vehicle", "surfaces", "runs", "notes", "provenance"}
 _SURFACE_KEYS = {"roughness_C_ft", "profile_csv", "soil", "notes"}
 _RUN_KEYS = {"id", "kind", "surface", "speed_mph", "csv", "notes"}
 
@@ -381,6 +386,9 @@ class MeasurementSet:
         The description file named by the manifest (relative to the set folder), or None for a
         shipped vehicle; :meth:`save` writes the description under this name (default
         ``vehicle.json``).
+    provenance : dict or None
+        The manifest's ``provenance`` (where the data come from: an imported recording's file,
+        SHA-256, mapping and windows, :mod:`linveh.io.recording`).
     """
 
     vehicle: object
@@ -389,6 +397,7 @@ class MeasurementSet:
     runs: list
     notes: object = None
     vehicle_file: str | None = None
+    provenance: dict | None = None
 
     def __post_init__(self):
         self.vehicle = set_vehicle(self.vehicle)
@@ -436,13 +445,13 @@ class MeasurementSet:
         for i in ids:
             self.run(i)
         return MeasurementSet(self.vehicle, self.path, dict(self.surfaces),
-                              [r for r in self.runs if r.id in ids], self.notes, self.vehicle_file)
+                              [r for r in self.runs if r.id in ids], self.notes, self.vehicle_file, self.provenance)
 
     def without(self, run_id):
         """A new set without one run (leave-one-run-out)."""
         self.run(run_id)
         return MeasurementSet(self.vehicle, self.path, dict(self.surfaces),
-                              [r for r in self.runs if r.id != run_id], self.notes, self.vehicle_file)
+                              [r for r in self.runs if r.id != run_id], self.notes, self.vehicle_file, self.provenance)
 
     def save(self, path, overwrite=False):
         """Write the set to folder ``path`` (see :func:`linveh.io.writer.save_measurements`)."""
@@ -972,4 +981,9 @@ def load_measurements(path) -> MeasurementSet:
         else:
             data = _load_rms(fpath, label, vehicle, surfaces)
         runs.append(Run(rid, kind, surface, speed, data, csv=r["csv"], notes=r.get("notes")))
-    return MeasurementSet(vehicle, path, surfaces, runs, notes=man.get("notes"), vehicle_file=vehicle_file)
+    prov = man.get("provenance")
+    if prov is not None and not isinstance(prov, dict):
+        raise MeasurementError(f"expected an object (where the data come from), got {_json_type(prov)}", mfile,
+                               "top level", key="provenance")
+    return MeasurementSet(vehicle, path, surfaces, runs, notes=man.get("notes"), vehicle_file=vehicle_file,
+                          provenance=prov)

@@ -162,6 +162,8 @@ def save_measurements(mset: MeasurementSet, path, overwrite=False) -> Path:
     manifest = {"vehicle": vehicle_entry, "surfaces": surfaces, "runs": runs}
     if mset.notes is not None:
         manifest["notes"] = mset.notes
+    if getattr(mset, "provenance", None) is not None:
+        manifest["provenance"] = mset.provenance
     if not overwrite:
         existing = [n for n in ["manifest.json", *plan] if (folder / n).exists()]
         if existing:
