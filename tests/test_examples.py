@@ -16,6 +16,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
     pytest.param("shake_friction.py", marks=pytest.mark.slow),
     pytest.param("actual_profile.py", marks=pytest.mark.slow),
     pytest.param("damping_study.py", marks=pytest.mark.slow),
+    pytest.param("import_recording.py", marks=pytest.mark.slow),
 ])
 def test_example_runs(name, tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg")
