@@ -392,6 +392,75 @@ def test_damaged_mdf_is_refused(native, tmp_path, keep, capfd):
     assert "Traceback" not in capfd.readouterr().err
 
 
+def test_mdf3_file_is_read(native, tmp_path):
+    from asammdf import MDF, Signal
+    t, chans = _channels(native)
+    mdf = MDF(version="3.30")
+    mdf.append([Signal(x, t, name=n, unit=UNITS[n]) for n, x in chans.items()])
+    rec = tmp_path / "drive.mdf"
+    mdf.save(str(rec), overwrite=True)
+    mdf.close()
+    ms = import_recording(rec, _mapping(), tmp_path / "set")
+    assert ms.provenance["source"]["format"].startswith("ASAM MDF 3")
+    _same_runs(native, ms)
+
+
+def test_a_missing_optional_package_is_named(native, tmp_path, monkeypatch):
+    import sys
+    t, chans = _channels(native)
+    rec = _write_mdf(tmp_path / "drive.mf4", t, chans)
+    monkeypatch.setitem(sys.modules, "asammdf", None)          # as if not installed
+    with pytest.raises(RecordingError, match=r"needs the Python package 'asammdf'.*linveh\[mdf\]"):
+        import_recording(rec, _mapping(), tmp_path / "set")
+    assert not (tmp_path / "set").exists()
+
+
+def _csv_bounce(tmp_path, **channel):
+    t = np.arange(2000) / 100.0
+    rec = _write_csv(tmp_path / "one.csv", t, {"a": 0.1 * np.sin(2 * np.pi * 3.0 * t)})
+    m = _one_channel_mapping()
+    m["channels"]["bounce"].update(channel)
+    m["channels"]["bounce"] = {k: v for k, v in m["channels"]["bounce"].items() if v is not None}
+    return rec, m
+
+
+@pytest.mark.parametrize("channel,pattern", [
+    ({"unit": None}, r"channels.bounce.unit.*no unit: the file states none for 'a'"),
+    ({"unit": "deg/s^2"}, r"channels.bounce.unit.*not a linear acceleration"),
+    ({"unit": "bananas/s^2"}, r"channels.bounce.unit.*not a unit pint knows"),
+    ({"position_in": [180.0, 0.0]}, r"channels.bounce.position_in.*do not separate"),   # the trailer's hitch
+    ({"position_in": [0.0, 10.0]}, r"channels.bounce.position_in.*cannot place a sensor.*no roll"),
+    ({"sign": 2}, r"channels.bounce.sign.*expected 1 or -1"),
+])
+def test_bad_channel_entries(tmp_path, channel, pattern):
+    rec, m = _csv_bounce(tmp_path, **channel)
+    with pytest.raises(RecordingError, match=pattern):
+        import_recording(rec, m, tmp_path / "set")
+    assert not (tmp_path / "set").exists()
+
+
+def test_a_position_on_a_channel_that_is_not_the_body_is_refused(native, tmp_path):
+    t, chans = _channels(native)
+    rec = _write_mdf(tmp_path / "drive.mf4", t, chans)
+    m = _mapping()
+    m["channels"]["wheel"]["position_in"] = [0.0, 0.0]
+    with pytest.raises(RecordingError, match=r"channels.wheel.position_in.*'wheel' is not a vertical acceleration "
+                                             r"of the body"):
+        import_recording(rec, m, tmp_path / "set")
+
+
+def test_no_constant_speed_stretch_is_named(native, tmp_path):
+    t, chans = _channels(native)
+    rec = _write_mdf(tmp_path / "drive.mf4", t, chans)
+    m = _mapping()
+    m["speed"]["min_duration_s"] = 60.0                      # the runs last 40 s
+    with pytest.raises(RecordingError, match=r"key 'speed'.*no constant-speed stretch of at least 60.0 s"):
+        import_recording(rec, m, tmp_path / "set")
+    m = _mapping(runs=[{"start_s": 30.0, "end_s": 50.0}])      # a window across the ramp: not constant speed
+    with pytest.raises(RecordingError, match=r"runs\[0\].*speed varies by 3 mph.*tolerance_mph 0.3"):
+        import_recording(rec, m, tmp_path / "set")
+
+
 def test_csv_nan_cell_and_blank_cells(native, tmp_path):
     t, chans = _channels(native)
     rec = _write_csv(tmp_path / "drive.csv", t, chans)
@@ -473,3 +542,25 @@ def test_diagnosis_of_a_csv_recording_finds_the_hidden_cause(native, native_diag
     rec = _write_csv(tmp_path / "drive.csv", t, chans)
     ms = import_recording(rec, _map_file(tmp_path, _mapping(recording={"time": "time"})), tmp_path / "set")
     _same_diagnosis(native_diagnosis, diagnose(ms, progress=False))
+
+
+@pytest.mark.slow
+def test_diagnosis_of_a_300_hz_recording_resampled_to_100_hz(native, native_diagnosis, tmp_path):
+    """The same truth recorded at 300 Hz (make_set's own rate, no decimation) and resampled by the import
+    to 100 Hz: the same hypothesis, its value within 5 % of the native 100 Hz set's and 10 % of the truth
+    (the noise of the two records differs: it is drawn per sample)."""
+    from linveh.workbench.diagnosis import diagnose
+    from linveh.workbench.synthetic import make_set
+    fast = make_set("trailer", true_params={"k_tire": K_TRUE},
+                    runs=[{"kind": "ride", "surface": "hard", "speed_mph": 3.0},
+                          {"kind": "ride", "surface": "hard", "speed_mph": 6.0}],
+                    noise=0.02, seed=102, duration_s=40.0, fs_hz=300.0)
+    t, chans = _channels(fast)
+    rec = _write_mdf(tmp_path / "drive.mf4", t / 3.0, chans)           # _channels counts 100 Hz steps
+    m = _mapping(recording={"rate_hz": 100.0})
+    ms = import_recording(rec, _map_file(tmp_path, m), tmp_path / "set")
+    assert all(r.data.fs_hz == pytest.approx(100.0, rel=1e-9) for r in ms.runs)
+    d = diagnose(ms, progress=False)
+    assert d.selected == native_diagnosis.selected == ["parameter:k_tire"], d.report()
+    k, k0 = d.final_params()["parameter:k_tire"], native_diagnosis.final_params()["parameter:k_tire"]
+    assert abs(k / k0 - 1) < 0.05 and abs(k / K_TRUE - 1) < 0.10, (k, k0)

@@ -551,6 +551,22 @@ def _axis_factor(name, ch, unit, struct, label):
                          f"linveh does not know its axis; give sign instead", label, key=key)
 
 
+def _body_channel(name, outs):
+    """True when the channel is a linear acceleration of the body: a combination of bounce, pitch, roll."""
+    def row(c):
+        r, _, scale = outs[c]
+        return np.asarray(r, float) * float(scale)
+    if name not in outs or outs[name][1] == "rad/s^2":
+        return False
+    body = [row(c) for c in ("bounce", "pitch", "roll") if c in outs]
+    if not body:
+        return False
+    B = np.vstack(body)
+    own = row(name)
+    a, *_ = np.linalg.lstsq(B.T, own, rcond=None)
+    return bool(np.linalg.norm(B.T @ a - own) <= 1e-9 * np.linalg.norm(own))
+
+
 def _convert(m, v, struct, sigs, label):
     """{vehicle channel: samples in its unit, linveh's convention} (sensor positions solved)."""
     outs = struct.outputs
@@ -567,17 +583,18 @@ def _convert(m, v, struct, sigs, label):
         if "position_m" in ch:
             pos = [x / 0.0254 for x in ch["position_m"]]
         kind = "an angular acceleration" if unit == "rad/s^2" else "a linear acceleration"
-        if pos is not None and unit == "rad/s^2":
-            raise RecordingError("a position is for a vertical accelerometer; this channel is an angular "
-                                 "acceleration", label, key=f"{key}.position_in")
+        if pos is not None and not _body_channel(name, outs):
+            raise RecordingError(f"a position is for a vertical accelerometer on the body; {name!r} is not a "
+                                 f"vertical acceleration of the body (bounce, pitch, roll motion)", label,
+                                 key=f"{key}.position_in")
         target = "inch/second**2" if pos is not None else _PINT[unit]
         f = _factor(src_unit or file_unit, target, kind, label, f"{key}.unit")
         if src_unit is not None and file_unit:
             try:
                 f_file = _factor(file_unit, target, kind, label, f"{key}.unit")
-            except RecordingError:
-                f_file = None
-            if f_file is None or abs(f_file / f - 1) > 1e-9:
+            except RecordingError as exc:          # a unit pint does not know: the mapping's is used;
+                f_file = None if "not a unit pint knows" in exc.detail else math.nan   # another kind: refused
+            if f_file is not None and not abs(f_file / f - 1) <= 1e-9:
                 raise RecordingError(f"the mapping says {src_unit!r}, the file says {file_unit!r} for "
                                      f"{ch['source']!r}; expected the same unit (or no unit in the mapping)",
                                      label, key=f"{key}.unit")
@@ -829,7 +846,8 @@ def import_recording(path, mapping, set_dir, force=False, say=None) -> Measureme
         sigs, fmt_name = _read_hdf5(path, sources, label, time_name), "HDF5"
     else:
         sigs, fmt_name = _read_parquet(path, sources, label, time_name), "Parquet"
-    tf = _factor(rec.get("time_unit", "s"), "second", "a time", mlabel, "recording.time_unit")
+    tf = 1.0 if fmt_kind == "mdf" else _factor(rec.get("time_unit", "s"), "second", "a time", mlabel,
+                                                  "recording.time_unit")     # MDF time is in s
     rates = {}
     for key, sig in sigs.items():
         sig.t = sig.t * tf
@@ -851,7 +869,7 @@ def import_recording(path, mapping, set_dir, force=False, say=None) -> Measureme
         "mapping_file": None if isinstance(mapping, dict) else Path(mapping).name,
         "resampling": {"from_hz": {k: round(r, 9) for k, r in rates.items()}, "to_hz": round(fs, 9),
                        "method": "scipy.signal.resample_poly (polyphase FIR, Kaiser window beta 8, padtype line)"
-                       if rec.get("rate_hz") else "none"},
+                       if any(abs(r / fs - 1) > RATE_RTOL for r in rates.values()) else "none"},
         "windows": windows,
     }
     if not isinstance(mapping, dict):
