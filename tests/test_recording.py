@@ -461,6 +461,37 @@ def test_no_constant_speed_stretch_is_named(native, tmp_path):
         import_recording(rec, m, tmp_path / "set")
 
 
+def test_a_vehicle_description_in_the_mapping(tmp_path):
+    """A user's vehicle (a description file beside the mapping): its channels, its description in the set."""
+    import shutil
+    from pathlib import Path
+    src = Path(__file__).resolve().parents[1] / "examples" / "vehicles" / "half_car_seat.toml"
+    shutil.copy(src, tmp_path / "car.toml")
+    t = np.arange(3000) / 100.0
+    seat = 0.05 * np.sin(2 * np.pi * 2.0 * t)
+    rec = _write_csv(tmp_path / "car.csv", t, {"seat_az": seat * G_M_S2})
+    m = {"vehicle": "car.toml", "recording": {"time": "time"},
+         "channels": {"seat": {"source": "seat_az", "unit": "m/s^2", "axis": "SAE J670"}},
+         "surfaces": {"hard": {"roughness_C_ft": 1.4e-5}}, "runs": [{"start_s": 0.0, "end_s": 29.99, "speed_mph": 30.0}]}
+    ms = import_recording(rec, _map_file(tmp_path, m), tmp_path / "set")
+    assert ms.vehicle_name == "half_car_seat" and (tmp_path / "set" / "vehicle.json").is_file()
+    assert np.max(np.abs(ms.runs[0].data.channels["seat"] + seat)) <= 1e-9 * 0.05      # z down: sign changed
+    with pytest.raises(RecordingError, match=r"half_car_seat has no channel 'wheel'.*bounce, pitch, seat"):
+        m["channels"]["wheel"] = {"source": "seat_az", "unit": "g"}
+        import_recording(rec, _map_file(tmp_path, m), tmp_path / "set2")
+
+
+def test_csv_text_nan_is_a_recording_error_naming_row_and_column(tmp_path):
+    t = np.arange(100) / 100.0
+    rec = _write_csv(tmp_path / "one.csv", t, {"a": np.sin(t)})
+    lines = rec.read_text().splitlines()
+    lines[10] = lines[10].split(",")[0] + ",nan,7"
+    rec.write_text("\n".join(lines) + "\n")
+    m = _one_channel_mapping()
+    with pytest.raises(RecordingError, match=r"one.csv, row 11, column a"):
+        import_recording(rec, m, tmp_path / "set")
+
+
 def test_csv_nan_cell_and_blank_cells(native, tmp_path):
     t, chans = _channels(native)
     rec = _write_csv(tmp_path / "drive.csv", t, chans)

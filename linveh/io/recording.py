@@ -407,9 +407,9 @@ def _read_csv(path, sources, label, time_name):
     if time_name is None:
         raise RecordingError("a CSV recording needs its time column: give [recording] time", label,
                              key="recording.time")
-    header_line = read_text(path, label=label).splitlines()[0] if path.stat().st_size else ""
     import csv
-    header = next(csv.reader([header_line]), [])
+    with open(path, encoding="utf-8-sig", errors="replace", newline="") as fh:
+        header = next(csv.reader([fh.readline()]), [])
     for key, name in [("recording.time", time_name), *((_src_key(k), n) for k, n in sources.items())]:
         if name not in header:
             raise _missing(name, header, label, key)
@@ -802,6 +802,17 @@ def import_recording(path, mapping, set_dir, force=False, say=None) -> Measureme
     linveh.outputs.OutputPathError, linveh.outputs.OwnershipError
         ``set_dir`` cannot be written, or holds files linveh did not write.
     """
+    try:
+        return _import(path, mapping, set_dir, force, say)
+    except RecordingError:
+        raise
+    except MeasurementError as exc:       # the strict CSV reader's and the profile loader's: same place
+        if isinstance(exc.row, str):      # a location in a mapping or manifest: the column is a key
+            raise RecordingError(exc.detail, exc.file, exc.row, key=exc.column) from None
+        raise RecordingError(exc.detail, exc.file, exc.row, exc.column) from None
+
+
+def _import(path, mapping, set_dir, force, say):
     from linveh.io.manifest import load_measurements
     from linveh.vehicles import get_vehicle
     m, base, mlabel = read_mapping(mapping)
