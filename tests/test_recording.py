@@ -492,6 +492,37 @@ def test_csv_text_nan_is_a_recording_error_naming_row_and_column(tmp_path):
         import_recording(rec, m, tmp_path / "set")
 
 
+def test_mapping_file_errors(tmp_path):
+    rec, m = _csv_bounce(tmp_path)
+    bad = tmp_path / "bad.toml"
+    bad.write_text("vehicle = trailer\n")                    # a bare word: not TOML
+    with pytest.raises(RecordingError, match=r"bad.toml: not TOML"):
+        import_recording(rec, bad, tmp_path / "set")
+    m["surfaces"]["soft"] = {"roughness_C_ft": 2.32e-4}
+    with pytest.raises(RecordingError, match=r"key 'runs\[0\].surface'.*which surface\? the mapping has hard, soft"):
+        import_recording(rec, m, tmp_path / "set")
+    m["runs"][0]["surface"] = "gravel"
+    with pytest.raises(RecordingError, match=r"unknown surface 'gravel'"):
+        import_recording(rec, m, tmp_path / "set")
+    del m["runs"]
+    with pytest.raises(RecordingError, match=r"key 'runs'.*no runs: give \[\[runs\]\] windows or a \[speed\] channel"):
+        import_recording(rec, m, tmp_path / "set")
+    assert not (tmp_path / "set").exists()
+
+
+def test_manifest_provenance_must_be_an_object(native, tmp_path):
+    from linveh.io import MeasurementError
+    t, chans = _channels(native)
+    rec = _write_mdf(tmp_path / "drive.mf4", t, chans)
+    import_recording(rec, _mapping(), tmp_path / "set")
+    mf = tmp_path / "set" / "manifest.json"
+    man = json.loads(mf.read_text())
+    man["provenance"] = "from somewhere"
+    mf.write_text(json.dumps(man))
+    with pytest.raises(MeasurementError, match=r"key 'provenance'.*expected an object"):
+        load_measurements(tmp_path / "set")
+
+
 def test_csv_nan_cell_and_blank_cells(native, tmp_path):
     t, chans = _channels(native)
     rec = _write_csv(tmp_path / "drive.csv", t, chans)
