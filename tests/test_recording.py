@@ -523,6 +523,18 @@ def test_manifest_provenance_must_be_an_object(native, tmp_path):
         load_measurements(tmp_path / "set")
 
 
+def test_a_set_beyond_the_formats_limits_is_refused_and_not_left_behind(tmp_path):
+    """A unit slip (mm/s^2 recorded, m/s^2 mapped): 2000 g is beyond a ride accelerometer (the set format's
+    limit of 100 g): refused naming the channel, the time and the unit key; nothing is written."""
+    t = np.arange(2000) / 100.0
+    rec = _write_csv(tmp_path / "one.csv", t, {"a": 2000.0 * 9.80665 * np.sin(2 * np.pi * 3.0 * t)})
+    m = _one_channel_mapping()
+    m["channels"]["bounce"]["unit"] = "m/s^2"
+    with pytest.raises(RecordingError, match=r"key 'channels.bounce.unit'.*'a' as bounce: 374.761 g at t = 0.01 s is outside -100.0 to 100.0 g.*check its unit"):
+        import_recording(rec, m, tmp_path / "set")
+    assert not (tmp_path / "set").exists()
+
+
 def test_csv_nan_cell_and_blank_cells(native, tmp_path):
     t, chans = _channels(native)
     rec = _write_csv(tmp_path / "drive.csv", t, chans)

@@ -872,6 +872,15 @@ def _import(path, mapping, set_dir, force, say):
         sigs[name].x = xs[name]
     data = _convert(m, v, struct, sigs, mlabel)
     data = {c: data[c] for c in v.channels if c in data}
+    for c, x in data.items():                # the set format's ranges, named in the recording's terms
+        lim = LIMITS["acceleration_" + v.channel_units[c]]
+        out = np.flatnonzero((x < lim.lo) | (x > lim.hi))
+        if out.size:
+            i = int(out[0])
+            raise RecordingError(f"channel {m['channels'][c]['source']!r} as {c}: {x[i]:.6g} {v.channel_units[c]} at "
+                                 f"t = {fmt(float(t[i]))} s is outside {fmt(lim.lo)} to {fmt(lim.hi)} "
+                                 f"{v.channel_units[c]} ({lim.reason}); check its unit", mlabel,
+                                 key=f"channels.{c}.unit")
     runs, windows = _runs(m, t, data, speed_mph, mlabel)
     provenance = {
         "written_by": TOOL,
@@ -894,7 +903,9 @@ def _import(path, mapping, set_dir, force, say):
         load_measurements(staging)            # the set reads back, within the format's limits
     except MeasurementError as exc:
         folder.abort()
-        raise RecordingError(f"the imported set does not pass the set format: {exc}", label) from None
+        where = str(exc).replace(str(staging), str(set_dir))         # name the set's file, not the staging copy
+        raise RecordingError(f"the imported set does not pass the set format ({where}); check the mapping's "
+                             f"units and channels", label) from None
     except BaseException:
         folder.abort()
         raise
