@@ -900,7 +900,7 @@ def _import(path, mapping, set_dir, force, say):
     staging = folder.stage()
     try:
         save_measurements(mset, staging)
-        load_measurements(staging)            # the set reads back, within the format's limits
+        back = load_measurements(staging)     # the set reads back, within the format's limits
     except MeasurementError as exc:
         folder.abort()
         where = str(exc).replace(str(staging), str(set_dir))         # name the set's file, not the staging copy
@@ -910,4 +910,5 @@ def _import(path, mapping, set_dir, force, say):
         folder.abort()
         raise
     folder.commit(info={"source": path.name, "sha256": provenance["source"]["sha256"]})
-    return load_measurements(set_dir)
+    back.path = Path(set_dir)                 # the same files, moved into place
+    return back
