@@ -1,14 +1,19 @@
-"""From a test-drive recording (ASAM MDF 4) on a measured road to a diagnosis.
+"""From a test-drive recording (ASAM MDF 4) on an OpenCRG road to a diagnosis.
 
-1. A "test drive" is made with the truth generator (:mod:`linveh.workbench.synthetic`, time domain):
-   the seed's trailer, whose tire has a hidden 8 in footprint (tire envelopment), drives twice over
-   the seed's surveyed hard-course trace, at 3 and 6 mph, stopping in between. The DAQ file is
-   written as a DAQ would: an MDF 4 file with its own channel names, SI units, the body
-   accelerometer 60 in ahead of the c.g. and z down (SAE J670), pitch in deg/s², speed in km/h.
-2. A mapping (TOML) says which channel is which, and on which road; ``linveh.io.import_recording``
+1. The road: the shipped OpenCRG survey of the Stuttgart-Untertürkheim Belgian block
+   (:func:`linveh.terrain.belgian_block`, 10 m; Apache-2.0, see ``linveh/data/opencrg/NOTICE``),
+   tiled 12 times (periodic extension, :meth:`RoadSurface.profile` ``repeat``) into a 120 m course
+   and written as an OpenCRG file (:func:`linveh.terrain.write_crg`), its tracks at -0.79, 0 and
+   +0.79 m.
+2. A "test drive" is made with the truth generator (:mod:`linveh.workbench.synthetic`, time domain):
+   the seed's trailer, whose tire has a hidden 8 in footprint (tire envelopment), drives the course's
+   centre track at 3 and 6 mph, stopping in between. The DAQ file is written as a DAQ would: an MDF 4
+   file with its own channel names, SI units, the body accelerometer 60 in ahead of the c.g. and z
+   down (SAE J670), pitch in deg/s², speed in km/h.
+3. A mapping (TOML) says which channel is which, and on which road; ``linveh.io.import_recording``
    (the CLI's ``linveh import drive.mf4 --map map.toml --into set``) finds the constant-speed runs
    from the speed channel and writes the measurement set with the file's SHA-256 and the mapping.
-3. ``linveh.diagnose`` reads the set and names the footprint.
+4. ``linveh.diagnose`` reads the set and names the footprint.
 
 Run: ``python examples/import_recording.py [OUT]`` (default ``./out``; the files go to OUT/).
 """
@@ -46,8 +51,9 @@ source = "AccZ_axle"
 unit = "m/s^2"
 axis = "ISO 8855"
 
-[surfaces.course]                  # the road the drive was made on
-profile_csv = "course.csv"
+[surfaces.course]                  # the road the drive was made on (OpenCRG)
+crg = "belgian_block_x12.crg"
+crg_offset_m = 0.0                 # the trailer's centreline on the file's reference line
 
 [speed]                            # constant-speed runs: speed within 0.2 mph for 20 s or more
 source = "v_vehicle"
@@ -60,8 +66,8 @@ min_duration_s = 20.0
 def drive(out: Path, road):
     """Write the recording (MDF 4) of a drive over ``road``: 3 mph, stop, 6 mph."""
     from asammdf import MDF, Signal
-    runs = [{"kind": "ride", "surface": "course", "speed_mph": 3.0, "duration_s": 78.0},
-            {"kind": "ride", "surface": "course", "speed_mph": 6.0, "duration_s": 37.0}]
+    runs = [{"kind": "ride", "surface": "course", "speed_mph": 3.0, "duration_s": 40.0},
+            {"kind": "ride", "surface": "course", "speed_mph": 6.0, "duration_s": 25.0}]
     truth = make_set("trailer", "tire_envelopment", {"length_in": 8.0}, runs=runs,
                      surfaces={"course": {"profile": road}}, seed=20)
     parts = {"bounce": [], "pitch": [], "wheel": [], "speed": []}
@@ -88,9 +94,12 @@ def main(out="out"):
     t_start = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    road = terrain.seed_profile("hard", "center")        # surveyed trace, 400 ft at 5 in
-    (out / "course.csv").write_text("x_ft,z_ft\n" + "".join(f"{float(a)!r},{float(b)!r}\n"
-                                                            for a, b in zip(road.x_ft, road.z_ft)))
+    bb = terrain.belgian_block()                          # 10 m x 3.4 m, 1 cm grid
+    offsets = (-0.79, 0.0, 0.79)
+    tracks = [bb.profile(v, along="reference", repeat=12) for v in offsets]   # 120 m, on one grid
+    terrain.write_crg(tracks, out / "belgian_block_x12.crg", v_m=offsets, overwrite=True,
+                      comments=["belgian_block.crg (OpenCRG, Apache-2.0) tracks tiled 12 times by linveh"])
+    road = terrain.read_crg(out / "belgian_block_x12.crg").profiles("trailer")   # the track the trailer sees
     rec = drive(out, road)
     (out / "map.toml").write_text(MAPPING)
     t0 = time.perf_counter()

@@ -16,6 +16,8 @@ import csv
 import hashlib
 import json
 import math
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -316,6 +318,40 @@ def test_profile_surface_is_copied_into_the_set(native, tmp_path):
     assert (tmp_path / "set" / s.profile_csv).is_file()
 
 
+_OPENCRG = Path(__file__).resolve().parent / "data" / "opencrg"
+
+
+def test_crg_surface_is_copied_into_the_set(native, tmp_path):
+    """A CRG road beside the mapping: the set's surface is that file (copied), its track the one the
+    trailer's centreline sees at crg_offset_m."""
+    from linveh.terrain import read_crg
+    shutil.copy(_OPENCRG / "handmade_straight.crg", tmp_path / "road.crg")
+    t, chans = _channels(native)
+    rec = _write_mdf(tmp_path / "drive.mf4", t, chans)
+    m = _mapping(surfaces={"road": {"crg": "road.crg", "crg_offset_m": 0.5}})
+    ms = import_recording(rec, _map_file(tmp_path, m), tmp_path / "set")
+    s = ms.surfaces["road"]
+    assert s.crg == "road.crg" and s.crg_offset_m == 0.5
+    assert (tmp_path / "set" / "road.crg").is_file()
+    ref = read_crg(tmp_path / "road.crg").profiles("trailer", offset_m=0.5)
+    assert np.allclose(s.profile.z_ft, ref.z_ft, rtol=1e-12, atol=1e-15)
+    assert ms.provenance["mapping"]["surfaces"]["road"] == {"crg": "road.crg", "crg_offset_m": 0.5}
+
+
+def test_damaged_crg_is_refused_and_nothing_written(native, tmp_path):
+    shutil.copy(_OPENCRG / "belgian_block_damaged.crg", tmp_path / "road.crg")
+    t, chans = _channels(native)
+    rec = _write_mdf(tmp_path / "drive.mf4", t, chans)
+    m = _mapping(surfaces={"road": {"crg": "road.crg"}})
+    with pytest.raises(RecordingError, match=r"road.crg.*cut"):
+        import_recording(rec, _map_file(tmp_path, m), tmp_path / "set")
+    assert not (tmp_path / "set").exists()
+    m = _mapping(surfaces={"road": {"crg": "road.crg", "profile_csv": "road.csv"}})
+    with pytest.raises(RecordingError, match=r"exactly one of roughness_C_ft, profile_csv or crg, got profile_csv "
+                                             r"and crg"):
+        import_recording(rec, m, tmp_path / "set")
+
+
 # ----------------------------------------------------------------------------- bad input
 def _set(path, value):
     """A spoil that sets one mapping key (``path``: keys from the top)."""
@@ -370,6 +406,7 @@ def _bad_cases():
 
 @pytest.mark.parametrize("name,spoil,pattern", _bad_cases(), ids=[c[0] for c in _bad_cases()])
 def test_bad_input_is_one_named_error_and_nothing_is_written(native, tmp_path, name, spoil, pattern):
+    del name                                             # the case's id
     t, chans = _channels(native)
     t, chans, m = spoil(t, dict(chans), _mapping())
     rec = _write_mdf(tmp_path / "drive.mf4", t, chans)
@@ -463,8 +500,6 @@ def test_no_constant_speed_stretch_is_named(native, tmp_path):
 
 def test_a_vehicle_description_in_the_mapping(tmp_path):
     """A user's vehicle (a description file beside the mapping): its channels, its description in the set."""
-    import shutil
-    from pathlib import Path
     src = Path(__file__).resolve().parents[1] / "examples" / "vehicles" / "half_car_seat.toml"
     shutil.copy(src, tmp_path / "car.toml")
     t = np.arange(3000) / 100.0
@@ -619,7 +654,7 @@ def test_diagnosis_of_a_csv_recording_finds_the_hidden_cause(native, native_diag
 
 
 @pytest.mark.slow
-def test_diagnosis_of_a_300_hz_recording_resampled_to_100_hz(native, native_diagnosis, tmp_path):
+def test_diagnosis_of_a_300_hz_recording_resampled_to_100_hz(native_diagnosis, tmp_path):
     """The same truth recorded at 300 Hz (make_set's own rate, no decimation) and resampled by the import
     to 100 Hz: the same hypothesis, its value within 5 % of the native 100 Hz set's and 10 % of the truth
     (the noise of the two records differs: it is drawn per sample)."""

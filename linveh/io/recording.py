@@ -40,7 +40,10 @@ The mapping file (TOML)
     [surfaces.hard]                  # one or more surfaces: exactly one of
     roughness_C_ft = 1.4e-5          #   the seed's roughness C (ft), or
     # profile_csv = "road.csv"       #   a profile in the set format (x_ft + the vehicle's profile
-                                     #   columns), relative to this file; copied into the set
+                                     #   columns), relative to this file; copied into the set, or
+    # crg = "road.crg"               #   an ASAM OpenCRG road (linveh.terrain.read_crg), relative to this
+    # crg_offset_m = 0.0             #   file, the vehicle's centreline this far left of its reference
+                                     #   line (m, default 0); copied into the set as <surface>.crg
 
     [speed]                          # optional: the speed channel
     source = "v_x"
@@ -96,10 +99,11 @@ a folder linveh did not write is refused unless ``force``, and the new set is re
 
 from __future__ import annotations
 
+import csv
 import difflib
 import gc
-import json
 import math
+import re
 import sys
 from fractions import Fraction
 from pathlib import Path
@@ -110,7 +114,7 @@ from linveh._validate import fmt
 from linveh.outputs import OwnedFolder, sha256_file
 from linveh.units import G_IN_S2
 
-from .csvread import HEADER_ROW, MeasurementError, read_table, read_text
+from .csvread import MeasurementError, read_table, read_text
 from .manifest import LIMITS, MeasurementSet, RideData, Run, Surface, _Files, _load_profile, set_vehicle
 from .writer import _safe_name, save_measurements
 
@@ -135,7 +139,7 @@ _MPH_M_S = 0.44704
 _TOP = {"vehicle", "recording", "channels", "surfaces", "speed", "runs", "notes"}
 _RECORDING = {"time", "time_unit", "rate_hz", "resample_mixed_rates"}
 _CHANNEL = {"source", "unit", "axis", "sign", "position_in", "position_m"}
-_SURFACE = {"roughness_C_ft", "profile_csv", "notes"}
+_SURFACE = {"roughness_C_ft", "profile_csv", "crg", "crg_offset_m", "notes"}
 _SPEED = {"source", "unit", "tolerance_mph", "min_duration_s", "surface"}
 _RUN = {"id", "start_s", "end_s", "surface", "speed_mph", "notes"}
 
@@ -158,7 +162,6 @@ def _ureg():
 
 def _quantity(unit, file, key):
     """pint Quantity of 1 ``unit`` (``g`` alone is standard gravity)."""
-    import re
     if not isinstance(unit, str) or not unit.strip():
         raise RecordingError(f"{unit!r}: expected a unit (text such as 'm/s^2', 'g', 'deg/s^2')", file, key=key)
     text = re.sub(r"(?<![A-Za-z_])g(?![A-Za-z_0-9])", "standard_gravity", unit.strip())
@@ -237,7 +240,7 @@ def read_mapping(mapping):
     RecordingError
         Not TOML, an unknown or missing key, a value of the wrong type.
     """
-    import tomllib
+    import tomllib      # stdlib from Python 3.11: imported here so that linveh still imports on 3.10
     if isinstance(mapping, dict):
         m, base, label = mapping, Path.cwd(), "mapping"
     else:
@@ -249,7 +252,7 @@ def read_mapping(mapping):
             raise RecordingError(exc.detail, label) from None
         try:
             m = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
+        except (tomllib.TOMLDecodeError, ValueError) as exc:   # ValueError: integers beyond Python's digit limit
             raise RecordingError(f"not TOML ({exc})", label) from None
         base = p.parent
     _check_keys(m, _TOP, ("vehicle", "channels", "surfaces"), label, "")
@@ -281,9 +284,12 @@ def read_mapping(mapping):
     for name, s in m["surfaces"].items():
         where = f"surfaces.{name}"
         _check_keys(s, _SURFACE, (), label, where)
-        if ("roughness_C_ft" in s) == ("profile_csv" in s):
-            raise RecordingError("a surface needs exactly one of roughness_C_ft or profile_csv", label,
-                                 key=where)
+        given = [k for k in ("roughness_C_ft", "profile_csv", "crg") if k in s]
+        if len(given) != 1:
+            raise RecordingError(f"a surface needs exactly one of roughness_C_ft, profile_csv or crg, got "
+                                 f"{' and '.join(given) or 'none'}", label, key=where)
+        if "crg_offset_m" in s and "crg" not in s:
+            raise RecordingError("applies to a crg surface only", label, key=f"{where}.crg_offset_m")
     rec = m.get("recording", {})
     _check_keys(rec, _RECORDING, (), label, "recording")
     if "speed" in m:
@@ -343,7 +349,7 @@ def _need(module, extra, file):
                              f"pip install 'linveh[{extra}]'", file) from None
 
 
-def _read_mdf(path, sources, label, time_key):
+def _read_mdf(path, sources, label):
     asammdf = _need("asammdf", "mdf", label)
     hook = sys.unraisablehook
     sys.unraisablehook = lambda _u: None     # asammdf's destructor of a half-opened file complains on stderr
@@ -380,7 +386,7 @@ def _read_mdf(path, sources, label, time_key):
     return out, fmt_name
 
 
-def _table(names, columns, sources, label, time_key, time_name, fmt_name):
+def _table(names, columns, sources, label, time_name, fmt_name):
     if time_name is None:
         raise RecordingError(f"a {fmt_name} recording needs its time column: give [recording] time", label,
                              key="recording.time")
@@ -407,7 +413,6 @@ def _read_csv(path, sources, label, time_name):
     if time_name is None:
         raise RecordingError("a CSV recording needs its time column: give [recording] time", label,
                              key="recording.time")
-    import csv
     with open(path, encoding="utf-8-sig", errors="replace", newline="") as fh:
         header = next(csv.reader([fh.readline()]), [])
     for key, name in [("recording.time", time_name), *((_src_key(k), n) for k, n in sources.items())]:
@@ -430,7 +435,7 @@ def _read_hdf5(path, sources, label, time_name):
     with f:
         names = []
         f.visit(lambda n: names.append(n) if isinstance(f[n], h5py.Dataset) else None)
-        return _table(names, lambda n: f[n][()], sources, label, None, time_name, "HDF5")
+        return _table(names, lambda n: f[n][()], sources, label, time_name, "HDF5")
 
 
 def _read_parquet(path, sources, label, time_name):
@@ -441,8 +446,7 @@ def _read_parquet(path, sources, label, time_name):
     except Exception as exc:
         raise RecordingError(f"damaged or not a Parquet file ({type(exc).__name__}: {str(exc)[:120]})",
                              label) from None
-    return _table(tab.column_names, lambda n: tab.column(n).to_numpy(), sources, label, None, time_name,
-                  "Parquet")
+    return _table(tab.column_names, lambda n: tab.column(n).to_numpy(), sources, label, time_name, "Parquet")
 
 
 # ----------------------------------------------------------------------------- time and samples
@@ -645,7 +649,7 @@ def pos_text(ch):
 
 
 # ----------------------------------------------------------------------------- windows
-def _speed_windows(t, v_mph, tol, min_dur, label):
+def _speed_windows(t, v_mph, tol, min_dur):
     """[(i0, i1)] of the maximal stretches (grown from their start) whose speed spread is <= tol."""
     out = []
     n = v_mph.size
@@ -714,7 +718,7 @@ def _runs(m, t, data, speed_mph, label):
                                 notes=r.get("notes")))
     else:
         min_dur = _num(sp, "min_duration_s", label, "speed") if "min_duration_s" in sp else 10.0
-        found = _speed_windows(t, speed_mph, tol, min_dur, label)
+        found = _speed_windows(t, speed_mph, tol, min_dur)
         if not found:
             raise RecordingError(f"no constant-speed stretch of at least {fmt(min_dur)} s (speed spread <= "
                                  f"{fmt(tol)} mph, speed >= {fmt(MIN_SPEED_MPH)} mph) in the recording; {span}, "
@@ -752,11 +756,23 @@ def _surfaces(m, base, vehicle, label):
             C = _num(s, "roughness_C_ft", label, where)
             LIMITS["roughness_C_ft"].check(C, fmt(C), label, where, "roughness_C_ft")
             out[name] = Surface(name, C_ft=C, notes=s.get("notes"))
-        else:
+        elif "profile_csv" in s:
             fname = _text(s, "profile_csv", label, where)
             prof = _load_profile(_Files(base), fname, vehicle, name, label, where)
             out[name] = Surface(name, profile=prof, profile_csv=f"profile_{_safe_name(name)}.csv",
                                 notes=s.get("notes"))
+        else:
+            from linveh.terrain.crg import read_crg
+            fname = _text(s, "crg", label, where)
+            fpath, flabel = _Files(base).resolve(fname, label, where, f"{where}.crg")
+            road = read_crg(fpath, label=flabel)                  # CrgError names the file, line and key
+            off = _num(s, "crg_offset_m", label, where, positive=False) if "crg_offset_m" in s else 0.0
+            LIMITS["crg_offset_m"].check(off, fmt(off), label, where, key="crg_offset_m")
+            try:
+                out[name] = Surface.from_crg(name, road, vehicle, offset_m=off, crg=f"{_safe_name(name)}.crg",
+                                             notes=s.get("notes"))
+            except ValueError as exc:         # an offset that puts a track off the surveyed width
+                raise RecordingError(str(exc), label, where, key="crg_offset_m") from None
     return out
 
 
@@ -849,7 +865,7 @@ def _import(path, mapping, set_dir, force, say):
         sources["speed"] = _text(m["speed"], "source", mlabel, "speed")
     time_name = rec.get("time")
     if fmt_kind == "mdf":
-        sigs, fmt_name = _read_mdf(path, sources, label, time_name)
+        sigs, fmt_name = _read_mdf(path, sources, label)
     elif fmt_kind == "csv":
         sigs, _ = _read_csv(path, sources, label, time_name)
         fmt_name = "CSV"
