@@ -25,7 +25,8 @@ from .manifest import (CHANNEL_COLUMN, CHANNEL_UNITS, KINDS, SHAKE_INPUTS, VEHIC
                        MeasurementSet, PsdData, RideData, RmsData, Run, Surface, load_measurements)
 
 # start-up: the writers are imported on first use (PEP 562); reading a profile or a set does not need them
-_LAZY = {"save_measurements": "writer", "RunExistsError": "runs", "save_run": "runs", "write_time_history": "runs"}
+_LAZY = {"save_measurements": "writer", "RunExistsError": "runs", "save_run": "runs", "write_time_history": "runs",
+         "RecordingError": "recording", "import_recording": "recording"}
 
 
 def __getattr__(name):
@@ -36,6 +37,7 @@ def __getattr__(name):
     return value
 
 __all__ = ["load_measurements", "save_measurements", "save_run", "write_time_history", "RunExistsError",
+           "import_recording", "RecordingError",
            "seed_measurements", "MeasurementSet", "Surface",
            "Run", "RideData", "PsdData", "RmsData", "MeasurementError", "VEHICLE_CHANNELS",
            "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "UNIFORM_RTOL", "SEED_SET_DIR",
