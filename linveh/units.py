@@ -140,7 +140,7 @@ def _import_pint():
     return pint
 
 
-def _registry():
+def pint_registry():
     """The one pint registry of this process, with linveh's g (built on first use: ~0.6 s)."""
     global _REGISTRY
     if _REGISTRY is None:
@@ -188,7 +188,7 @@ def to_internal(unit, use_pint=False):
                         f"as powers, * / ^ and parentheses, e.g. \"N*s/m\")")
     if "**" in text:
         text = text.replace("**", "^")
-    reg = _registry()
+    reg = pint_registry()
     src = _WORD_RE.sub(lambda m: _WORDS.get(m.group(0), m.group(0)), text)
     try:
         u = reg.parse_units(src)
@@ -227,7 +227,7 @@ def is_angle(unit) -> bool:
         return True
     if not text or text == "1" or text.replace(" ", "") in _INTERNAL:
         return False
-    reg = _registry()
+    reg = pint_registry()
     src = _WORD_RE.sub(lambda m: _WORDS.get(m.group(0), m.group(0)), text.replace("**", "^"))
     root = reg.get_root_units(reg.parse_units(src))[1]
     names = {n for n, _ in reg.Quantity(1.0, root).unit_items()}

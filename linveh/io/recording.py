@@ -113,7 +113,7 @@ import numpy as np
 from linveh._validate import fmt
 from linveh.comfort import _pitch_sign as _comfort_pitch_sign, point_structure
 from linveh.outputs import OwnedFolder, sha256_file
-from linveh.units import G_IN_S2
+from linveh.units import G_IN_S2, pint_registry
 from linveh.vehicles import get_vehicle
 
 from .csvread import MeasurementError, read_table, read_text
@@ -151,15 +151,9 @@ class RecordingError(MeasurementError):
 
 
 # ----------------------------------------------------------------------------- units (pint, lazily)
-_UREG = None
-
-
 def _ureg():
-    global _UREG
-    if _UREG is None:
-        import pint            # lazily: a core dependency, but only the importer and descriptions need it
-        _UREG = pint.UnitRegistry()
-    return _UREG
+    """linveh's one pint registry (:func:`linveh.units.pint_registry`: built on first use, without dask)."""
+    return pint_registry()
 
 
 def _quantity(unit, file, key):
