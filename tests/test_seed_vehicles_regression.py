@@ -6,9 +6,19 @@ last version whose truck and trailer were hand-written Python (``linveh.models._
 (issue 14). The same function (:func:`numbers`) computes them now: modal tables, static tire loads,
 ``predict_rms`` over roughness, speed and coherence (the Table D-5 method), nonlinear simulations on
 rigid ground and on the seed soil, shake tests (frequency response and simulation with friction), and
-the seed's Table C-1 diagnosis. Everything but the diagnosis must be equal bit for bit (JSON keeps
-every float exactly); the diagnosis to 1e-9 relative (its warm starts are per diagnosis since the
-same change, which moves the last digits of a parameter pinned at a bound).
+the seed's Table C-1 diagnosis. No comparison is bit for bit (another CPU or BLAS kernel moves the last
+digits: measured on one machine with OpenBLAS's SkylakeX, Haswell and Sandybridge kernels, at most 3e-14
+relative for the direct linear algebra and 2e-10 for the event-driven simulations); each group has the
+tolerance of the method that computes it (:data:`RTOL`):
+
+* direct linear algebra (modal tables, static loads, ``predict_rms``, the frequency-response shake test):
+  1e-12 relative;
+* the piecewise-affine simulations (``simulate`` on rigid ground and soil, the simulated shake test with
+  friction): 1e-6 relative, the simulator's stated accuracy (``linveh.nonlinear.core``: event times rounded
+  to dt/256, RMS and peaks within 1e-4 % of a tight reference);
+* the diagnosis (an iterative fit): 1e-9 relative, as before (its warm starts are per diagnosis since c7c6d1b,
+  which moves the last digits of a parameter pinned at a bound). What is not a float (mode names, the
+  selected effects, the verdict) must be equal.
 
 Regenerate only from a version whose numbers are trusted:
 ``python tests/test_seed_vehicles_regression.py > tests/data/seed_vehicles_<commit>.json``.
@@ -68,20 +78,45 @@ def golden():
     return json.loads(GOLDEN.read_text())
 
 
-def test_seed_vehicles_numbers_unchanged_bit_for_bit(golden):
-    now = json.loads(json.dumps(numbers()))            # the same float -> text -> float trip as the file
-    for key in sorted(k for k in golden if not k.startswith("tableC1_")):
-        assert now[key] == golden[key], f"{key}: {now[key]} != {golden[key]} (c7c6d1b)"
+#: Relative tolerance of each group of numbers (key prefix), by the method that computes it (module docstring).
+RTOL = {"modes_": 1e-12, "static_": 1e-12, "predict_": 1e-12, "shake_truck_frequency": 1e-12,
+        "shake_trailer_frequency": 1e-12, "sim_": 1e-6, "shake_truck_simulate": 1e-6,
+        "shake_trailer_simulate": 1e-6, "tableC1_": 1e-9}
+
+
+def _rtol(key):
+    return next(v for k, v in RTOL.items() if key.startswith(k))
 
 
 def _close(a, b, rel):
+    """``a`` and ``b`` (nested lists/dicts of numbers and strings) equal, floats within ``rel`` (relative)."""
     if isinstance(a, dict):
-        return a.keys() == b.keys() and all(_close(a[k], b[k], rel) for k in a)
+        return isinstance(b, dict) and a.keys() == b.keys() and all(_close(a[k], b[k], rel) for k in a)
     if isinstance(a, list):
-        return len(a) == len(b) and all(_close(x, y, rel) for x, y in zip(a, b))
-    if isinstance(a, float):
+        return isinstance(b, list) and len(a) == len(b) and all(_close(x, y, rel) for x, y in zip(a, b))
+    if isinstance(a, float) and not isinstance(b, bool) and isinstance(b, (int, float)):
         return math.isclose(a, b, rel_tol=rel, abs_tol=1e-12)
     return a == b
+
+
+def test_seed_vehicles_numbers_unchanged_within_method_tolerance(golden):
+    now = json.loads(json.dumps(numbers()))            # tuples as lists, like the file
+    keys = sorted(k for k in golden if not k.startswith("tableC1_"))
+    assert set(keys) == set(now), "the compared numbers changed: regenerate the golden file"
+    for key in keys:
+        assert _close(now[key], golden[key], _rtol(key)), \
+            f"{key} (rtol {_rtol(key)}): {now[key]} != {golden[key]} (c7c6d1b)"
+
+
+def test_tolerance_comparison_catches_a_real_change(golden):
+    """The comparison is not vacuous: a change of 10 rtol in one number, or a renamed mode, fails it."""
+    key = "modes_trailer"
+    moved = json.loads(json.dumps(golden[key]))
+    moved[0][2] *= 1 + 10 * _rtol(key)
+    assert _close(golden[key], golden[key], _rtol(key)) and not _close(moved, golden[key], _rtol(key))
+    renamed = json.loads(json.dumps(golden[key]))
+    renamed[0][0] = "bounce"
+    assert not _close(renamed, golden[key], _rtol(key))
 
 
 @pytest.mark.slow
@@ -89,7 +124,7 @@ def test_seed_table_c1_diagnosis_unchanged(golden):
     now = numbers(diagnosis=True)
     for veh in ("trailer", "truck"):
         key = f"tableC1_{veh}"
-        assert _close(now[key], golden[key], 1e-9), f"{key}: now {now[key]}\nc7c6d1b {golden[key]}"
+        assert _close(now[key], golden[key], _rtol(key)), f"{key}: now {now[key]}\nc7c6d1b {golden[key]}"
 
 
 if __name__ == "__main__":

@@ -10,34 +10,42 @@ objects (written as CSV and rendered as Markdown) and :class:`Figure` objects
 from __future__ import annotations
 
 import csv
-import math
+import numbers
 import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
+from linveh.numfmt import column_resolution, format_number, num
 from linveh.outputs import PNG_METADATA
 
-__all__ = ["Table", "Figure", "Section", "Part", "Context", "ratio", "fmt", "PNG_METADATA"]
+__all__ = ["Table", "Figure", "Section", "Part", "Context", "ratio", "fmt", "num", "PNG_METADATA"]
 
 
-def fmt(x, digits=4):
-    """Format a cell: floats with ``digits`` significant digits, None as ``—``."""
+def fmt(x, digits=4, resolution=0.0):
+    """Text of a cell: numbers with ``digits`` significant digits through
+    :func:`linveh.numfmt.format_number` (``|x| < resolution`` and negative zero as ``0``), None as ``—``,
+    booleans as yes/no, ints exactly, other values by ``str``."""
     if x is None:
         return "—"
-    if isinstance(x, bool):
+    if isinstance(x, (bool, np.bool_)):
         return "yes" if x else "no"
-    if isinstance(x, (int,)) and not isinstance(x, bool):
-        return str(x)
-    if isinstance(x, float):
-        if math.isnan(x):
-            return "nan"
-        if x == 0:
-            return "0"
-        if abs(x) >= 1e5 or abs(x) < 1e-3:
-            return f"{x:.{digits - 1}e}"
-        return f"{x:.{digits}g}"
+    if isinstance(x, numbers.Integral):
+        return str(int(x))
+    if isinstance(x, numbers.Real):
+        return format_number(x, f".{digits}g", resolution)
     return str(x)
+
+
+#: Significant digits of a table's numbers in its CSV copy unless the table states others: more than
+#: the seed prints (2-4) and than every tolerance the report applies (>= 0.1 %) needs, and far fewer
+#: than the ~13 that survive another BLAS kernel.
+CSV_DIGITS = 6
+
+#: Significant digits in the Markdown rendering of a table (index.md).
+MD_DIGITS = 4
 
 
 def ratio(a, b):
@@ -63,6 +71,18 @@ class Table:
         Cells; numbers stay numbers (formatted on output).
     notes : str
         Markdown shown under the table (tolerances, disagreements and reasons).
+    digits : int or dict
+        Significant digits of the numbers in the CSV copy (default :data:`CSV_DIGITS`), or
+        ``{column: digits}`` for the columns that need another precision (the others keep the
+        default). The Markdown shows :data:`MD_DIGITS` (at most the CSV's).
+    resolution : float or dict, optional
+        Round-off floor: cells with ``|x| <`` it are written as ``0``. A float applies to every
+        column, ``{column: floor}`` to those columns; a column without one gets
+        :data:`linveh.numfmt.REL_NOISE` times its largest magnitude.
+
+    Every number goes through :func:`linveh.numfmt.format_number` (CSV and Markdown alike), so the
+    written table does not depend on the last bits of a float (another CPU or BLAS kernel): a result
+    is written with the digits it is known to, and round-off noise and negative zero as 0.
     """
 
     name: str
@@ -70,19 +90,47 @@ class Table:
     columns: list
     rows: list = field(default_factory=list)
     notes: str = ""
+    digits: object = None
+    resolution: object = None
 
     def add(self, *cells):
         if len(cells) != len(self.columns):
             raise ValueError(f"table {self.name}: row has {len(cells)} cells, expected {len(self.columns)}")
         self.rows.append(list(cells))
 
+    def _digits(self, col) -> int:
+        d = self.digits.get(col, CSV_DIGITS) if isinstance(self.digits, dict) else self.digits
+        return CSV_DIGITS if d is None else int(d)
+
+    def resolutions(self) -> list:
+        """The round-off floor of each column (list, in column order; see ``resolution``)."""
+        out = []
+        for i, col in enumerate(self.columns):
+            res = self.resolution.get(col) if isinstance(self.resolution, dict) else self.resolution
+            out.append(float(res) if res is not None else column_resolution(r[i] for r in self.rows))
+        return out
+
+    def cells(self, markdown=False) -> list:
+        """The rows as text, every number rounded through :func:`fmt`: the CSV's cells (the table's
+        ``digits``; None empty, booleans ``True``/``False``) or, with ``markdown``, the Markdown's
+        (:data:`MD_DIGITS`, capped at the column's; None ``—``, booleans yes/no)."""
+        res = self.resolutions()
+        d = [min(MD_DIGITS, self._digits(c)) if markdown else self._digits(c) for c in self.columns]
+
+        def cell(c, i):
+            if not markdown and (c is None or isinstance(c, (bool, np.bool_))):
+                return "" if c is None else str(bool(c))
+            return fmt(c, d[i], res[i])
+        return [[cell(c, i) for i, c in enumerate(r)] for r in self.rows]
+
     def write_csv(self, directory) -> Path:
+        """Write ``<name>.csv`` into ``directory`` (numbers with the table's ``digits``; empty cells for
+        None); returns its path."""
         path = Path(directory) / f"{self.name}.csv"
         with path.open("w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(self.columns)
-            for r in self.rows:
-                w.writerow(["" if c is None else (repr(c) if isinstance(c, float) else c) for c in r])
+            w.writerows(self.cells())
         return path
 
     def column(self, name):
@@ -99,7 +147,7 @@ class Table:
     def markdown(self) -> str:
         head = "| " + " | ".join(self.columns) + " |"
         sep = "|" + "|".join("---" for _ in self.columns) + "|"
-        body = ["| " + " | ".join(fmt(c) for c in r) + " |" for r in self.rows]
+        body = ["| " + " | ".join(r) + " |" for r in self.cells(markdown=True)]
         return "\n".join([head, sep, *body])
 
 

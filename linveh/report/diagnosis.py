@@ -26,7 +26,9 @@ import time
 
 import numpy as np
 
-from .core import Part, Section, Table
+from linveh.numfmt import REL_NOISE
+
+from .core import Part, Section, Table, num
 
 __all__ = ["build", "build_item", "work_items", "SYNTHETIC_CASES", "ITEM_TYPICAL_S"]
 
@@ -61,29 +63,40 @@ _SEED_SUSPECTS = {
 }
 
 
+def _fitted_text(r):
+    """A candidate's fitted parameters as ``name=value, ...``: 4 significant digits, and a value within
+    ``REL_NOISE`` of its bound range from 0 written as 0 (the optimizer leaves a parameter pinned at its
+    bound 0 at 1e-14..1e-11, a different number on another machine)."""
+    from linveh.workbench.fitting import specs_of       # the workbench is imported when the section builds
+    specs = specs_of(r.model, list(r.effects)) if r.model is not None else []
+    spans = [p.max - p.min for _, p, _ in specs] if len(specs) == len(r.params) else [0.0] * len(r.params)
+    return ", ".join(f"{k}={num(v, REL_NOISE * s if np.isfinite(s) else 0.0):.4g}"
+                     for (k, v), s in zip(r.params.items(), spans))
+
+
 def _ranking_table(name, title, d, notes=""):
     t = Table(name, title, ["rank", "effect", "params", "error_fit_dB", "error_heldout_dB", "score_dB",
                             "improvement", "identifiable", "not_revealed"], notes=notes)
     for i, r in enumerate(d.ranking, 1):
         bad = "; ".join(f"{p}: {v['reason']}" for p, v in r.identifiability.items() if not v["identifiable"])
-        t.add(i, r.effect, ", ".join(f"{k}={v:.4g}" for k, v in r.params.items()), r.error, r.heldout_error,
+        t.add(i, r.effect, _fitted_text(r), r.error, r.heldout_error,
               r.score, r.improvement, r.identifiable, bad or None)
     return t
 
 
 def _selection_text(d):
     lines = [" ".join(d.summary_sentences()) + " ",
-             f"Baseline discrepancy D = {d.baseline_error:.2f} dB ({d.n_cells} cells; {d.heldout_scheme}). "]
+             f"Baseline discrepancy D = {num(d.baseline_error):.2f} dB ({d.n_cells} cells; {d.heldout_scheme}). "]
     if d.selected:
-        lines.append(f"Selected: **{', '.join(d.selected)}**; final D = {d.final_error:.2f} dB in-sample, "
-                     f"{d.final_heldout_error:.2f} dB held-out "
-                     f"({1 - d.final_heldout_error / d.baseline_error:.0%} of the baseline discrepancy removed, "
+        lines.append(f"Selected: **{', '.join(d.selected)}**; final D = {num(d.final_error):.2f} dB in-sample, "
+                     f"{num(d.final_heldout_error):.2f} dB held-out "
+                     f"({num(1 - d.final_heldout_error / d.baseline_error):.0%} of the baseline discrepancy removed, "
                      f"{d.improvement_basis}).")
     else:
         lines.append("Nothing selected: no effect lowered the held-out score by the required margin.")
     for s in d.steps:
-        after = "n/a" if s["score_after"] is None else f"{s['score_after']:.2f}"
-        lines.append(f" Step {s['step']} ({s['action']} {s['candidate']}): {s['score_before']:.2f} → {after} dB, "
+        after = "n/a" if s["score_after"] is None else f"{num(s['score_after']):.2f}"
+        lines.append(f" Step {s['step']} ({s['action']} {s['candidate']}): {num(s['score_before']):.2f} → {after} dB, "
                      f"{'accepted' if s['accepted'] else 'rejected'} ({s['why']}).")
     return "".join(lines)
 
@@ -139,19 +152,19 @@ def _seed_part(ctx, veh) -> Part:
     sec.data["seconds"] = el
     ctx.timing(f"diagnosis_seed_{veh}", el)
     caveat = (f"the verdict tests {d.n_cells} RMS values against a stated RMS uncertainty of "
-              f"{d.rms_uncertainty_db:g} dB (nine numbers cannot estimate their own scatter); with so few "
+              f"{num(d.rms_uncertainty_db):g} dB (nine numbers cannot estimate their own scatter); with so few "
               "numbers any selection is suggestive, and a wrong parameter and a missing effect that move the "
               "same RMS values cannot be told apart")
     alt = (f"; about as good: {', '.join(a['hypothesis'] for a in d.alternatives)}" if d.alternatives else "")
     if d.selected:
         sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values), with parameter hypotheses: "
                     f"verdict **{d.verdict}**; selected **{', '.join(d.selected)}**, the held-out "
-                    f"discrepancy falls from {d.baseline_error:.2f} to {d.final_heldout_error:.2f} dB"
+                    f"discrepancy falls from {num(d.baseline_error):.2f} to {num(d.final_heldout_error):.2f} dB"
                     f"{alt}. Caveat: {caveat}.")
     else:
         sec.finding(f"Seed's Table C-1, {veh} ({d.n_cells} measured RMS values), with parameter hypotheses: "
                     f"verdict **{d.verdict}**; no hypothesis lowers the held-out discrepancy "
-                    f"({d.baseline_error:.2f} dB) by the required margin. Caveat: {caveat}.")
+                    f"({num(d.baseline_error):.2f} dB) by the required margin. Caveat: {caveat}.")
     sec.text(f"### Seed Table C-1, {veh}\n\n" + _selection_text(d))
     lc = next((r for r in d.ranking if r.effect == "lane_coherence"), None)
     if "lane_coherence" in d.selected and lc is not None:    # a second conclusion on lane correlation
@@ -204,9 +217,9 @@ def _synthetic_part(ctx, i) -> Part:
     top = d.ranking[0]
     mine = next((r for r in d.ranking if r.effect == case["effect"]), None)
     sec.data["hidden_row"] = [
-        case["vehicle"], label, ", ".join(f"{k}={v:g}" for k, v in case["params"].items()) or None,
+        case["vehicle"], label, ", ".join(f"{k}={num(v):g}" for k, v in case["params"].items()) or None,
         ", ".join(r.kind for r in ms.runs), case["noise"], top.effect if case["effect"] else None,
-        ", ".join(f"{k}={v:.4g}" for k, v in mine.params.items()) if mine else None,
+        _fitted_text(mine) if mine else None,
         mine.improvement if mine else None, ", ".join(d.selected) or "nothing",
         d.baseline_error, d.final_error]
     ctx.timing(f"diagnosis_synthetic_{i}", el)
@@ -317,7 +330,7 @@ def _traces_table(ctx, sec):
     def verdict(veh, surf):
         a, b = D[(veh, surf, "traces")], D[(veh, surf, "C")]
         word = "better than" if a < b - 0.3 else ("worse than" if a > b + 0.3 else "no better than")
-        return f"{a:.1f} dB on the traces, {word} {b:.1f} dB on C·Ω⁻²"
+        return f"{num(a):.1f} dB on the traces, {word} {num(b):.1f} dB on C·Ω⁻²"
 
     sec.finding(
         "Table C-1 on the surveyed traces (the linear model driven by the traces' own spectra, no added effect): "
@@ -327,5 +340,5 @@ def _traces_table(ctx, sec):
            "the measurements at 3 mph), obtained without a simulation. "
            if D[("trailer", "hard", "traces")] < D[("trailer", "hard", "C")] - 0.3 else "")
         + "The 15 in traces carry no waves shorter than 30 in (above "
-        f"{nyq:.2f} Hz at 3 mph), so on the wheel this says only that the measured vehicle saw far less "
+        f"{num(nyq):.2f} Hz at 3 mph), so on the wheel this says only that the measured vehicle saw far less "
         "short-wave input than C·Ω⁻² (the role tire_envelopment takes on Table C-1 with C).")

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .core import Section, Table, ratio
+from .core import Section, Table, ratio, num
 
 TITLE = "Frequency-domain random response (Appendix D)"
 
@@ -76,19 +76,19 @@ def _table_d5(ctx, sv, predict_rms):
     b = {k: got[("truck",) + k]["bounce"] for k in (("soft", 3.0), ("hard", 3.0), ("hard", 6.0))}
     t.notes = (
         "Table 4's \"Linear Model\" rows print the same numbers as Table D-5, so one table serves both. "
-        f"Trailer: every cell within {100 * max(tr):.1f} % of the seed (test tolerance 4 %). "
-        f"Truck pitch and roll at 3 mph: within {100 * max(tk):.1f} % (tolerance 5 %). "
-        f"**Truck bounce on the hard surface is off** (linveh {b[('hard', 3.0)]:.3f} g vs the seed's "
-        f".110 at 3 mph, {b[('hard', 6.0)]:.3f} vs .137 at 6 mph) while the soft value agrees "
-        f"({b[('soft', 3.0)]:.3f} vs .139): the seed's hard-surface bounce is not consistent with its own "
+        f"Trailer: every cell within {num(100 * max(tr)):.1f} % of the seed (test tolerance 4 %). "
+        f"Truck pitch and roll at 3 mph: within {num(100 * max(tk)):.1f} % (tolerance 5 %). "
+        f"**Truck bounce on the hard surface is off** (linveh {num(b[('hard', 3.0)]):.3f} g vs the seed's "
+        f".110 at 3 mph, {num(b[('hard', 6.0)]):.3f} vs .137 at 6 mph) while the soft value agrees "
+        f"({num(b[('soft', 3.0)]):.3f} vs .139): the seed's hard-surface bounce is not consistent with its own "
         "soft-surface bounce under the √C scaling that any linear model obeys (next table); linveh was not "
         "tuned toward it. The seed's own soft entry scaled by √C, "
-        f"{sv.TABLE_D5['truck'][('soft', 3.0)]['bounce']:.3f}/{np.sqrt(sv.C_LINEAR['soft'] / sv.C_LINEAR['hard']):.2f} = "
-        f"{sv.TABLE_D5['truck'][('soft', 3.0)]['bounce'] / np.sqrt(sv.C_LINEAR['soft'] / sv.C_LINEAR['hard']):.3f} g, "
-        f"agrees with linveh's {b[('hard', 3.0)]:.3f} g; the most likely reason is an error in the seed's "
+        f"{num(sv.TABLE_D5['truck'][('soft', 3.0)]['bounce']):.3f}/{num(np.sqrt(sv.C_LINEAR['soft'] / sv.C_LINEAR['hard'])):.2f} = "
+        f"{num(sv.TABLE_D5['truck'][('soft', 3.0)]['bounce'] / np.sqrt(sv.C_LINEAR['soft'] / sv.C_LINEAR['hard'])):.3f} g, "
+        f"agrees with linveh's {num(b[('hard', 3.0)]):.3f} g; the most likely reason is an error in the seed's "
         "hard-surface truck bounce entries (both are near the soft value). "
         "The truck pitch at 6 mph is also low (ratio "
-        f"{got[('truck', 'hard', 6.0)]['pitch'] / sv.TABLE_D5['truck'][('hard', 6.0)]['pitch']:.2f}) while roll at "
+        f"{num(got[('truck', 'hard', 6.0)]['pitch'] / sv.TABLE_D5['truck'][('hard', 6.0)]['pitch']):.2f}) while roll at "
         "6 mph agrees: the seed's 6/3 mph pitch ratio (1.46) differs from linveh's; the cause is not "
         "identifiable from the printed data (the seed's lag, band or integration grid for that run are not "
         "given). The last two columns compare with the field RMS of Table C-1 (estimated from APD plots): "
@@ -113,10 +113,10 @@ def _table_consistency(sv, got):
     tb = sv.TABLE_D5["truck"]
     t.notes = (
         f"A linear model's output PSDs are proportional to C, so at a fixed speed the RMS ratio soft/hard must be "
-        f"√(.000232/.000014) = {np.sqrt(c_ratio):.2f} for every channel; linveh's is exactly that. The seed's "
+        f"√(.000232/.000014) = {num(np.sqrt(c_ratio)):.2f} for every channel; linveh's is exactly that. The seed's "
         f"table holds it within 3 % for the trailer and for truck pitch and roll, but **not for truck bounce: "
-        f"{tb[('soft', 3.0)]['bounce']:.3f}/{tb[('hard', 3.0)]['bounce']:.3f} = "
-        f"{tb[('soft', 3.0)]['bounce'] / tb[('hard', 3.0)]['bounce']:.2f} instead of {np.sqrt(c_ratio):.2f}** — "
+        f"{num(tb[('soft', 3.0)]['bounce']):.3f}/{num(tb[('hard', 3.0)]['bounce']):.3f} = "
+        f"{num(tb[('soft', 3.0)]['bounce'] / tb[('hard', 3.0)]['bounce']):.2f} instead of {num(np.sqrt(c_ratio)):.2f}** — "
         "Table D-5 is not self-consistent there. For the trailer (one input, white road rate) RMS ∝ √V, "
         "6/3 mph = √2 = 1.41, which the seed's trailer columns show; the truck's ratio differs from √2 "
         "through the wheelbase lag.")
@@ -127,7 +127,7 @@ def _table_a6(sv, predict_rms, C):
     t = Table("table_A6", "Table A-6: effect of left/right profile correlation on vehicle vibration "
               "(normalized to zero correlation; linveh: M37 truck, hard surface, 3 mph, with the wheelbase lag)",
               ["correlation", "seed_roll", "seed_bounce", "two_wheel_roll", "two_wheel_bounce",
-               "linveh_truck_roll", "linveh_truck_bounce", "linveh_truck_pitch"])
+               "linveh_truck_roll", "linveh_truck_bounce", "linveh_truck_pitch"], resolution=1e-6)
     r0 = predict_rms(C, 3.0, vehicle="truck", coherence=0.0)
     for rho in (+1, 0, -1):
         r = predict_rms(C, 3.0, vehicle="truck", coherence=float(rho))
@@ -137,8 +137,9 @@ def _table_a6(sv, predict_rms, C):
     t.notes = ("The seed's two-wheel analysis gives roll ∝ √(1−ρ) and bounce ∝ √(1+ρ). For the left-right "
                "symmetric truck the same holds exactly even with the front/rear lag, and pitch follows bounce: "
                "bounce and pitch see only (L+R)/2, whose spectrum is G(1+ρ)/2, and roll only L−R, with 2G(1−ρ), "
-               "at the front and (delayed) at the rear alike. With ρ = +1 the roll vanishes (tested; entries "
-               "of order 1e-8 are round-off).")
+               "at the front and (delayed) at the rear alike. With ρ = +1 the roll vanishes (tested): the "
+               "computed ratio is the square root of a round-off residue, ~1e-9, so entries below 1e-6 "
+               "(the table's resolution) are written as 0.")
     return t
 
 
@@ -177,17 +178,17 @@ def _table_lanes(ctx, sv, predict_rms, got):
     om_lo, mean_co = _band_coherence(cs)
     t.notes = (
         "Columns: ρ constant from Table A-5's outer pair (hard .574, soft .285); ρ constant from linveh's "
-        f"left-right traces (hard {cs['hard'].rho:.3f}, soft {cs['soft'].rho:.3f}); and the measured coherency "
+        f"left-right traces (hard {num(cs['hard'].rho):.3f}, soft {num(cs['soft'].rho):.3f}); and the measured coherency "
         "γ(Ω) = co − j·quad of the left/right cross spectrum (one-segment periodogram, Hamming spectral "
-        f"window), evaluated at Ω = f/V. The traces resolve Ω ≤ {fmax['hard']:.2f} cycles/ft (f ≤ 1.8 Hz at "
+        f"window), evaluated at Ω = f/V. The traces resolve Ω ≤ {num(fmax['hard']):.2f} cycles/ft (f ≤ 1.8 Hz at "
         "3 mph); above that γ is taken as 0 (the seed's assumption), not extrapolated. "
         "A constant positive ρ raises bounce and pitch by √(1+ρ) and lowers roll by √(1−ρ) (Table A-6), the "
         "direction the seed expected (Appendix A.3) and the direction of the field data (Table C-1) for roll. "
         "The wavenumber-resolved coherency changes much less, and is the better estimate: the correlation of "
-        f"the traces sits in waves longer than 1/{om_lo:.3f} = {1 / om_lo:.0f} ft, below the band at 3 mph "
-        f"(mean Re γ there: hard {mean_co['hard'][0]:.2f}, soft {mean_co['soft'][0]:.2f}), while over "
-        f"{om_lo:.3f}-{fmax['hard']:.2f} cycles/ft, the part of the band the traces resolve at 3 mph, the mean "
-        f"Re γ is {mean_co['hard'][1]:.2f} (hard) and {mean_co['soft'][1]:.2f} (soft). A single ρ is dominated "
+        f"the traces sits in waves longer than 1/{num(om_lo):.3f} = {num(1 / om_lo):.0f} ft, below the band at 3 mph "
+        f"(mean Re γ there: hard {num(mean_co['hard'][0]):.2f}, soft {num(mean_co['soft'][0]):.2f}), while over "
+        f"{num(om_lo):.3f}-{num(fmax['hard']):.2f} cycles/ft, the part of the band the traces resolve at 3 mph, the mean "
+        f"Re γ is {num(mean_co['hard'][1]):.2f} (hard) and {num(mean_co['soft'][1]):.2f} (soft). A single ρ is dominated "
         "by the long waves (P ∝ Ω⁻²), so the seed's constant-ρ reasoning of Table A-6 overstates the effect "
         "of lane correlation on the vehicle; left/right correlation does not explain the seed's over-prediction "
         "of roll (Table C-1).")
@@ -205,7 +206,7 @@ def _wheelbase_in():
     return float(np.max(x) - np.min(x))
 
 
-def _psd_figure(ctx, sv, predict_psd, num, veh, ch, runs, wheelbase_in):
+def _psd_figure(ctx, sv, predict_psd, fig_no, veh, ch, runs, wheelbase_in):
     """One "after Figure D-n" PSD figure; truck figures get a linear-frequency zoom of the notches."""
     from matplotlib.figure import Figure
     from linveh.plotstyle import decade_labels, psd_unit, unit_label
@@ -220,15 +221,15 @@ def _psd_figure(ctx, sv, predict_psd, num, veh, ch, runs, wheelbase_in):
         p = predict_psd(C, speed, vehicle=veh)
         rms = p.rms()[ch]
         ax.loglog(p.f_hz, p.psd[ch], lw=0.7, color=f"C{k}",
-                  label=f"{surface} (C = {C:g} ft), {speed:g} mph: RMS {rms:.3g} "
-                        f"(seed {sv.TABLE_D5[veh][(surface, speed)][ch]:.3g}) {unit_label(_UNITS[ch])}")
+                  label=f"{surface} (C = {num(C):g} ft), {num(speed):g} mph: RMS {num(rms):.3g} "
+                        f"(seed {num(sv.TABLE_D5[veh][(surface, speed)][ch]):.3g}) {unit_label(_UNITS[ch])}")
         if zoom:
             fz = np.linspace(*_ZOOM_HZ, 1400)
             pz = predict_psd(C, speed, vehicle=veh, f_hz=fz)
             axes[1].semilogy(fz, pz.psd[ch], lw=0.8, color=f"C{k}")
     ax.set_xlabel("frequency (Hz = cps)", fontsize=8)
     ax.set_ylabel(f"{ch} PSD ({unit})", fontsize=8)
-    ax.set_title(f"after Figure {num}: {veh} {ch} acceleration PSD", fontsize=9)
+    ax.set_title(f"after Figure {fig_no}: {veh} {ch} acceleration PSD", fontsize=9)
     ax.grid(True, which="major", alpha=0.3)
     ax.legend(fontsize=6.5, loc="lower left")
     cap = ""
@@ -240,20 +241,20 @@ def _psd_figure(ctx, sv, predict_psd, num, veh, ch, runs, wheelbase_in):
         az.set_xlim(*_ZOOM_HZ)
         az.set_xlabel("frequency (Hz, linear axis)", fontsize=8)
         az.set_ylabel(f"{ch} PSD ({unit})", fontsize=8)
-        az.set_title(f"zoom {_ZOOM_HZ[0]:g}-{_ZOOM_HZ[1]:g} Hz (shaded above): wheelbase notches every "
-                     + ", ".join(f"{d:.2f} Hz" for d in spacing) + " (V/wheelbase at "
-                     + ", ".join(f"{v:g}" for v in speeds) + " mph)", fontsize=8)
+        az.set_title(f"zoom {num(_ZOOM_HZ[0]):g}-{num(_ZOOM_HZ[1]):g} Hz (shaded above): wheelbase notches every "
+                     + ", ".join(f"{num(d):.2f} Hz" for d in spacing) + " (V/wheelbase at "
+                     + ", ".join(f"{num(v):g}" for v in speeds) + " mph)", fontsize=8)
         az.grid(True, which="major", alpha=0.3)
-        cap = (f" Lower panel: {_ZOOM_HZ[0]:g}-{_ZOOM_HZ[1]:g} Hz on a linear frequency axis (1400 points), "
+        cap = (f" Lower panel: {num(_ZOOM_HZ[0]):g}-{num(_ZOOM_HZ[1]):g} Hz on a linear frequency axis (1400 points), "
                "where the notches of the front-to-rear lag (spacing V/wheelbase, wheelbase "
-               f"{wheelbase_in:g} in) merge into a band on the log axis.")
+               f"{num(wheelbase_in):g} in) merge into a band on the log axis.")
     for a in axes:
         a.tick_params(labelsize=7)
         decade_labels(a)
     fig.subplots_adjust(hspace=0.45)
-    return ctx.savefig(fig, f"fig_{num.replace('-', '')}_{veh}_{ch}",
-                       f"After Figure {num}: {veh} {ch} acceleration PSD "
-                       f"({', '.join(f'{s} {v:g} mph' for s, v in runs)}), linveh linear model, "
+    return ctx.savefig(fig, f"fig_{fig_no.replace('-', '')}_{veh}_{ch}",
+                       f"After Figure {fig_no}: {veh} {ch} acceleration PSD "
+                       f"({', '.join(f'{s} {num(v):g} mph' for s, v in runs)}), linveh linear model, "
                        "uncorrelated left/right tracks. The numbering of D-4..D-11 is our reading." + cap)
 
 
@@ -261,7 +262,7 @@ def _figures(ctx, sv, predict_psd, cs):
     from matplotlib.figure import Figure
     from linveh.plotstyle import decade_labels, psd_unit
     wb = _wheelbase_in()
-    figs = [_psd_figure(ctx, sv, predict_psd, num, veh, ch, runs, wb) for num, veh, ch, runs in _FIGS]
+    figs = [_psd_figure(ctx, sv, predict_psd, fig_no, veh, ch, runs, wb) for fig_no, veh, ch, runs in _FIGS]
     if cs is None:
         return figs
     # truck PSDs with and without the measured correlation
@@ -287,7 +288,7 @@ def _figures(ctx, sv, predict_psd, cs):
     fig = Figure(figsize=(6.0, 3.6))
     ax = fig.add_subplot(1, 1, 1)
     for s in ("hard", "soft"):
-        ax.plot(cs[s].f, cs[s].co, lw=0.9, label=f"{s}: co-spectrum (normalized), ρ = {cs[s].rho:.3f}")
+        ax.plot(cs[s].f, cs[s].co, lw=0.9, label=f"{s}: co-spectrum (normalized), ρ = {num(cs[s].rho):.3f}")
     ax.axhline(0, color="k", lw=0.5)
     ax.set_xlabel("wavenumber Ω (cycles/ft)")
     ax.set_ylabel("Re γ (dimensionless)")
@@ -408,28 +409,28 @@ def lane_consistency_note(gamma_fit, n_values, summary=None):
     if v["explains"]:
         return None
     a5 = sv.TABLE_A5
-    above = [f"{s} {x:.3f}" for s, x in (("hard", a5["hard"][2]), ("soft", a5["soft"][2])) if gamma_fit > x]
+    above = [f"{s} {num(x):.3f}" for s, x in (("hard", a5["hard"][2]), ("soft", a5["soft"][2])) if gamma_fit > x]
     bg = v["band_gamma"]
     para = (
         "**Two sections, two conclusions on lane correlation.** The frequency section (Appendix D, truck lane "
         "correlation table) finds that lane correlation does not explain the truck's roll over-prediction: with "
-        f"the surveyed traces' own left/right coherency γ(Ω) the truck RMS moves at most {100 * v['max_change']:.0f} % "
+        f"the surveyed traces' own left/right coherency γ(Ω) the truck RMS moves at most {num(100 * v['max_change']):.0f} % "
         f"from the uncorrelated prediction, while the measured roll (Table C-1) is at most "
-        f"{v['measured_over_linear']:.2f} × linveh's. This diagnosis selects lane_coherence with a constant γ = {gamma_fit:.2f}. **Believe the "
+        f"{num(v['measured_over_linear']):.2f} × linveh's. This diagnosis selects lane_coherence with a constant γ = {num(gamma_fit):.2f}. **Believe the "
         "frequency section on the cause.** It uses the profiles themselves, wavenumber by wavenumber: inside the "
-        f"band the traces' mean Re γ is {bg['hard']:+.2f} (hard) and {bg['soft']:+.2f} (soft); their single ρ "
-        f"({v['rho']['hard']:.2f} hard, {v['rho']['soft']:.2f} soft) comes from waves longer than the band sees. "
+        f"band the traces' mean Re γ is {num(bg['hard']):+.2f} (hard) and {num(bg['soft']):+.2f} (soft); their single ρ "
+        f"({num(v['rho']['hard']):.2f} hard, {num(v['rho']['soft']):.2f} soft) comes from waves longer than the band sees. "
         f"The diagnosis fits one constant γ to {n_values} RMS values of Table C-1 and sees no profile: there γ is "
         "the one parameter that lowers roll against bounce and pitch, so it absorbs any cause of that pattern "
         "(suspension friction, the measurement chain, linveh's own departure from Table D-5's truck bounce). "
-        + (f"Its γ = {gamma_fit:.2f} is above the traces' in-band coherence"
+        + (f"Its γ = {num(gamma_fit):.2f} is above the traces' in-band coherence"
            + (f" and above Table A-5's outer-lane ρ ({', '.join(above)})" if above else "") + ". "
            if gamma_fit > max(bg.values()) else "")
         + "Read the selection as \"the measured roll is low relative to bounce and pitch\", not as evidence "
         "that the lanes are correlated.")
-    finding = (f"Lane correlation, two sections: the diagnosis's lane_coherence (γ = {gamma_fit:.2f}, fitted to "
+    finding = (f"Lane correlation, two sections: the diagnosis's lane_coherence (γ = {num(gamma_fit):.2f}, fitted to "
                f"{n_values} RMS values) contradicts the frequency section, which finds from the surveyed traces "
-               f"(in-band Re γ {bg['hard']:+.2f} hard, {bg['soft']:+.2f} soft) that lane correlation does not "
+               f"(in-band Re γ {num(bg['hard']):+.2f} hard, {num(bg['soft']):+.2f} soft) that lane correlation does not "
                "explain the roll over-prediction; the frequency section's profile data are the better evidence, "
                "the selection only says that measured roll is low relative to bounce and pitch.")
     return para, finding
@@ -443,9 +444,9 @@ def _findings(sec, sv, t5, got, lanes, cs=None):
              and r["channel"] in ("pitch", "roll"))
     p6 = next(r["ratio"] for r in rec if r["vehicle"] == "truck" and r["surface"] == "hard"
               and r["speed_mph"] == 6.0 and r["channel"] == "pitch")
-    sec.finding(f"Table D-5 (linear RMS, uncorrelated tracks): every trailer entry within {100 * tr:.1f} % of the "
-                f"seed; truck pitch and roll at 3 mph within {100 * tk:.1f} %; truck pitch at 6 mph (hard) is "
-                f"{p6:.2f} × the seed's, a difference whose cause the printed data do not identify.")
+    sec.finding(f"Table D-5 (linear RMS, uncorrelated tracks): every trailer entry within {num(100 * tr):.1f} % of the "
+                f"seed; truck pitch and roll at 3 mph within {num(100 * tk):.1f} %; truck pitch at 6 mph (hard) is "
+                f"{num(p6):.2f} × the seed's, a difference whose cause the printed data do not identify.")
     sq = float(np.sqrt(sv.C_LINEAR["soft"] / sv.C_LINEAR["hard"]))
     d5 = sv.TABLE_D5["truck"]
     seed_sh = d5[("soft", 3.0)]["bounce"] / d5[("hard", 3.0)]["bounce"]
@@ -453,22 +454,22 @@ def _findings(sec, sv, t5, got, lanes, cs=None):
     hb = got[("truck", "hard", 3.0)]["bounce"]
     soft_r = got[("truck", "soft", 3.0)]["bounce"] / d5[("soft", 3.0)]["bounce"]
     consistent = abs(seed_sh / sq - 1) <= 0.03
-    sec.finding(f"Truck bounce on the hard course: linveh {hb:.3f} g against the seed's "
-                f"{d5[('hard', 3.0)]['bounce']:.3f} g at 3 mph. Any linear model's RMS scales with √C, so "
-                f"soft/hard must be √(C_soft/C_hard) = {sq:.2f} (linveh: {lin_sh:.2f}); the seed's own "
-                f"table gives {seed_sh:.2f}"
+    sec.finding(f"Truck bounce on the hard course: linveh {num(hb):.3f} g against the seed's "
+                f"{num(d5[('hard', 3.0)]['bounce']):.3f} g at 3 mph. Any linear model's RMS scales with √C, so "
+                f"soft/hard must be √(C_soft/C_hard) = {num(sq):.2f} (linveh: {num(lin_sh):.2f}); the seed's own "
+                f"table gives {num(seed_sh):.2f}"
                 + (", consistent." if consistent else
                    f", so its hard-course truck bounce is inconsistent with its soft one (which linveh "
-                   f"matches: ratio {soft_r:.2f}), most likely an error in the seed's entry."))
+                   f"matches: ratio {num(soft_r):.2f}), most likely an error in the seed's entry."))
     if lanes is None or cs is None:
         return
     v = _lane_verdict(lanes.records(), cs)
     sec.finding(f"Left/right lane correlation: with the traces' measured coherency γ(Ω) the truck RMS moves at "
-                f"most {100 * v['max_change']:.0f} % from the uncorrelated prediction (a constant ρ, from Table A-5 "
+                f"most {num(100 * v['max_change']):.0f} % from the uncorrelated prediction (a constant ρ, from Table A-5 "
                 f"or from the traces, as in the seed's Table A-6 reasoning, would scale roll by "
-                f"{v['roll_rho'][0]:.2f}-{v['roll_rho'][1]:.2f}, overstating the effect: the correlation sits in "
+                f"{num(v['roll_rho'][0]):.2f}-{num(v['roll_rho'][1]):.2f}, overstating the effect: the correlation sits in "
                 f"waves longer than the band sees), while the measured roll (Table C-1) is at most "
-                f"{v['measured_over_linear']:.2f} × linveh's: lane correlation "
+                f"{num(v['measured_over_linear']):.2f} × linveh's: lane correlation "
                 + ("could account for" if v["explains"] else "does not explain")
                 + " the linear model's over-prediction of roll.")
 
@@ -499,6 +500,6 @@ def _comfort_table(sec, sv):
     tk = [r for r in rows if r[0] == "truck"]
     lo, hi = min(tk, key=lambda r: r[3]), max(tk, key=lambda r: r[3])
     sec.finding(f"ISO 2631-1 (beyond the seed): the truck body's Wk-weighted vertical acceleration ranges from "
-                f"{lo[3]:.2f} m/s² ({lo[1]}, {lo[2]:g} mph: '{comfort_reaction(lo[3])}') to {hi[3]:.2f} m/s² "
-                f"({hi[1]}, {hi[2]:g} mph: '{comfort_reaction(hi[3])}') in the linear model, at the body c.g. "
+                f"{num(lo[3]):.2f} m/s² ({lo[1]}, {num(lo[2]):g} mph: '{comfort_reaction(lo[3])}') to {num(hi[3]):.2f} m/s² "
+                f"({hi[1]}, {num(hi[2]):g} mph: '{comfort_reaction(hi[3])}') in the linear model, at the body c.g. "
                 "rather than the seat.")

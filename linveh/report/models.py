@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .core import Section, Table, ratio
+from .core import Section, Table, ratio, num
 
 _DEFS = ("undamped_hz", "damped_hz", "uncoupled_hz")
 
@@ -46,7 +46,7 @@ def _modal_table(vehicle, name, title, seed_table):
         t.add(r.mode, r.undamped_hz, r.damped_hz, r.damping_ratio, r.uncoupled_hz, r.uncoupled_clamped_hz,
               r.seed_hz, ratio(r.undamped_hz, r.seed_hz), ratio(r.damped_hz, r.seed_hz),
               ratio(r.uncoupled_hz, r.seed_hz), best.replace("_hz", "") if best else None,
-              " ".join(f"{v:+.3f}" for v in r.shape))
+              " ".join(f"{num(v):+.3f}" for v in r.shape))
     return t, mt, wins
 
 
@@ -105,14 +105,14 @@ def build(ctx) -> Section:
     w_ratio = float(st.static_tire_load_lb.sum()) / sum(t3.values())
     tl.notes = (
         "The model's static loads come from its own masses and geometry (K q = F_g), not from Table 3. "
-        f"Disagreement: the model puts {100 * front:.1f} % of its weight on the front tires (c.g. 63.3 in "
+        f"Disagreement: the model puts {num(100 * front):.1f} % of its weight on the front tires (c.g. 63.3 in "
         "behind the front axle and 48.7 in ahead of the rear one, Table D-1), the scales "
-        f"{100 * (t3['fl'] + t3['fr']) / sum(t3.values()):.1f} %. Swapping a and b would give "
-        f"{100 * front_sw:.1f} % front, "
+        f"{num(100 * (t3['fl'] + t3['fr']) / sum(t3.values())):.1f} %. Swapping a and b would give "
+        f"{num(100 * front_sw):.1f} % front, "
         "so Table D-1's a/b labels may be interchanged (or the c.g. was measured loaded); linveh keeps "
-        f"Table D-1 as printed. The model weighs {100 * (w_ratio - 1):.1f} % more than the scales (Table D-1 "
+        f"Table D-1 as printed. The model weighs {num(100 * (w_ratio - 1)):.1f} % more than the scales (Table D-1 "
         "masses). The model is left-right symmetric (Table 3 has the left side heavier). Trailer: "
-        f"(m_b + m_w) g = {float(str_.static_tire_load_lb[0]):.0f} lb against the {tw['gvw_lb']:.0f} lb "
+        f"(m_b + m_w) g = {num(float(str_.static_tire_load_lb[0])):.0f} lb against the {num(tw['gvw_lb']):.0f} lb "
         "G.V.W. (Appendix C); the hitch takes no static load (c.g. above the tire).")
     sec.table(tl)
 
@@ -131,9 +131,9 @@ def build(ctx) -> Section:
         "and tires in parallel); clamped = sqrt(K_ii/M_ii)/2pi with all other dofs fixed. Mode names "
         "by dominant dof (modal kinetic energy). "
         f"Best match per mode (count): {wins_tk}. Table D-2's values (\"approximate ... undamped uncoupled\", "
-        f"ref. 23) match the coupled undamped body modes within {100 * dev_body:.1f} % (damped and undamped "
+        f"ref. 23) match the coupled undamped body modes within {num(100 * dev_body):.1f} % (damped and undamped "
         "differ by under 0.3 % for these lightly damped modes, so the 'best match' column is not "
-        f"decisive); the axle modes come out {100 * ax_lo:.0f}-{100 * ax_hi:.0f} % higher "
+        f"decisive); the axle modes come out {num(100 * ax_lo):.0f}-{num(100 * ax_hi):.0f} % higher "
         "than Table D-2 with every definition, most likely because ref. 23's 'very similar M-37 model' "
         "differs in its axle data (a higher unsprung mass or softer tire would lower them); with the "
         "tire half-track 31 in the axle roll modes depend on the chosen track.")
@@ -145,10 +145,10 @@ def build(ctx) -> Section:
     t_tr.notes = (
         "Same definitions as for Table D-2. "
         f"Best match per mode (count): {wins_tr}. Table D-4 matches the coupled damped frequencies best "
-        f"(sprung {100 * (sp_.damped_hz / sp_.seed_hz - 1):+.1f} %, unsprung "
-        f"{100 * (us_.damped_hz / us_.seed_hz - 1):+.1f} %); the undamped unsprung frequency "
-        f"({us_.undamped_hz:.2f} Hz) is {100 * (us_.undamped_hz / us_.seed_hz - 1):.1f} % above "
-        f"{us_.seed_hz:.2f} Hz: the suspension damper (zeta = {us_.damping_ratio:.2f} in the wheel mode) "
+        f"(sprung {num(100 * (sp_.damped_hz / sp_.seed_hz - 1)):+.1f} %, unsprung "
+        f"{num(100 * (us_.damped_hz / us_.seed_hz - 1)):+.1f} %); the undamped unsprung frequency "
+        f"({num(us_.undamped_hz):.2f} Hz) is {num(100 * (us_.undamped_hz / us_.seed_hz - 1)):.1f} % above "
+        f"{num(us_.seed_hz):.2f} Hz: the suspension damper (zeta = {num(us_.damping_ratio):.2f} in the wheel mode) "
         "lowers the damped wheel-hop frequency substantially, so the seed's value is most likely a "
         "damped (or measured) one.")
     sec.table(t_tr)
@@ -221,8 +221,8 @@ def build(ctx) -> Section:
                    100 * sv.COUPLING_EFFECT_MAX_FRACTION)
             key = (r, "pitch" if (row.vehicle == "trailer" and row.channel == "pitch") else row.vehicle)
             stats.setdefault(key, []).append(abs(row.change_pct))
-    rng = lambda key: f"{min(stats[key]):.1f}-{max(stats[key]):.1f} %" if key in stats else "n/a"
-    upto = lambda key: f"up to {max(stats[key]):.1f} %" if key in stats else "n/a"
+    rng = lambda key: f"{num(min(stats[key])):.1f}-{num(max(stats[key])):.1f} %" if key in stats else "n/a"
+    upto = lambda key: f"up to {num(max(stats[key])):.1f} %" if key in stats else "n/a"
     ct.notes = (
         "Soft-course roughness (C = .000232 ft; the percentages do not depend on C), band 0.318-31.8 Hz, "
         "left/right truck lanes and the trailer lane uncorrelated, rear truck tires lagging the front ones "
@@ -247,23 +247,23 @@ def build(ctx) -> Section:
     sec.table(swap_tab)
 
     # key findings (from the values computed above)
-    sec.finding(f"Truck body modes (bounce, pitch, roll) agree with Table D-2 within {100 * dev_body:.1f} % "
+    sec.finding(f"Truck body modes (bounce, pitch, roll) agree with Table D-2 within {num(100 * dev_body):.1f} % "
                 "(coupled undamped frequencies); the axle modes come out "
-                f"{100 * ax_lo:+.0f} to {100 * ax_hi:+.0f} % from Table D-2 with every frequency definition, most likely "
+                f"{num(100 * ax_lo):+.0f} to {num(100 * ax_hi):+.0f} % from Table D-2 with every frequency definition, most likely "
                 "because ref. 23's 'very similar' M37 model had different axle data.")
     d_sp, d_us = sp_.damped_hz / sp_.seed_hz - 1, us_.damped_hz / us_.seed_hz - 1
-    sec.finding(f"Trailer: the coupled damped frequencies match Table D-4 (sprung {100 * d_sp:+.1f} %, unsprung "
-                f"{100 * d_us:+.1f} %), the undamped wheel-hop frequency does not "
-                f"({100 * (us_.undamped_hz / us_.seed_hz - 1):+.1f} %): the seed's value is most likely a damped "
-                f"or measured one (wheel-mode ζ = {us_.damping_ratio:.2f}).")
+    sec.finding(f"Trailer: the coupled damped frequencies match Table D-4 (sprung {num(100 * d_sp):+.1f} %, unsprung "
+                f"{num(100 * d_us):+.1f} %), the undamped wheel-hop frequency does not "
+                f"({num(100 * (us_.undamped_hz / us_.seed_hz - 1)):+.1f} %): the seed's value is most likely a damped "
+                f"or measured one (wheel-mode ζ = {num(us_.damping_ratio):.2f}).")
     meas_front = (t3["fl"] + t3["fr"]) / sum(t3.values())
     swap_closer = abs(front_sw - meas_front) < abs(front - meas_front)
-    sec.finding(f"Static loads: Table D-1's geometry puts {100 * front:.1f} % of the truck's weight on the front "
-                f"tires, the scales of Table 3 {100 * meas_front:.1f} %; swapping a and b gives "
-                f"{100 * front_sw:.1f} %, "
+    sec.finding(f"Static loads: Table D-1's geometry puts {num(100 * front):.1f} % of the truck's weight on the front "
+                f"tires, the scales of Table 3 {num(100 * meas_front):.1f} %; swapping a and b gives "
+                f"{num(100 * front_sw):.1f} %, "
                 + ("so Table D-1's a/b labels may be interchanged. " if swap_closer else
                    "no closer, so the swap does not explain it. ")
-                + f"linveh keeps Table D-1 as printed (the model also weighs {100 * (w_ratio - 1):+.1f} % against "
+                + f"linveh keeps Table D-1 as printed (the model also weighs {num(100 * (w_ratio - 1)):+.1f} % against "
                 "the scales). "
                 + (f"The seed's own model results side with the printed a/b: of its {sum(swap_votes.values())} "
                    f"body-mode and linear-RMS numbers that depend on a/b, {swap_votes['printed']} are closer "
@@ -275,7 +275,7 @@ def build(ctx) -> Section:
     if (0.1, "truck") in stats:
         sec.finding(f"Truck-trailer coupling: with Table D-3's point sprung mass the hitch passes no force (the "
                     "seed: under 1 % effect); giving the trailer body 10 % of its effective mass as pitch "
-                    f"inertia already changes truck RMS by up to {max(stats[(0.1, 'truck')]):.1f} %.")
+                    f"inertia already changes truck RMS by up to {num(max(stats[(0.1, 'truck')])):.1f} %.")
     return sec
 
 
@@ -295,7 +295,7 @@ def _ab_swap_table(mt_printed):
     tab = Table("ab_swap_check", "Truck with Table D-1's a/b as printed and swapped, against the seed's own "
                 "model results", ["quantity", "seed", "printed_ab", "swapped_ab", "ratio_printed",
                                   "ratio_swapped", "closer"],
-                notes=f"Table D-1: a = {a:g} in (c.g. behind the front axle), b = {b:g} in. Swapping them moves "
+                notes=f"Table D-1: a = {num(a):g} in (c.g. behind the front axle), b = {num(b):g} in. Swapping them moves "
                       "the static front load to the scales' value (static loads table); this table asks which "
                       "geometry the seed's own model results (Table D-2 body modes, coupled undamped; Table D-5 "
                       "truck RMS, uncorrelated tracks, C of Table D-5) agree with. Diagnostic only: linveh keeps "
@@ -319,6 +319,6 @@ def _ab_swap_table(mt_printed):
         p0 = predict_rms(C, speed, vehicle="truck")
         p1 = predict_rms(C, speed, vehicle="truck", params=swapped)
         for ch in ("bounce", "pitch"):
-            add(f"Table D-5 {surface} {speed:g} mph {ch}", ref[ch], float(p0[ch]), float(p1[ch]),
+            add(f"Table D-5 {surface} {num(speed):g} mph {ch}", ref[ch], float(p0[ch]), float(p1[ch]),
                 counted=not (surface == "hard" and ch == "bounce"))
     return tab, votes

@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from linveh.units import G_IN_S2
-from .core import Section, Table
+from .core import Section, Table, num
 
 __all__ = ["build", "build_item", "work_items", "FRICTION_LB", "BUMP_STOP", "ITEM_TYPICAL_S"]
 
@@ -125,8 +125,8 @@ def _findings(sec, lin_tab, flag_tab, results, f_locked):
     """Key findings from the linear check, the amplitude flags and the friction model's resonance shift."""
     lr = lin_tab.records()
     sec.finding(f"Linear equality: the sine simulation of the seed's shake sequences equals the linear frequency "
-                f"response within {max(r['max_gain_diff_pct'] for r in lr):.2g} % in gain and "
-                f"{max(r['max_phase_diff_deg'] for r in lr):.2g}° in phase (test tolerance 0.5 %).")
+                f"response within {num(max(r['max_gain_diff_pct'] for r in lr)):.2g} % in gain and "
+                f"{num(max(r['max_phase_diff_deg'] for r in lr)):.2g}° in phase (test tolerance 0.5 %).")
     fl = flag_tab.records()
     sec.finding("Amplitude diagnostics on the simulated sequences: "
                 + "; ".join(f"{r['vehicle']} {r['model']} model → *{r['flag']}*" for r in fl)
@@ -137,9 +137,9 @@ def _findings(sec, lin_tab, flag_tab, results, f_locked):
     if fr_pk and lin_pk:
         levs = list(fr_pk)
         lo, hi = levs[0], levs[-1]
-        sec.finding(f"Trailer with {FRICTION_LB['trailer']:g} lb suspension friction (an assumed value): the "
-                    f"body resonance moves from {fr_pk[hi]:.2f} Hz at {hi} p-p to {fr_pk[lo]:.2f} Hz at {lo} "
-                    f"(linear model {lin_pk[lo]:.2f} Hz; suspension locked: {f_locked:.2f} Hz), the seed's "
+        sec.finding(f"Trailer with {num(FRICTION_LB['trailer']):g} lb suspension friction (an assumed value): the "
+                    f"body resonance moves from {num(fr_pk[hi]):.2f} Hz at {hi} p-p to {num(fr_pk[lo]):.2f} Hz at {lo} "
+                    f"(linear model {num(lin_pk[lo]):.2f} Hz; suspension locked: {num(f_locked):.2f} Hz), the seed's "
                     "qualitative observation (departure from the linear model at small amplitude).")
 
 
@@ -199,7 +199,7 @@ def build(ctx, parts=None) -> Section:
             models_[_SIM_MODELS[m][0]] = _simulated(vehicle, m, seq, parts)
         for name, res in models_.items():
             d = diagnose_amplitude(res, vehicle)
-            peaks = [f"{r['level']}:{r['input']}:{r['peak_freq_hz']:.2f}" for r in d.resonance_rows
+            peaks = [f"{r['level']}:{r['input']}:{num(r['peak_freq_hz']):.2f}" for r in d.resonance_rows
                      if r["channel"] == "bounce"]
             flag_tab.add(vehicle, name, d.flag, d.homogeneous, " ".join(res.levels()), " ".join(peaks),
                          len(res.meta.get("lift_off_dwells", [])))
@@ -230,7 +230,7 @@ def build(ctx, parts=None) -> Section:
                           "frequencies; the heavily damped wheel mode (zeta about 0.45) puts the wheel's gain "
                           "peak well below its modal frequency, so the peak is not the quantity Table D-4 "
                           "prints. Suspension locked by friction (body and wheel on the tire alone): "
-                          f"{f_locked:.2f} Hz, the frequency the friction model's small-level peak moves toward.")
+                          f"{num(f_locked):.2f} Hz, the frequency the friction model's small-level peak moves toward.")
     for mode, ch in (("sprung", "bounce"), ("unsprung", "wheel")):
         mr = modal.row(mode)
         res_tab.add(f"{mode} ({ch})", pk[ch]["peak_freq_hz"], mr.damped_hz, mr.damping_ratio,

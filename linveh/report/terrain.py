@@ -31,7 +31,7 @@ from linveh import terrain as T
 from linveh.data import seed_values as S
 from linveh.plotstyle import decade_labels
 from linveh.terrain.spikes import interpolate_spikes, isolated_spikes
-from .core import Section, Table, ratio
+from .core import Section, Table, ratio, num
 
 __all__ = ["build", "a4_profile", "table_a5_pairs", "correlation"]
 
@@ -123,22 +123,22 @@ def _table_a2_despiked(p):
         t.add(m, rms, r0.rms_ft / rms, r1.rms_ft / rms, aa, r0.aa_ft / aa, r1.aa_ft / aa, rat, r1.ratio, share)
     rec = t.records()
     rng = lambda k: (min(x[k] for x in rec), max(x[k] for x in rec))
-    pos = ", ".join(f"{x:.2f} ({e:+.2f})" for x, e in zip(sp.x_ft, sp.excess_ft))
+    pos = ", ".join(f"{num(x):.2f} ({num(e):+.2f})" for x, e in zip(sp.x_ft, sp.excess_ft))
     t.notes = (
         "Definition (linveh.terrain.spikes, decided before comparing): with s the robust scale of the trace's "
         "first differences (1.4826 × their median absolute deviation), a point is a spike candidate when the "
         "jumps into and out of it have the same sign and both exceed k·s; an isolated spike is a candidate "
         "whose neighbours are not candidates. k is the level at which a Gaussian random walk (the seed's "
-        f"P = CΩ⁻² road) of the same length would give {sp.false_alarm:g} false candidates per trace: "
-        f"k = {sp.k:.2f}, s = {sp.scale_ft:.4f} ft. The trace has {sp.n_candidates} candidates, "
+        f"P = CΩ⁻² road) of the same length would give {num(sp.false_alarm):g} false candidates per trace: "
+        f"k = {num(sp.k):.2f}, s = {num(sp.scale_ft):.4f} ft. The trace has {sp.n_candidates} candidates, "
         f"{len(sp)} of them isolated, replaced by the mean of their two neighbours; at x (ft) and height "
         f"above that mean (ft): {pos}. The larger jumps of the filter-forms note (x ≈ 88.3-88.8, 215.4, "
         "283.8-284.2 ft) span two or more points and are not isolated spikes. "
-        f"Result: the RMS ratio goes from {rng('rms_ratio_as_printed')[0]:.3f}-{rng('rms_ratio_as_printed')[1]:.3f} "
-        f"to {rng('rms_ratio_despiked')[0]:.3f}-{rng('rms_ratio_despiked')[1]:.3f} over λ = 1-10 m, the AA ratio "
-        f"from {rng('aa_ratio_as_printed')[0]:.3f}-{rng('aa_ratio_as_printed')[1]:.3f} to "
-        f"{rng('aa_ratio_despiked')[0]:.3f}-{rng('aa_ratio_despiked')[1]:.3f}: the isolated spikes explain "
-        f"{100 * min(shares):.0f}-{100 * max(shares):.0f} % of linveh's RMS excess over Table A-2 "
+        f"Result: the RMS ratio goes from {num(rng('rms_ratio_as_printed')[0]):.3f}-{num(rng('rms_ratio_as_printed')[1]):.3f} "
+        f"to {num(rng('rms_ratio_despiked')[0]):.3f}-{num(rng('rms_ratio_despiked')[1]):.3f} over λ = 1-10 m, the AA ratio "
+        f"from {num(rng('aa_ratio_as_printed')[0]):.3f}-{num(rng('aa_ratio_as_printed')[1]):.3f} to "
+        f"{num(rng('aa_ratio_despiked')[0]):.3f}-{num(rng('aa_ratio_despiked')[1]):.3f}: the isolated spikes explain "
+        f"{num(100 * min(shares)):.0f}-{num(100 * max(shares)):.0f} % of linveh's RMS excess over Table A-2 "
         "(share_of_rms_excess_removed), not all of it; the small-λ excess that remains sits in multi-point "
         "features and the digitizing itself. Diagnostic only: the shipped trace, and every other table, use "
         "the trace as printed.")
@@ -170,25 +170,25 @@ def _table_a4(ctx):
     soft_ok = sum(ok for row, _, ok in res if row["surface"] == "soft")
     hard_ok = sum(ok for row, _, ok in res if row["surface"] == "hard")
     t.notes = (
-        f"Tolerances: RMS and AA within {TOL['rms']:.0%}, RMS/AA within {TOL['ratio']}, C within "
-        f"{TOL['C']:.0%}. Within tolerance: soft {soft_ok}/4 rows, hard {hard_ok}/9 rows.\n\n"
+        f"Tolerances: RMS and AA within {num(TOL['rms']):.0%}, RMS/AA within {TOL['ratio']}, C within "
+        f"{num(TOL['C']):.0%}. Within tolerance: soft {soft_ok}/4 rows, hard {hard_ok}/9 rows.\n\n"
         "**Soft course.** On the 15 in lanes linveh's RMS and AA are 4-5 % above the seed's with the "
         "RMS/AA ratio right; the 5 in centre lane is further off in AA (see the filter-investigation "
         "table for the causes examined). **Hard course: linveh disagrees with the seed.** The hard "
         "traces run down a hill whose grade changes from about −0.056 to −0.003 ft/ft between x ≈ 150 "
         "and 250 ft. Any zero-phase filter with Equation 2's response and λ = 16.4 ft leaves that grade "
         "break as a slow residual of about −0.1 ft there (50 ft windows of the centre 300 ft: RMS "
-        f"{hd['win_break'][0]:.3f}-{hd['win_break'][1]:.3f} ft at 150-250 ft, {hd['win_other'][0]:.3f}-"
-        f"{hd['win_other'][1]:.3f} ft elsewhere), so linveh's centre-300 ft RMS is about twice the seed's and the 400 ft "
+        f"{num(hd['win_break'][0]):.3f}-{num(hd['win_break'][1]):.3f} ft at 150-250 ft, {num(hd['win_other'][0]):.3f}-"
+        f"{num(hd['win_other'][1]):.3f} ft elsewhere), so linveh's centre-300 ft RMS is about twice the seed's and the 400 ft "
         "RMS about 1.5 times. The RMS/AA ratio of the centre 300 ft is right (1.23-1.31 against 1.20-1.32). "
         "The seed's numbers imply that its detrended hard traces did not contain that residual: either "
         "its filter (Reference I, not available) removes a grade break better than Equation 2's filter, "
         "or its data differ from the printed Tables A-7..A-10. In the centre 300 ft, "
-        f"wavelengths above 50 ft (Ω < 0.02 cycle/ft) carry {hd['low'][0]:.3f}-{hd['low'][1]:.3f} ft RMS of "
-        f"the {hd['tot'][0]:.3f}-{hd['tot'][1]:.3f} ft (about the mean), so "
+        f"wavelengths above 50 ft (Ω < 0.02 cycle/ft) carry {num(hd['low'][0]):.3f}-{num(hd['low'][1]):.3f} ft RMS of "
+        f"the {num(hd['tot'][0]):.3f}-{num(hd['tot'][1]):.3f} ft (about the mean), so "
         "the excess is at low frequency and common to all four lanes, not in single digitized values. "
         "Removing more low-frequency content after trimming (filtering the 300 ft again, or a quadratic "
-        f"fit) gives {hd['extra'][0]:.2f}-{hd['extra'][1]:.2f} times the seed's values: consistent with the seed's residual lacking those "
+        f"fit) gives {num(hd['extra'][0]):.2f}-{num(hd['extra'][1]):.2f} times the seed's values: consistent with the seed's residual lacking those "
         "wavelengths, but which step (if any) the seed used cannot be told from the text.\n\n"
         + ends["note"])
     return t, res, hd, ends
@@ -217,15 +217,15 @@ def _end_handling_summary(res, t):
     out["note"] = (
         "**The 400 ft rows cannot test the filter.** Their RMS is decided by the filter's end handling, which "
         "the seed does not define (\"a special zero phase shift, 6 db per octave digital filter\", Reference I "
-        f"not available): the kernel renormalized at the ends (linveh's default) gives {k4[0]:.2f}-{k4[1]:.2f} × "
+        f"not available): the kernel renormalized at the ends (linveh's default) gives {num(k4[0]):.2f}-{num(k4[1]):.2f} × "
         f"the seed's RMS, the forward-backward first-order recursion started at the first value (`cascade`, "
-        f"column rms_ratio_fwd_bwd_recursion) {c4[0]:.2f}-{c4[1]:.2f} ×"
+        f"column rms_ratio_fwd_bwd_recursion) {num(c4[0]):.2f}-{num(c4[1]):.2f} ×"
         + (", and the seed's values lie between the two. " if between else ". ")
         + "Both have Equation 2's interior response; on the grade of the hard traces they differ by a factor "
-        f"{out['spread_400'][0]:.2f}-{out['spread_400'][1]:.2f} (end_handling_spread = recursion / kernel RMS) "
-        f"over 400 ft, but only {100 * (1 - s3[0]):.1f} % or less over the centre 300 ft, where the seed "
+        f"{num(out['spread_400'][0]):.2f}-{num(out['spread_400'][1]):.2f} (end_handling_spread = recursion / kernel RMS) "
+        f"over 400 ft, but only {num(100 * (1 - s3[0])):.1f} % or less over the centre 300 ft, where the seed "
         "dropped the contaminated ends. tests_filter: the two end handlings agree within the RMS tolerance "
-        f"(±{TOL['rms']:.0%}); {out['n_untestable']} rows fail it"
+        f"(±{num(TOL['rms']):.0%}); {out['n_untestable']} rows fail it"
         + (", exactly the five 400 ft rows. " if out["untestable_are_400"] and out["n_untestable"] == len(full)
            else ". ")
         + "So only the centre 300 ft rows (and the soft rows) compare filters; the 400 ft rows' agreement or "
@@ -252,11 +252,11 @@ def _table_a2():
     aa = [r["aa_ft"] / r["seed_aa_ft"] - 1 for r in rec.values()]
     t.notes = ("Same tolerances as Table A-4. `rms_ratio_average_form` is the RMS ratio with the "
                "`average` discrete form (investigation only). linveh's RMS excess over the seed grows as λ "
-               f"shrinks ({100 * (rec[1]['rms_ratio'] - 1):.0f} % at 1 m, {100 * min(mid):.0f}-{100 * max(mid):.0f} % "
-               f"at 5-8 m) and the AA is {100 * min(aa):.0f}-{100 * max(aa):.0f} % high at every λ. "
+               f"shrinks ({num(100 * (rec[1]['rms_ratio'] - 1)):.0f} % at 1 m, {num(100 * min(mid)):.0f}-{num(100 * max(mid)):.0f} % "
+               f"at 5-8 m) and the AA is {num(100 * min(aa)):.0f}-{num(100 * max(aa)):.0f} % high at every λ. "
                "Short-wavelength content adds most at small λ: the digitized 5 in trace has single-point "
                f"spikes (the diagnostic variant below interpolates its {des['n']} isolated ones: RMS "
-               f"{des['rms'][0]:.2f}-{des['rms'][1]:.2f} of the seed's over λ = 1-10 m; not adopted). The "
+               f"{num(des['rms'][0]):.2f}-{num(des['rms'][1]):.2f} of the seed's over λ = 1-10 m; not adopted). The "
                "seed's discrete filter form acts in the same direction (the `average` form scales the trace by "
                "(1+e^(−Δ/λ))/2, 0.94 at λ = 1 m).")
     return t, tdes, des
@@ -305,11 +305,11 @@ def _table_1(a4res):
         "Table 1's hard 'center' column equals Table A-4's trailer-lane rows (.000149), so it is compared with "
         "the trailer lane. "
         + ("**Table 1 swaps left and right in its centre-portion column against Table A-4**: Table 1 prints "
-           f"left {chk['left'][0]:.6f}, right {chk['right'][0]:.6f}; Table A-4 prints left {chk['left'][1]:.6f}, "
-           f"right {chk['right'][1]:.6f} ft (seed_A4_C_ft_same_lane). Table A-4 is consistent with itself: "
-           f"Equation 2 on its own RMS column gives left {chk['left'][2]:.3g}, right {chk['right'][2]:.3g} ft. "
-           f"linveh's traces make the {side} lane the rougher one over the centre 300 ft (C left {lin['left']:.3g}, "
-           f"right {lin['right']:.3g} ft), "
+           f"left {num(chk['left'][0]):.6f}, right {num(chk['right'][0]):.6f}; Table A-4 prints left {num(chk['left'][1]):.6f}, "
+           f"right {num(chk['right'][1]):.6f} ft (seed_A4_C_ft_same_lane). Table A-4 is consistent with itself: "
+           f"Equation 2 on its own RMS column gives left {num(chk['left'][2]):.3g}, right {num(chk['right'][2]):.3g} ft. "
+           f"linveh's traces make the {side} lane the rougher one over the centre 300 ft (C left {num(lin['left']):.3g}, "
+           f"right {num(lin['right']):.3g} ft), "
            + ("as Table A-4 does, so Table 1's centre-portion left/right labels are the likely error. "
               if side == a4_side else "unlike Table A-4. ")
            + "The comparison here follows Table 1's lane names as printed (its average is unaffected). "
@@ -335,8 +335,8 @@ def _table_a5():
                "The hard-course left-right value is far above the seed's because the grade-break residual "
                "(see Table A-4) is common to all lanes. The soft right-centre value misses by about "
                f"0.07. For information, the hard 5 in centre lane (decimated) correlates "
-               f"{extra[('hard', 'left', 'center')]:.3f} with the left and "
-               f"{extra[('hard', 'right', 'center')]:.3f} with the right lane.")
+               f"{num(extra[('hard', 'left', 'center')]):.3f} with the left and "
+               f"{num(extra[('hard', 'right', 'center')]):.3f} with the right lane.")
     return t
 
 
@@ -379,7 +379,7 @@ def _table_filter():
         "< 0.3 % (the detrended mean is about −0.002 ft): not the cause.\n"
         "* *End handling*: padding the trace with its end values, an even or an odd reflection instead "
         "of renormalizing the kernel raises the soft RMS by a further 0.5-5 %, never down to the seed's. "
-        f"The first and last 2λ hold {ends:.0%} of the soft right lane's mean square, mostly a real rise "
+        f"The first and last 2λ hold {num(ends):.0%} of the soft right lane's mean square, mostly a real rise "
         "of the terrain over the last 30 ft (the odd reflection, which preserves trends, raises it).\n"
         "* *Discrete form*: `average` -- the mean of a forward and a backward first-order smoother "
         "f_i = a f_(i−1) + (1−a) z_i, a = e^(−Δ/λ), each started at its end value -- is also zero-phase "
@@ -394,7 +394,7 @@ def _table_filter():
         "grows at small λ (Table A-2). Its largest single-point jumps (0.3-0.5 ft within 5 in, at "
         "x ≈ 88.3-88.8, 100.8, 215.4, 230.0 and 283.8-284.2 ft) are literal, unflagged readings; they "
         "also make the every-3rd-point row depend on the starting index: "
-        f"{offs[0]:.4f} / {offs[1]:.4f} / {offs[2]:.4f} ft for offsets 0 / 1 / 2 (linveh uses 2, "
+        f"{num(offs[0]):.4f} / {num(offs[1]):.4f} / {num(offs[2]):.4f} ft for offsets 0 / 1 / 2 (linveh uses 2, "
         "decided before comparing; the seed: .1338).")
     return t
 
@@ -411,7 +411,7 @@ def _table_random(ctx):
         for s in range(nseed):
             a, b = T.random_profile(C, 2000.0, 0.5, seed=s, coherence=g)
             rh.append(T.cross_spectrum(T.detrend(a), T.detrend(b)).rho)
-        t.add(f"mean ρ of detrended tracks, coherence {g:+.1f}", float(np.mean(rh)), g, 0.05)
+        t.add(f"mean ρ of detrended tracks, coherence {num(g):+.1f}", float(np.mean(rh)), g, 0.05)
     t.notes = "Random walk with σ = π·sqrt(2CΔ) (sampled Brownian motion, P(Ω) = CΩ⁻²); see linveh.terrain.random."
     return t
 
@@ -436,7 +436,7 @@ def _figures(ctx, sec):
     sc = T.detrend(T.seed_profile("soft", "center"))
     C_soft = T.roughness(T.seed_profile("soft", "center")).C_ft
 
-    for num, window, cap in (("A-2", "hamming", "Hamming window"),
+    for fig_no, window, cap in (("A-2", "hamming", "Hamming window"),
                              ("A-3", "exponential", "exponential spectral window")):
         fig, ax = plt.subplots(figsize=(6.5, 4.2))
         T.psd(hc, window=window).plot(ax, lw=0.8, label="hard centre lane, centre 300 ft, 5 in")
@@ -444,11 +444,11 @@ def _figures(ctx, sec):
             ax.axvline(f0, color="r", ls=":", lw=0.8)
         ax.set_xlabel("spatial frequency Ω (cycle/ft)")
         ax.set_ylabel("PSD (ft²/(cycle/ft))")
-        ax.set_title(f"Figure {num}: PSD of the hard surface centre lane ({cap})", fontsize=9)
+        ax.set_title(f"Figure {fig_no}: PSD of the hard surface centre lane ({cap})", fontsize=9)
         ax.legend(fontsize=8)
         decade_labels(ax)
-        sec.figure(ctx.savefig(fig, f"figure_{num.replace('-', '')}_psd_hard_center_{window}",
-                               f"Figure {num}: PSD of the detrended hard centre lane (centre 300 ft, 5 in "
+        sec.figure(ctx.savefig(fig, f"figure_{fig_no.replace('-', '')}_psd_hard_center_{window}",
+                               f"Figure {fig_no}: PSD of the detrended hard centre lane (centre 300 ft, 5 in "
                                f"spacing, λ = 16.404 ft), {cap}; dotted: 0.25 cycle/ft (4 ft) and its "
                                "harmonics 0.5 and 0.75 cycle/ft."))
 
@@ -456,7 +456,7 @@ def _figures(ctx, sec):
     sp = T.psd(sc)
     sp.plot(ax, lw=0.8, label="soft centre lane, 300 ft, 5 in")
     f = sp.f[sp.f > 0]
-    ax.loglog(f, C_soft / f ** 2, "k--", lw=0.8, label=f"CΩ⁻², C = {C_soft:.3g} ft")
+    ax.loglog(f, C_soft / f ** 2, "k--", lw=0.8, label=f"CΩ⁻², C = {num(C_soft):.3g} ft")
     ax.loglog(f, C_soft / f ** 2 * T.highpass_gain(f, T.LAMBDA_SEED_FT) ** 2, "g-", lw=0.8,
               label="CΩ⁻² × |1 − W|² (detrended)")
     ax.set_xlabel("spatial frequency Ω (cycle/ft)")
@@ -468,14 +468,14 @@ def _figures(ctx, sec):
                            "Figure A-5: PSD of the detrended soft centre lane (Hamming window) with the "
                            "CΩ⁻² line of its C and the filter's low-frequency roll-off."))
 
-    for num, prof, desc in (("A-4", hc, "hard surface, centre lane, centre 300 ft, 5 in"),
+    for fig_no, prof, desc in (("A-4", hc, "hard surface, centre lane, centre 300 ft, 5 in"),
                             ("A-6", sc, "soft surface, centre lane, 300 ft, 5 in")):
         fig, ax = plt.subplots(figsize=(6.5, 4.2))
         T.apd(prof).plot(ax)
         ax.set_xlabel("level (ft)")
-        ax.set_title(f"Figure {num}: amplitude probability distribution, {desc}", fontsize=9)
-        sec.figure(ctx.savefig(fig, f"figure_{num.replace('-', '')}_apd",
-                               f"Figure {num}: APD of the detrended {desc} on normal-probability axes "
+        ax.set_title(f"Figure {fig_no}: amplitude probability distribution, {desc}", fontsize=9)
+        sec.figure(ctx.savefig(fig, f"figure_{fig_no.replace('-', '')}_apd",
+                               f"Figure {fig_no}: APD of the detrended {desc} on normal-probability axes "
                                "(the Gaussian with the same mean and standard deviation is the straight line)."))
 
 
@@ -486,8 +486,8 @@ def _findings(sec, a4res, hd, trand, tfilt, ends):
         return sum(rows), len(rows)
     (s_ok, s_n), (h_ok, h_n) = count("soft"), count("hard")
     sec.finding(f"Table A-4 (roughness statistics): {s_ok} of {s_n} soft-course rows and {h_ok} of {h_n} "
-                f"hard-course rows agree with the seed within tolerance (RMS and AA ±{TOL['rms']:.0%}, "
-                f"RMS/AA ±{TOL['ratio']}, C ±{TOL['C']:.0%}).")
+                f"hard-course rows agree with the seed within tolerance (RMS and AA ±{num(TOL['rms']):.0%}, "
+                f"RMS/AA ±{TOL['ratio']}, C ±{num(TOL['C']):.0%}).")
     soft15 = [(r.rms_ft / row["rms_ft"], r.ratio - row["ratio"]) for row, r, _ in a4res
               if row["surface"] == "soft" and row["spacing_in"] == 15 and row["decimate"] == 1]
     if soft15:
@@ -498,9 +498,9 @@ def _findings(sec, a4res, hd, trand, tfilt, ends):
         avg = [rec["average"] for row, rec in zip(soft_rows, tfilt.records())
                if row["spacing_in"] == 15 and row["decimate"] == 1]
         sec.finding(f"Soft course, the 15 in lanes (left, right): linveh's RMS differs from the seed's by "
-                    f"{100 * (lo - 1):+.1f} to {100 * (hi - 1):+.1f} % ({within} the ±{TOL['rms']:.0%} "
-                    f"tolerance) with the RMS/AA ratio within {dr:.2f} of the seed's. The seed's discrete filter "
-                    f"form is the likely cause: the `average` form gives {100 * (min(avg) - 1):+.1f} to {100 * (max(avg) - 1):+.1f} % (filter-forms "
+                    f"{num(100 * (lo - 1)):+.1f} to {num(100 * (hi - 1)):+.1f} % ({within} the ±{num(TOL['rms']):.0%} "
+                    f"tolerance) with the RMS/AA ratio within {num(dr):.2f} of the seed's. The seed's discrete filter "
+                    f"form is the likely cause: the `average` form gives {num(100 * (min(avg) - 1)):+.1f} to {num(100 * (max(avg) - 1)):+.1f} % (filter-forms "
                     "table; reported, not adopted).")
     full = [r.rms_ft / row["rms_ft"] for row, r, _ in a4res if row["surface"] == "hard" and not row["trim_ft"]]
     cent = [r.rms_ft / row["rms_ft"] for row, r, _ in a4res if row["surface"] == "hard" and row["trim_ft"]]
@@ -509,22 +509,22 @@ def _findings(sec, a4res, hd, trand, tfilt, ends):
         verdict = ("**linveh disagrees with the seed**" if not all(c_ok) else "linveh agrees with the seed")
         k4, c4 = ends["kernel_400"], ends["recursion_400"]
         sec.finding(f"Hard course, 400 ft rows: the RMS depends on the filter's end handling, which the seed does "
-                    f"not define ({k4[0]:.2f}-{k4[1]:.2f} × the seed's with the renormalized kernel, "
-                    f"{c4[0]:.2f}-{c4[1]:.2f} × with the forward-backward recursion started at the first value), "
+                    f"not define ({num(k4[0]):.2f}-{num(k4[1]):.2f} × the seed's with the renormalized kernel, "
+                    f"{num(c4[0]):.2f}-{num(c4[1]):.2f} × with the forward-backward recursion started at the first value), "
                     "so these rows cannot test the filter.")
         sec.finding(f"Hard course, centre 300 ft: {verdict}: RMS "
-                    f"{min(cent):.2f}-{max(cent):.2f} × the seed's (the recursion's RMS within "
-                    f"{100 * (1 - ends['spread_300'][0]):.1f} % of it). Most likely reason: the hill's "
+                    f"{num(min(cent)):.2f}-{num(max(cent)):.2f} × the seed's (the recursion's RMS within "
+                    f"{num(100 * (1 - ends['spread_300'][0])):.1f} % of it). Most likely reason: the hill's "
                     "grade break (x ≈ 150-250 ft) leaves a slow residual that Equation 2's filter cannot remove "
-                    f"(50 ft window RMS {hd['win_break'][0]:.3f}-{hd['win_break'][1]:.3f} ft there, "
-                    f"{hd['win_other'][0]:.3f}-{hd['win_other'][1]:.3f} ft elsewhere); the seed's detrended "
+                    f"(50 ft window RMS {num(hd['win_break'][0]):.3f}-{num(hd['win_break'][1]):.3f} ft there, "
+                    f"{num(hd['win_other'][0]):.3f}-{num(hd['win_other'][1]):.3f} ft elsewhere); the seed's detrended "
                     "traces evidently lacked it (a different filter or data, not identifiable from the text).")
     rec = {row[0]: row for row in trand.rows}
     mean_row = next(r for k, r in rec.items() if k.startswith("mean C_est/C"))
     std_row = next(r for k, r in rec.items() if k.startswith("spread of C_est/C"))
     ok = abs(mean_row[1] - mean_row[2]) <= mean_row[3]
-    sec.finding(f"`random_profile` re-estimated through the seed's own method gives C_est/C = {mean_row[1]:.3f} "
-                f"on average ({'within' if ok else 'OUTSIDE'} ±{mean_row[3]:.0%}), with a spread of {std_row[1]:.0%} "
+    sec.finding(f"`random_profile` re-estimated through the seed's own method gives C_est/C = {num(mean_row[1]):.3f} "
+                f"on average ({'within' if ok else 'OUTSIDE'} ±{num(mean_row[3]):.0%}), with a spread of {num(std_row[1]):.0%} "
                 "for a single 2000 ft trace: one trace's C is itself uncertain by that much.")
 
 
@@ -557,14 +557,14 @@ def _table_a14_a15():
                "(240 points), as the seed's Section A.3 states; linveh.terrain.cross_spectrum (one "
                "segment, Hamming spectral window). The printed grid is k/300 exactly, so the seed's "
                "record was 240 points × 1.25 ft; the soft traces have 241 points and the first 240 are "
-               f"used (the whole 241-point trace, grid k/301.25, gives soft LR median |Δco| {d241:.3f} "
-               f"instead of {sLR.median_abs_dco:.3f}). Sign: the seed's QUD = −(linveh quad) for the same "
+               f"used (the whole 241-point trace, grid k/301.25, gives soft LR median |Δco| {num(d241):.3f} "
+               f"instead of {num(sLR.median_abs_dco):.3f}). Sign: the seed's QUD = −(linveh quad) for the same "
                "lane order on every pair, i.e. the seed's cross spectrum is A·conj(B) where linveh's is "
                "conj(A)·B (equivalently all lanes swapped; the data cannot tell which); median_abs_dquad "
                "uses the seed's sign. Unreadable printed values (soft 23, hard 64 of 720; "
                "linveh/data/cross_spectra/PROVENANCE.md) are left out. The soft left-right pair agrees "
                "over the whole band; below 0.05 cycle/ft every pair agrees (median |Δco| ≤ "
-               f"{max(r[10] for r in t.rows):.3f}). Above it the pairs with the trailer lane, and the hard "
+               f"{num(max(r[10] for r in t.rows)):.3f}). Above it the pairs with the trailer lane, and the hard "
                "left-right pair, agree only partly: the phase difference seed − linveh of LT and RT "
                "follows the same course on both (a difference of the T trace itself, common to both "
                "pairs), most likely the digitizing damage of the trailer-lane tables (A-12: many "
@@ -591,7 +591,7 @@ def _figure_a14_a15(ctx, sec, cmps):
             ax.plot(f, c.quad_seed, "r^", ms=2.5, label="QUD, seed")
             ax.axhline(0, color="k", lw=0.4)
             ax.set_title(f"{surface} {p} (Table {SC.SEED_TABLES[surface][0]}): median |Δco| "
-                         f"{c.median_abs_dco:.2f}", fontsize=8)
+                         f"{num(c.median_abs_dco):.2f}", fontsize=8)
             ax.grid(True, alpha=0.3)
             if i == 1:
                 ax.set_xlabel("spatial frequency (cycle/ft)")
@@ -612,9 +612,9 @@ def _finding_a14_a15(sec, t):
     s = rec[("soft", "LR")]
     others = [r for k, r in rec.items() if k != ("soft", "LR")]
     sec.finding(f"Tables A-14/A-15 (cross spectra): the soft left-right co-spectrum agrees frequency by "
-                f"frequency (median |Δ| {s[5]:.3f}, correlation {s[9]:.2f}); below 0.05 cycle/ft all six "
-                f"pairs agree (median |Δco| ≤ {max(r[10] for r in rec.values()):.3f}), above it the other "
-                f"five only partly (median |Δco| {min(r[5] for r in others):.2f}-{max(r[5] for r in others):.2f}). "
+                f"frequency (median |Δ| {num(s[5]):.3f}, correlation {num(s[9]):.2f}); below 0.05 cycle/ft all six "
+                f"pairs agree (median |Δco| ≤ {num(max(r[10] for r in rec.values())):.3f}), above it the other "
+                f"five only partly (median |Δco| {num(min(r[5] for r in others)):.2f}-{num(max(r[5] for r in others)):.2f}). "
                 "The seed's quadrature has the opposite sign convention (A·conj(B)).")
 
 
@@ -643,8 +643,8 @@ def build(ctx) -> Section:
     sec.table(ta2d)
     sec.finding(f"Table A-2 (soft centre lane): interpolating its {des['n']} isolated single-point spikes (an "
                 "objective rule, linveh.terrain.spikes) brings linveh's RMS from "
-                f"{des['rms0'][0]:.2f}-{des['rms0'][1]:.2f} to {des['rms'][0]:.2f}-{des['rms'][1]:.2f} × the "
-                f"seed's over λ = 1-10 m: the spikes explain {100 * des['share'][0]:.0f}-{100 * des['share'][1]:.0f} % "
+                f"{num(des['rms0'][0]):.2f}-{num(des['rms0'][1]):.2f} to {num(des['rms'][0]):.2f}-{num(des['rms'][1]):.2f} × the "
+                f"seed's over λ = 1-10 m: the spikes explain {num(100 * des['share'][0]):.0f}-{num(100 * des['share'][1]):.0f} % "
                 "of the excess (diagnostic; the shipped trace stays as printed).")
     sec.table(_table_1(a4res))
     sec.table(_table_a5())

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..data import seed_values as sv
 from ..units import mph_to_ft_s
-from .core import Section, Table, ratio
+from .core import Section, Table, ratio, num
 
 __all__ = ["build", "run_table_e3"]
 
@@ -59,7 +59,7 @@ def _random_runs(ctx, quick):
         for cond, speed in sv.TABLE_E3_RANDOM[veh]:
             surf = "soft" if cond.startswith("soft") else "hard"
             soil = "seed" if cond == "soft" else None
-            ctx.progress(f"timedomain: {veh} random {cond} {speed:g} mph ({dur:g} s x {len(seeds)} seeds)")
+            ctx.progress(f"timedomain: {veh} random {cond} {num(speed):g} mph ({num(dur):g} s x {len(seeds)} seeds)")
             out[(veh, cond, speed)] = _Runs([simulate(veh, speed, sv.C_SIMULATION[surf], soil=soil,
                                                       duration_s=dur, discard_s=disc, seed=sd)
                                              for sd in seeds])
@@ -73,7 +73,7 @@ def _actual_runs(ctx, quick):
     for (cond, speed), (surf, lane, v, soil, dur) in _ACTUAL.items():
         if quick and surf == "hard":
             dur = 20.0
-        ctx.progress(f"timedomain: trailer actual profile {surf}/{lane} {cond} {v:g} mph ({dur:g} s)")
+        ctx.progress(f"timedomain: trailer actual profile {surf}/{lane} {cond} {num(v):g} mph ({num(dur):g} s)")
         out[("trailer", cond, speed)] = simulate("trailer", v, seed_profile(surf, lane), soil=soil,
                                                  duration_s=dur, discard_s=5.0)
     return out
@@ -197,7 +197,7 @@ def _psd_fig(ctx, rand):
             ax.loglog(fgrid, lin.psd[ch], lw=0.8, label="linear predict_psd")
             ax.loglog(lq.f, lq.psd, "--", lw=1.0, label="linear, constant-Q")
             ax.set_xlim(0.3, 35)
-            ax.set_title(f"{veh} {cond} {speed:g} mph: {ch}", fontsize=8)
+            ax.set_title(f"{veh} {cond} {num(speed):g} mph: {ch}", fontsize=8)
             ax.set_xlabel("frequency (Hz)", fontsize=7)
             ax.set_ylabel(f"PSD ({psd_unit(_UNIT[ch])})", fontsize=7)
             ax.grid(alpha=0.3, which="both")
@@ -294,12 +294,12 @@ def _findings(sec, e3, t6, sim_lin, c_lo, c_hi, spacing=None):
         body = [sim_lin[ch] for ch in ("bounce", "pitch")]
         wheel_follows = abs(sim_lin["wheel"] - np.sqrt(2)) <= 0.1
         sec.finding(
-            f"Random-input runs on a rigid surface: median linveh/seed RMS ratio {np.median(rr):.2f}. linveh's "
+            f"Random-input runs on a rigid surface: median linveh/seed RMS ratio {num(np.median(rr)):.2f}. linveh's "
             "simulation equals its linear model (tested), which reproduces the trailer's Table D-5; the seed's own "
             "simulation "
             "is not its linear model: its trailer soft no-soil simulation / Table D-5 = "
-            + ", ".join(f"{ch} {v:.2f}" for ch, v in sim_lin.items())
-            + f" (body {min(body):.2f}-{max(body):.2f} against √2 = {np.sqrt(2):.2f}), as if its random "
+            + ", ".join(f"{ch} {num(v):.2f}" for ch, v in sim_lin.items())
+            + f" (body {num(min(body)):.2f}-{num(max(body)):.2f} against √2 = {num(np.sqrt(2)):.2f}), as if its random "
             "generator had twice the variance (one- vs two-sided PSD)"
             + ("." if wheel_follows else "; the wheel channel does not follow, so this stays a hypothesis."))
     t6r = [r for r in t6.records() if r["linveh_soil_over_rigid"] is not None]
@@ -309,19 +309,19 @@ def _findings(sec, e3, t6, sim_lin, c_lo, c_hi, spacing=None):
         lv = [r["linveh_soil_over_rigid"] for r in t6r]
         sd = [r["seed_soil_over_rigid"] for r in t6r]
         sec.finding(f"Soil (Table 6, 3 mph soft): the soil model lowers {n_low} of {len(t6r)} linveh RMS values "
-                    f"(soil/rigid {min(lv):.2f}-{max(lv):.2f}); the seed's soil lowers {n_seed} of {len(t6r)} "
-                    f"({min(sd):.2f}-{max(sd):.2f})"
+                    f"(soil/rigid {num(min(lv)):.2f}-{num(max(lv)):.2f}); the seed's soil lowers {n_seed} of {len(t6r)} "
+                    f"({num(min(sd)):.2f}-{num(max(sd)):.2f})"
                     + (": in both the soft ground isolates the vehicle." if n_low == n_seed == len(t6r) else "."))
     act = {}
     for r in rec:
         if r["input"] == "actual":
             act.setdefault("hard" if r["condition"] == "hard" else "soft", []).append(r["ratio"])
     if "hard" in act and "soft" in act:
-        sec.finding(f"Trailer on the seed's digitized traces: linveh/seed RMS {min(act['hard']):.2f}-"
-                    f"{max(act['hard']):.2f} on the hard trailer lane but {min(act['soft']):.2f}-"
-                    f"{max(act['soft']):.2f} on the soft centre lane. Most likely reason: the soft trace departs "
-                    f"from CΩ⁻² at short wavelengths (Ω²·PSD {c_hi:.2e} ft at 0.3-1.2 cycle/ft against "
-                    f"{c_lo:.2e} ft at 0.1-0.3, {c_hi / c_lo:.1f}×), which the seed's undescribed tape preprocessing may have removed."
+        sec.finding(f"Trailer on the seed's digitized traces: linveh/seed RMS {num(min(act['hard'])):.2f}-"
+                    f"{num(max(act['hard'])):.2f} on the hard trailer lane but {num(min(act['soft'])):.2f}-"
+                    f"{num(max(act['soft'])):.2f} on the soft centre lane. Most likely reason: the soft trace departs "
+                    f"from CΩ⁻² at short wavelengths (Ω²·PSD {num(c_hi):.2e} ft at 0.3-1.2 cycle/ft against "
+                    f"{num(c_lo):.2e} ft at 0.1-0.3, {num(c_hi / c_lo):.1f}×), which the seed's undescribed tape preprocessing may have removed."
                     + _spacing_sentence(spacing))
 
 
@@ -331,7 +331,7 @@ def _spacing_sentence(spacing):
     r15 = [x for (label, _), v in spacing.items() if label.startswith("centre lane, every 3rd") for x in v]
     r5 = [x for (label, _), v in spacing.items() if label.startswith("centre lane, 5 in") for x in v]
     return (f" Measured: the same runs on the 15 in versions of that trace (every third point) give "
-            f"{min(r15):.2f}-{max(r15):.2f} of the seed instead of {min(r5):.2f}-{max(r5):.2f} (spacing table): "
+            f"{num(min(r15)):.2f}-{num(max(r15)):.2f} of the seed instead of {num(min(r5)):.2f}-{num(max(r5)):.2f} (spacing table): "
             "the seed's simulation most likely saw the profile at 15 in spacing or smoothed; linveh keeps the "
             "5 in trace as surveyed.")
 
@@ -376,13 +376,13 @@ def build(ctx) -> Section:
     sim_lin = {ch: sv.TABLE_E3_RANDOM["trailer"][("soft-nosoil", 3.0)][ch] / sv.TABLE_D5["trailer"][("soft", 3.0)][ch]
                for ch in _CH["trailer"]}
     e3.notes = (
-        f"Median linveh/seed ratio: random rigid rows {med(rr):.2f}, random soil rows "
-        f"{med([r for r in e3.rows if r[1] == 'random' and r[2] == 'soft']):.2f}, actual-profile rows "
-        f"{med(ra):.2f}. Reasons as far as linveh can tell: (1) on a rigid surface without separation "
+        f"Median linveh/seed ratio: random rigid rows {num(med(rr)):.2f}, random soil rows "
+        f"{num(med([r for r in e3.rows if r[1] == 'random' and r[2] == 'soft'])):.2f}, actual-profile rows "
+        f"{num(med(ra)):.2f}. Reasons as far as linveh can tell: (1) on a rigid surface without separation "
         "linveh's simulation is its linear model (tested: equal to `predict_rms` within statistical "
         "error), and linveh's linear model reproduces Table D-5 for the trailer. The seed's own "
         "simulation is not its linear model: trailer soft no-soil simulation / Table D-5 = "
-        + ", ".join(f"{ch} {v:.2f}" for ch, v in sim_lin.items()) +
+        + ", ".join(f"{ch} {num(v):.2f}" for ch, v in sim_lin.items()) +
         " (and truck hard bounce .045 vs .110). The body ratio is close to sqrt(2), as if the seed's "
         "held random numbers had twice the variance of sigma = 2 pi sqrt(C V / (2 DT)) (a one- vs "
         "two-sided PSD convention in the garbled sigma line of Table E-1), but the wheel channel does "
@@ -392,7 +392,7 @@ def build(ctx) -> Section:
         "heights (not detrended) with linear interpolation; on the hard trailer lane linveh is within "
         "10 % of the seed, on the soft centre lane about 2x higher: the seed's actual-profile rows are "
         "lower than its random rows, linveh's higher. The soft trace has much more short-wavelength "
-        f"content than C Omega^-2: Omega² x PSD = {c_lo:.2e} ft at 0.1-0.3 cycles/ft but {c_hi:.2e} ft "
+        f"content than C Omega^-2: Omega² x PSD = {num(c_lo):.2e} ft at 0.1-0.3 cycles/ft but {num(c_hi):.2e} ft "
         "at 0.3-1.2 cycles/ft (wavelengths under 3 ft, i.e. above 1.5 Hz at 3 mph: body and wheel "
         "modes); the seed's tape preprocessing (smoothing, detrending) that might have removed it is "
         "not described. (4) Soil parameters are the average ones (the course firms up "
@@ -405,12 +405,12 @@ def build(ctx) -> Section:
     sec.table(tfd)
     sec.finding(f"Frequency domain on the actual traces (`linveh.predict_rms(profile, speed)`): the linear "
                 "prediction driven by each trace's measured spectrum gives "
-                f"{min(fd_ratios):.2f}-{max(fd_ratios):.2f} of the simulation on the same trace (rigid runs), "
+                f"{num(min(fd_ratios)):.2f}-{num(max(fd_ratios)):.2f} of the simulation on the same trace (rigid runs), "
                 "so the soft centre lane's high actual-profile RMS is a property of the trace's spectrum, "
                 "visible without a time-domain run.")
     _findings(sec, e3, t6, sim_lin, c_lo, c_hi, spacing)
-    sec.text(f"Figure 55 (240-250 ft): mean predicted sinkage {s55['mean_sinkage_in']:.2f} in, mean "
-             f"residual rut {s55['mean_rut_in']:.2f} in (= Y_max (1 - P/R)), max sinkage "
-             f"{s55['max_sinkage_in']:.2f} in. The seed's measured sinkage exists only as a plot; the seed "
+    sec.text(f"Figure 55 (240-250 ft): mean predicted sinkage {num(s55['mean_sinkage_in']):.2f} in, mean "
+             f"residual rut {num(s55['mean_rut_in']):.2f} in (= Y_max (1 - P/R)), max sinkage "
+             f"{num(s55['max_sinkage_in']):.2f} in. The seed's measured sinkage exists only as a plot; the seed "
              "also found the computed residual sinkage larger than measured near the firmer end of the course.")
     return sec
