@@ -47,6 +47,11 @@ CSV_DIGITS = 6
 #: Significant digits in the Markdown rendering of a table (index.md).
 MD_DIGITS = 4
 
+#: Significant digits of fitted results in CSV tables (the diagnosis's errors, scores, improvements and
+#: diagnosed RMS): the fit stops at ftol 1e-5 on the cost and xtol 1e-3 on the scaled parameters
+#: (:mod:`linveh.workbench.fitting`), so more digits would state what the solver does not determine.
+FIT_DIGITS = 4
+
 
 def ratio(a, b):
     """``a / b`` or None when either is missing or b is 0."""

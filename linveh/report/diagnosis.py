@@ -28,7 +28,7 @@ import numpy as np
 
 from linveh.numfmt import REL_NOISE
 
-from .core import Part, Section, Table, num
+from .core import FIT_DIGITS, Part, Section, Table, num
 
 __all__ = ["build", "build_item", "work_items", "SYNTHETIC_CASES", "ITEM_TYPICAL_S"]
 
@@ -76,7 +76,7 @@ def _fitted_text(r):
 
 def _ranking_table(name, title, d, notes=""):
     t = Table(name, title, ["rank", "effect", "params", "error_fit_dB", "error_heldout_dB", "score_dB",
-                            "improvement", "identifiable", "not_revealed"], notes=notes)
+                            "improvement", "identifiable", "not_revealed"], notes=notes, digits=FIT_DIGITS)
     for i, r in enumerate(d.ranking, 1):
         bad = "; ".join(f"{p}: {v['reason']}" for p, v in r.identifiability.items() if not v["identifiable"])
         t.add(i, r.effect, _fitted_text(r), r.error, r.heldout_error,
@@ -185,7 +185,8 @@ def _seed_part(ctx, veh) -> Part:
     rows = Table(f"diagnosis_seed_{veh}_rms", f"Table C-1 ({veh}): measured, seed linear model, linveh "
                  "baseline and the diagnosed model (RMS, g or rad/s²)",
                  ["surface", "speed_mph", "channel", "seed_measured", "seed_linear_D5", "linveh_baseline",
-                  "linveh_diagnosed", "ratio_measured_to_diagnosed"])
+                  "linveh_diagnosed", "ratio_measured_to_diagnosed"],
+                 digits={"linveh_diagnosed": FIT_DIGITS, "ratio_measured_to_diagnosed": FIT_DIGITS})
     fin = {(c["surface"], c["speed_mph"], c["channel"]): c["predicted"] for c in d.final_comparison.cells}
     for c in d.baseline_comparison.cells:
         key = (c["surface"], c["speed_mph"], c["channel"])
@@ -266,7 +267,7 @@ def build(ctx, parts=None) -> Section:
     # --- synthetic hidden-effect sets
     hid = Table("diagnosis_hidden", "Synthetic sets with a hidden effect (truth: linveh.workbench.synthetic, time domain)",
                 ["vehicle", "hidden_effect", "true_params", "runs", "noise", "ranked_first", "fitted_params",
-                 "improvement", "selected", "baseline_dB", "final_dB"],
+                 "improvement", "selected", "baseline_dB", "final_dB"], digits=FIT_DIGITS,
                 notes=("improvement = 1 − score/D (held-out, with the parameter penalty). The truth generator "
                        "simulates the nonlinear vehicle in the time domain on random profiles; the diagnosis "
                        "uses the frequency-domain / equivalent-linear path, so a perfect fit is not expected."))
