@@ -123,7 +123,9 @@ def _table_a2_despiked(p):
         t.add(m, rms, r0.rms_ft / rms, r1.rms_ft / rms, aa, r0.aa_ft / aa, r1.aa_ft / aa, rat, r1.ratio, share)
     rec = t.records()
     rng = lambda k: (min(x[k] for x in rec), max(x[k] for x in rec))
-    pos = ", ".join(f"{num(x):.2f} ({num(e):+.2f})" for x, e in zip(sp.x_ft, sp.excess_ft))
+    # heights are printed to 0.01 ft, so an excess over the neighbours' mean is a multiple of 0.005 ft:
+    # 3 decimals write it exactly (2 would round a tie, which way depending on the last bit)
+    pos = ", ".join(f"{num(x):.2f} ({num(e):+.3f})" for x, e in zip(sp.x_ft, sp.excess_ft))
     t.notes = (
         "Definition (linveh.terrain.spikes, decided before comparing): with s the robust scale of the trace's "
         "first differences (1.4826 × their median absolute deviation), a point is a spike candidate when the "

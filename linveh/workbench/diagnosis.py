@@ -62,6 +62,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from linveh.io import load_measurements
+from linveh.numfmt import REL_NOISE, num
 from linveh.workbench.ambiguity import about_as_well, describe_measurement, separating_measurement
 from linveh.workbench.comparison import compare, measured_ride_psd
 from linveh.workbench.fitting import (FIT_ERRORS, Fitter, heldout_exact, heldout_linearized, run_in_workers,
@@ -192,14 +193,18 @@ def _value_words(model, full, value, info=None):
     """A fitted value in words, with its interval: "tire stiffness 1,190 lb/in instead of 915 (+30 %)"."""
     eff, _, par = full.rpartition(".")
     e = next((x for x, _ in model.effects if x.name == eff), None)
+    p = model.parameters[full] if full in model.parameters else None
+    span = p.max - p.min if p is not None else 0.0
+    res = REL_NOISE * span if math.isfinite(span) else 0.0    # a value at a bound of 0 is 0, not 1e-14
     if isinstance(e, ParameterHypothesis):
         text = e.describe(value)
     else:
         unit = info.get("unit", "") if info else ""
-        text = f"{eff}.{par} = {value:.4g} {unit}".rstrip()
+        text = f"{eff}.{par} = {num(value, res):.4g} {unit}".rstrip()
     if info and info.get("ci95") and None not in info["ci95"]:
         lo, hi = info["ci95"]
-        text += f", 95 % interval {lo:.4g} to {hi:.4g}" + (" (profile)" if info.get("ci_method") == "profile" else "")
+        text += (f", 95 % interval {num(lo, res):.4g} to {num(hi, res):.4g}"
+                 + (" (profile)" if info.get("ci_method") == "profile" else ""))
     if info and not info.get("identifiable", True):
         text += f" — NOT determined by the data ({info['reason']})"
     return text
