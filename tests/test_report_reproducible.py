@@ -90,24 +90,25 @@ def test_rerun_reproduces_committed_report_files(builds):
 
 
 def _largest_changes(built_a, built_b):
-    """(largest relative change of a raw cell written as a nonzero number, largest |change| / column
-    floor of a cell written as 0 (round-off), number of raw cells that changed), over every table."""
-    rel, noise, n = 0.0, 0.0, 0
+    """(largest relative change of a raw cell written as a nonzero number, ``table.column`` where it is,
+    largest |change| / column floor of a cell written as 0 (round-off), number of raw cells that changed),
+    over every table."""
+    rel, where, noise, n = 0.0, None, 0.0, 0
     for sa, sb in zip(built_a, built_b):
         for ta, tb in zip(sa.items, sb.items):
             if not isinstance(ta, Table):
                 continue
             floors = ta.resolutions()
             for ra, rb in zip(ta.rows, tb.rows):
-                for x, y, floor in zip(ra, rb, floors):
+                for x, y, floor, col in zip(ra, rb, floors, ta.columns):
                     if not isinstance(x, float) or not isinstance(y, float) or x == y or math.isnan(x):
                         continue
                     n += 1
                     if max(abs(x), abs(y)) < floor:
                         noise = max(noise, abs(x - y) / floor)
-                    else:
-                        rel = max(rel, abs(x - y) / max(abs(x), abs(y)))
-    return rel, noise, n
+                    elif abs(x - y) / max(abs(x), abs(y)) > rel:
+                        rel, where = abs(x - y) / max(abs(x), abs(y)), f"{ta.name}.{col}"
+    return rel, where, noise, n
 
 
 @pytest.mark.slow
@@ -116,10 +117,11 @@ def test_inputs_moved_by_ulps_write_the_same_tables_and_text(builds):
     _, built = builds["plain"]
     # the perturbation reached the inputs and moved the raw results
     assert len(log.parameters) >= 40 and sum(log.profile_points.values()) >= 3000, log
-    rel, noise, n = _largest_changes(built_p, built)
+    rel, where, noise, n = _largest_changes(built_p, built)
     print(f"\nperturbed {log.n_values} input values ({len(log.parameters)} vehicle parameters, "
           f"{sum(log.profile_points.values())} profile elevations) by up to {log.rel:g}; {n} raw table cells "
-          f"changed, largest relative change absorbed {rel:.2g} (round-off cells: {noise:.2g} of their floor)")
+          f"changed, largest relative change absorbed {rel:.2g} ({where}; round-off cells: {noise:.2g} of "
+          "their floor)")
     assert n > 0 and rel > 0.0, "the perturbation changed no result: the test would prove nothing"
     # ... and none of it reaches a written table or the text
     tables = sorted((out / "tables").glob("*.csv"))
