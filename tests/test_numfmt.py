@@ -71,3 +71,26 @@ def test_table_digits_and_resolution_per_column(tmp_path):
     assert t.markdown().splitlines()[3] == "| b | 0.132 | 0 | no |"     # Markdown: at most the column's digits
     t = _table(resolution=1.0)                                          # one floor for every column
     assert t.cells()[0][1:3] == ["0", "0"]
+
+
+def test_report_text_formats_every_number_through_num():
+    """A section's f-string number with a float spec goes through ``num()`` (format_number), so the text
+    never shows ``-0.00`` or round-off; progress lines on stderr (``ctx.progress``) are exempt."""
+    import ast
+    import re
+    from pathlib import Path
+    import linveh.report
+    float_spec = re.compile(r"^[+ ]?(\.\d+)?[fgeE%]$")
+    bare = []
+    for path in sorted(Path(linveh.report.__file__).parent.glob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        exempt = {id(n) for call in ast.walk(tree) if isinstance(call, ast.Call)
+                  and getattr(call.func, "attr", None) == "progress" for n in ast.walk(call)}
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.FormattedValue) or id(node) in exempt or node.format_spec is None:
+                continue
+            spec = "".join(v.value for v in node.format_spec.values if isinstance(v, ast.Constant))
+            wrapped = isinstance(node.value, ast.Call) and getattr(node.value.func, "id", None) == "num"
+            if float_spec.match(spec) and not wrapped:
+                bare.append(f"{path.name}:{node.lineno}: {{{ast.unparse(node.value)}:{spec}}}")
+    assert not bare, "numbers formatted without num(): " + "; ".join(bare)
