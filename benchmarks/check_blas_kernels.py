@@ -41,11 +41,22 @@ def run(kernel, sections, jobs):
         if res.returncode != 0:
             raise SystemExit(f"{kernel}: linveh report failed (exit {res.returncode}):\n{res.stderr[-2000:]}")
         fresh = json.loads((out / ".linveh-report.json").read_text())["files"]
-        changed = sorted(f for f in fresh if committed.get(f) != fresh[f])
+        changed = sorted(f for f in fresh if f != "index.md" and committed.get(f) != fresh[f])
         if not sections:                      # the whole report: index.md too
             if (out / "index.md").read_bytes() != (REPORTS / "index.md").read_bytes():
                 changed.append("index.md")
+        else:                                 # a subset: each section's text must be the committed one's
+            committed_md = (REPORTS / "index.md").read_text(encoding="utf-8")
+            for block in _section_blocks((out / "index.md").read_text(encoding="utf-8")):
+                if block not in committed_md:
+                    changed.append(f"index.md: {block.splitlines()[0]}")
         return changed
+
+
+def _section_blocks(md):
+    """The ``## <section>`` blocks of an index (without Contents and Key findings), as text."""
+    parts = md.split("\n## ")[1:]
+    return ["## " + p.rstrip("\n") for p in parts if not p.startswith(("Contents", "Key findings"))]
 
 
 def main(argv=None):
