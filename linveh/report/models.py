@@ -208,7 +208,9 @@ def build(ctx) -> Section:
     ct = Table("coupling_check",
                "Appendix D coupling check: truck and trailer tied by the tow arm (coupled 9-dof model)",
                ["speed_mph", "trailer_I_body_fraction", "vehicle", "channel", "unit", "rms_alone",
-                "rms_coupled", "change_pct", "rms_from_other_vehicle", "other_share_pct", "seed_max_change_pct"])
+                "rms_coupled", "change_pct", "rms_from_other_vehicle", "other_share_pct", "seed_max_change_pct"],
+               digits={"change_pct": 4, "other_share_pct": 4},
+               resolution={"change_pct": 1e-6, "other_share_pct": 1e-6})
     cases = [(3.0, 0.0), (6.0, 0.0), (3.0, 0.1), (3.0, 0.25), (6.0, 0.1)]
     if ctx.quick:
         cases = cases[:1] + cases[2:3]
@@ -224,6 +226,8 @@ def build(ctx) -> Section:
     rng = lambda key: f"{num(min(stats[key])):.1f}-{num(max(stats[key])):.1f} %" if key in stats else "n/a"
     upto = lambda key: f"up to {num(max(stats[key])):.1f} %" if key in stats else "n/a"
     ct.notes = (
+        "change_pct and other_share_pct (differences and ratios of RMS values, so round-off of the RMS "
+        "is amplified where they are small) carry 4 significant digits, and 0 below 1e-6 %. "
         "Soft-course roughness (C = .000232 ft; the percentages do not depend on C), band 0.318-31.8 Hz, "
         "left/right truck lanes and the trailer lane uncorrelated, rear truck tires lagging the front ones "
         "by wheelbase/V. rms_alone: truck alone, trailer with a fixed hitch; rms_coupled: all five tires "
