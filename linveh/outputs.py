@@ -359,8 +359,10 @@ class OwnedFolder:
         Raises
         ------
         OwnershipError
-            A staged file would overwrite a file this tool did not write (without ``force``);
-            nothing is changed then.
+            A staged file would overwrite a file this tool did not write, or one that changed or
+            appeared after :meth:`check` (without ``force``); nothing is changed then. A stale file of
+            this tool's that the user changed after :meth:`check` is kept (its SHA-256 is checked again
+            before it is deleted) and named in the note.
         """
         st = self._staging
         if st is None:
@@ -374,6 +376,8 @@ class OwnedFolder:
                 f"that '{self.tool}' did not write stands in the way; nothing was changed (move it away)")
         foreign = set(self._foreign) | set(self._changed)
         ours = [self.marker] + ([RUN_LOG] if run_log is not None else [])
+        # files that appeared or changed since check() (the long work ran in between): not ours either
+        foreign |= {r for r in new if r not in foreign and not self._still_ours(r)}
         clash = [r for r in new + ours if r in foreign]
         if clash and not self.force:
             self.abort()
@@ -417,6 +421,13 @@ class OwnedFolder:
             self.say(f"left alone {len(kept)} file(s) in {self.path} that it did not write or that changed "
                      f"since: {_short_list(kept)}")
         return new
+
+    def _still_ours(self, rel: str) -> bool:
+        """True when ``rel`` is absent from the target, or is the file this tool wrote, unchanged since."""
+        p = self.path / rel
+        if not os.path.lexists(p):
+            return True
+        return rel in self._old and p.is_file() and not p.is_symlink() and sha256_file(p) == self._old[rel]
 
     def _blocked(self, rel: str) -> bool:
         """True when a parent of ``rel`` in the target exists as a non-folder (a user's file)."""

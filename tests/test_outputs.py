@@ -176,3 +176,43 @@ def test_run_log_is_written_beside_and_not_listed(tmp_path):
     _write(out, {"index.md": "v1"}, run_log={"seconds_total": 2.5})
     assert json.loads((out / RUN_LOG).read_text())["seconds_total"] == 2.5
     assert RUN_LOG not in json.loads((out / MARK).read_text())["files"]
+
+
+def _staged_run(folder, files):
+    """Start a run: check, stage ``files``; returns (folder object, notes) before the commit."""
+    notes = []
+    of = OwnedFolder(folder, MARK, "linveh test", say=notes.append).check()
+    st = of.stage()
+    for rel, text in files.items():
+        (st / rel).parent.mkdir(parents=True, exist_ok=True)
+        (st / rel).write_text(text)
+    return of, notes
+
+
+def test_a_file_edited_between_check_and_commit_is_kept_and_named(tmp_path):
+    """The long work runs between check() and commit(): a stale file of the tool's that the user
+    edits meanwhile is not deleted (its SHA-256 is checked again at commit) and is named."""
+    out = tmp_path / "out"
+    _write(out, {"index.md": "v1", "figures/old.png": "old", "tables/gone.csv": "g"})
+    of, notes = _staged_run(out, {"index.md": "v2"})
+    assert of._old.keys() == {"index.md", "figures/old.png", "tables/gone.csv"}   # all unchanged at check
+    edited = b"the user's annotations\n"
+    (out / "figures" / "old.png").write_bytes(edited)       # during the long work
+    of.commit()
+    assert (out / "figures" / "old.png").read_bytes() == edited
+    assert not (out / "tables" / "gone.csv").exists()          # unchanged stale file: removed
+    assert any("left alone 1 file(s)" in n and "figures/old.png" in n for n in notes), notes
+    assert "figures/old.png" not in json.loads((out / MARK).read_text())["files"]
+
+
+def test_a_file_edited_or_created_between_check_and_commit_is_not_overwritten(tmp_path):
+    out = tmp_path / "out"
+    _write(out, {"index.md": "v1"})
+    of, _ = _staged_run(out, {"index.md": "v2", "new.md": "n"})
+    (out / "index.md").write_text("edited during the run")
+    (out / "new.md").write_text("the user's new.md")
+    before = {k: v for k, v in _snapshot(out).items() if not k.startswith(".linveh-tmp-")}
+    with pytest.raises(OwnershipError, match=r"would overwrite 2 file\(s\).*index\.md, new\.md"):
+        of.commit()
+    assert _snapshot(out) == before
+    assert not [p for p in out.iterdir() if p.name.startswith(".linveh-tmp-")]
