@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 import pytest
-from scipy.stats import chi2
+from scipy.stats import binom, chi2
 
 from linveh.stats import third_octave_bands
 from linveh.workbench.comparison import SEED_BAND_HZ, Comparison
@@ -55,21 +55,36 @@ def test_floor_uncertainty_from_the_part_and_the_record_length():
     assert sF == pytest.approx(SIGMA_F, rel=1e-9)
 
 
+def _rejection_rate(tests_of_draws, alpha_group):
+    """Rate at which the code's own decision (``fails``) fires, with its binomial 99.9 % band at ``alpha_group``."""
+    fails = np.array([t["fails"] for t in tests_of_draws])
+    lo, hi = binom.interval(0.999, fails.size, alpha_group)
+    return float(fails.mean()), lo / fails.size, hi / fails.size
+
+
 def test_profiled_statistic_is_chi2_under_the_null_and_the_fixed_floor_is_not():
     rng = np.random.default_rng(7)
     n_rep = 400
-    crit = chi2.isf(ALPHA, B.size)
-    q_prof, q_fixed = [], []
+    prof, fixed, prof10 = [], [], []
     for _ in range(n_rep):
-        t, = residual_tests(_comparison(*_draw(rng)), SCATTER)
-        q_prof.append(t["chi2"])
-        q_fixed.append(t.get("chi2_fixed_floor", t["chi2"]))
-    q_prof, q_fixed = np.array(q_prof), np.array(q_fixed)
+        comp = _comparison(*_draw(rng))
+        t, = residual_tests(comp, SCATTER)
+        prof.append(t)
+        prof10.append(residual_tests(comp, SCATTER, alpha=0.1)[0])
+
+        class CellsOnly:                                       # the same cells, the floor taken as fitted
+            cells = comp.cells
+        fixed.append(residual_tests(CellsOnly, SCATTER)[0])
+    q_prof = np.array([t["chi2"] for t in prof])
     # mean of chi2_n is n (its standard error over 400 draws is sqrt(2n/400) ~ 0.3)
     assert abs(q_prof.mean() - B.size) < 1.5, q_prof.mean()
-    rej = float(np.mean(q_prof > crit))
-    assert rej <= 0.03, rej                               # nominal 1 %
-    assert float(np.mean(q_fixed > crit)) > 5 * max(rej, 0.01)   # the floor's error, ignored, fails nulls
+    # the rejection rate of the code's decision, one group (Bonferroni G = 1): nominal 1 % and 10 %
+    rej, _, hi = _rejection_rate(prof, ALPHA)
+    assert rej <= max(hi, 0.03), rej
+    rej10, lo10, hi10 = _rejection_rate(prof10, 0.1)
+    assert lo10 <= rej10 <= hi10, (rej10, lo10, hi10)
+    rej_fixed, _, _ = _rejection_rate(fixed, ALPHA)
+    assert rej_fixed > 5 * max(rej, 0.01), rej_fixed     # the floor's error, ignored, fails nulls
 
 
 def test_a_model_error_the_floor_cannot_make_is_still_found():
@@ -92,3 +107,59 @@ def test_without_floor_information_the_statistic_is_the_plain_chi2():
     e = np.array([c["error_db"] for c in comp.cells])
     assert t["chi2"] == pytest.approx(float(np.sum((e / SCATTER) ** 2)), rel=1e-12)
     assert "chi2_fixed_floor" not in t
+
+
+# ----------------------------------------------------------------------------- the χ² test itself
+def _cell(run, kind, channel, e_db, band=None, level=None, inp=None):
+    lo, c, hi = band if band is not None else (None, None, None)
+    return dict(run=run, kind=kind, channel=channel, level=level, input=inp, band_lo_hz=lo, band_hz=c,
+                band_hi_hz=hi, measured=1.0, predicted=1.0, error_db=float(e_db), n_rows=1, surface="hard",
+                speed_mph=3.0)
+
+
+class _Cells:
+    """A comparison reduced to its cells (what ``residual_tests`` reads without floor information)."""
+
+    def __init__(self, cells):
+        self.cells = cells
+
+
+def test_p_value_is_chi2_sf_with_the_groups_own_degrees_of_freedom():
+    """Every group's p-value is chi2.sf(χ², n_g) with n_g its own number of cells: a one-cell RMS group
+    has one degree of freedom (not 0: a NaN p-value that can never fail)."""
+    rng = np.random.default_rng(3)
+    cells = [_cell("r1", "rms", "bounce", 5 * 0.5)]                                   # 1 cell, 5 σ
+    cells += [_cell("r2", "rms", ch, e) for ch, e in zip(("bounce", "pitch", "wheel"), (0.3, -0.2, 0.1))]
+    cells += [_cell("r3", "ride", "bounce", e, band=b) for e, b in zip(rng.normal(0, 1, 2), BANDS[:2])]
+    cells += [_cell("r3", "ride", "pitch", e, band=b) for e, b in zip(rng.normal(0, 1, 7), BANDS[:7])]
+    cells += [_cell("s", "shake", "bounce", e, band=b, level="0.1in", inp="hitch")
+              for e, b in zip(rng.normal(0, 0.3, 4), BANDS[:4])]
+    sigma = np.where([c["kind"] == "rms" for c in cells], 0.5, 1.0)
+    sigma[-4:] = 0.3
+    tests = residual_tests(_Cells(cells), sigma)
+    by = {(t["run"], t["channel"]): t for t in tests}
+    expect_n = {("r1", None): 1, ("r2", None): 3, ("r3", "bounce"): 2, ("r3", "pitch"): 7, ("s", "bounce"): 4}
+    assert set(by) == set(expect_n)
+    for key, n in expect_n.items():
+        t = by[key]
+        e = np.array([cells[i]["error_db"] for i in t["cells"]])
+        assert t["n"] == len(t["cells"]) == n
+        assert t["chi2"] == pytest.approx(float(np.sum((e / sigma[t["cells"]]) ** 2)), rel=1e-12)
+        assert math.isfinite(t["p_value"]), t
+        assert t["p_value"] == pytest.approx(float(chi2.sf(t["chi2"], n)), rel=1e-12), key
+        assert t["fails"] == (t["p_value"] < ALPHA / len(tests))
+    assert by[("r1", None)]["fails"]                        # χ² = 25 on 1 dof: p = 5.7e-7 < 0.01/5
+
+
+@pytest.mark.parametrize("n_channels", [1, 3])
+def test_rms_groups_reject_the_null_at_the_nominal_rate(n_channels):
+    """Null calibration of the code's decision: RMS errors drawn from their stated noise (e ~ N(0, σ_rms))
+    make ``fails`` fire at the nominal rate α (one group per call: Bonferroni G = 1). One degree of
+    freedom too few would give 0 (one cell: NaN p-value) or 11 % (three cells, α = 5 %)."""
+    rng = np.random.default_rng(11 + n_channels)
+    alpha, n_rep, s = 0.05, 2000, 0.5
+    sigma = np.full(n_channels, s)
+    draws = [residual_tests(_Cells([_cell("r", "rms", f"ch{j}", e) for j, e in enumerate(rng.normal(0, s, n_channels))]),
+                            sigma, alpha=alpha)[0] for _ in range(n_rep)]
+    rej, lo, hi = _rejection_rate(draws, alpha)
+    assert lo <= rej <= hi, (rej, lo, hi)
