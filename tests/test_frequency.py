@@ -13,7 +13,7 @@ import pytest
 import control
 
 from linveh import models
-from linveh.data.seed_values import C_LINEAR, TABLE_A6, TABLE_D5
+from linveh.data.seed_values import C_LINEAR, TABLE_A6, TABLE_D3, TABLE_D5
 from linveh.frequency import (SEED_BAND_HZ, PredictedPSD, default_grid, frequency_model,
                               predict_psd, predict_rms)
 from linveh.spectral_inputs import coherence_function, elevation_psd_in2, input_csd
@@ -314,11 +314,50 @@ def test_predicted_psd_object():
 
 
 # ----------------------------------------------------------------------------- the seed
+#: Standard gravity (in/s²) from its definition, 9.80665 m/s² exactly: not linveh's constant.
+_G_IN_S2_DEFINED = 9.80665 / 0.0254
+
+
+def _trailer_band_rms_by_hand(C_ft, speed_mph, band_hz=SEED_BAND_HZ):
+    """Band RMS of the seed's trailer built by hand from Table D-3 (Parseval, adaptive quadrature).
+
+    Independent of linveh's model building, modal evaluation, frequency grid and unit constants:
+    the 2-dof equations m_b z_b'' = −k_s(z_b − z_w) − c_s(z_b' − z_w'), m_w z_w'' = k_s(z_b − z_w) +
+    c_s(z_b' − z_w') − k_t(z_w − z_r) − c_t(z_w' − z_r'), the road's one-sided elevation PSD C·V/f²
+    (ft²/Hz, from P(Ω) = C·Ω⁻², Ω in cycles/ft: REFERENCE.md), bounce and wheel in g of 9.80665 m/s²,
+    pitch = z_b''/180 in (the hitch arm, Table E-2).
+    """
+    from scipy.integrate import quad
+    d = TABLE_D3
+    M = np.diag([d["m_body"], d["m_wheel"]])
+    K = np.array([[d["k_susp"], -d["k_susp"]], [-d["k_susp"], d["k_susp"] + d["k_tire"]]])
+    Cd = np.array([[d["c_susp"], -d["c_susp"]], [-d["c_susp"], d["c_susp"] + d["c_tire"]]])
+    V_ft_s = speed_mph * 5280.0 / 3600.0
+
+    def psd(f, i, scale):
+        s = 2j * np.pi * f
+        acc = s * s * np.linalg.solve(K + s * Cd + s * s * M, np.array([0.0, d["k_tire"] + s * d["c_tire"]]))
+        return abs(acc[i] * scale) ** 2 * C_ft * V_ft_s / f ** 2 * 144.0     # (unit)²/Hz
+    edges = np.geomspace(*band_hz, 41)
+    out = {}
+    for ch, i, scale in (("bounce", 0, 1 / _G_IN_S2_DEFINED), ("pitch", 0, 1 / 180.0), ("wheel", 1, 1 / _G_IN_S2_DEFINED)):
+        out[ch] = float(np.sqrt(sum(quad(psd, a, b, args=(i, scale), epsabs=0, epsrel=1e-10, limit=200)[0]
+                                    for a, b in zip(edges[:-1], edges[1:]))))
+    return out
+
+
 def test_trailer_table_D5_within_4_percent():
+    """Table D-5 within 4 % (the seed's printed values and its method), and — guarding both directions
+    of a small error the 4 % band cannot see (one value sits at 0.969) — within 1e-4 of the trailer built
+    by hand (:func:`_trailer_band_rms_by_hand`). 1e-4 holds the default grid's quadrature error (3e-6
+    measured) and linveh's g = 386.09 against the defined 386.0886 in/s² (4e-6); a 1 % error in g, a
+    mass or a stiffness is 100 times that."""
     for (surface, speed), ref in TABLE_D5["trailer"].items():
         got = predict_rms(C_LINEAR[surface], speed, vehicle="trailer")
+        by_hand = _trailer_band_rms_by_hand(C_LINEAR[surface], speed)
         for ch, v in ref.items():
             assert got[ch] / v == pytest.approx(1.0, abs=0.04), (surface, speed, ch, got[ch], v)
+            assert got[ch] == pytest.approx(by_hand[ch], rel=1e-4), (surface, speed, ch, got[ch], by_hand[ch])
 
 
 def test_truck_pitch_roll_3mph_within_5_percent():
