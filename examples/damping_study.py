@@ -8,12 +8,14 @@ The 36 runs go to this machine's cores (``client=None``: a local Dask cluster st
 and closed by ``run_study``; serially with a note if dask is not installed).
 
 Writes ``damping_study.csv`` (the tidy table) and ``damping_study.png`` (bounce RMS
-against damping, one line per speed) into the current folder.
+against damping, one line per speed) into an output folder of its own, default ``out/damping_study``
+under the current folder (``out/`` is ignored by git).
 
-Run:  python examples/damping_study.py [--serial]
+Run:  python examples/damping_study.py [--out DIR] [--serial]
 """
 
-import sys
+import argparse
+from pathlib import Path
 
 from matplotlib.figure import Figure
 
@@ -35,8 +37,10 @@ SPEC = {
 }
 
 
-def main(serial=False):
-    res = run_study(SPEC, client="serial" if serial else None, out="damping_study.csv", resume=False)
+def main(out="out/damping_study", serial=False):
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    res = run_study(SPEC, client="serial" if serial else None, out=out / "damping_study.csv", resume=False)
     print(res.summary())
     df = res.to_frame()
     if res.n_failed:
@@ -70,9 +74,13 @@ def main(serial=False):
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, ncol=2, loc="upper center")
     fig.tight_layout()
-    fig.savefig("damping_study.png", dpi=120)
-    print("\nwrote damping_study.csv and damping_study.png")
+    fig.savefig(out / "damping_study.png", dpi=120)
+    print(f"\nwrote {out / 'damping_study.csv'} and {out / 'damping_study.png'}")
 
 
 if __name__ == "__main__":           # the guard is needed: worker processes import this file
-    main(serial="--serial" in sys.argv[1:])
+    ap = argparse.ArgumentParser(description="trailer damping x speed study (linveh.study)")
+    ap.add_argument("--out", default="out/damping_study", help="output folder (default: %(default)s)")
+    ap.add_argument("--serial", action="store_true", help="run the cases in this process")
+    a = ap.parse_args()
+    main(out=a.out, serial=a.serial)

@@ -5,7 +5,8 @@ from 0.5 Hz upward, 1 g peak ceiling) on a model with 25 lb of Coulomb friction
 in the suspension, writes the shake CSV, reads it back as if measured, plots it
 against the linear model and prints the amplitude diagnosis.
 
-Run: ``python examples/shake_friction.py [outdir]`` (default ``shake_example/``).
+Run: ``python examples/shake_friction.py [outdir]`` (default ``out/shake_friction/`` under the current
+folder; ``out/`` is ignored by git).
 """
 
 import sys
@@ -17,7 +18,7 @@ matplotlib.use("Agg")
 from linveh.shake import ShakeResult, diagnose_amplitude, plot_shake, run_sequence, seed_test_sequence
 
 
-def main(outdir="shake_example"):
+def main(outdir="out/shake_friction"):
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     seq = seed_test_sequence("trailer")

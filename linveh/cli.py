@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import re
+import secrets
 import sys
 import traceback
 from decimal import Decimal
@@ -80,7 +81,8 @@ class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
 
     def _get_help_string(self, action):
         text = action.help or ""
-        if "%(default)" in text or action.default in (None, False, argparse.SUPPRESS) \
+        # identity, not ==: a default of 0 or 0.0 equals False but is a real default
+        if "%(default)" in text or any(action.default is x for x in (None, False, argparse.SUPPRESS)) \
                 or isinstance(action, (argparse._StoreTrueAction, argparse._VersionAction)):
             return text
         return text + " (default: %(default)s)"
@@ -183,16 +185,15 @@ def _cmd_predict(args):
                          f"vehicle with several (e.g. --vehicle truck)")
     if args.profile is not None and args.coherence != 0.0:
         raise UsageError("--coherence does not apply to --profile (a left,right pair carries its own)")
-    road = args.C if args.C is not None else _seed_profiles(args.profile)
-    if isinstance(road, tuple) and veh.n_tracks != 2:
-        raise UsageError(f"--profile: the {veh.name} runs on {_tracks_text(veh)}; give one SURFACE:LANE"
-                         + ("" if veh.n_tracks == 1 else " (its trace under every track)"))
+    road, note = _road_of(args, veh)
     rms = predict_rms(road, args.speed, vehicle=veh, coherence=args.coherence)
     if args.json:
         print(json.dumps({k: _round(v) for k, v in rms.items()}))
         return 0
     if args.profile is not None:
         print(f"{veh.name}, measured profile {args.profile} (its own spectrum), {plain(args.speed)} mph")
+        if note:
+            print(f"  note: {note}")
     else:
         coh = f", coherence {plain(args.coherence)}" if veh.n_tracks > 1 else ""
         print(f"{veh.name}, C = {plain(args.C)} ft, {plain(args.speed)} mph{coh}")
@@ -223,38 +224,58 @@ def _check_simulate_outputs(args):
         raise UsageError("--surface names the surface of a run written with --into SET_DIR; give --into too")
 
 
+def _road_of(args, veh):
+    """The road of ``predict`` / ``simulate``: ``(surface, note)`` from ``--C`` or ``--profile``.
+
+    ``surface`` is ``--C`` (float), one seed Profile or a (left, right) pair of them; one trace under a
+    vehicle with several tracks needs ``--same-trace-both-tracks`` (it has no roll input), and ``note``
+    then says so.
+    """
+    if args.C is not None:
+        if args.same_trace_both_tracks:
+            raise UsageError("--same-trace-both-tracks applies to --profile (a random road has two tracks)")
+        return args.C, None
+    surface = _seed_profiles(args.profile)
+    if isinstance(surface, tuple):
+        if veh.n_tracks != 2:
+            raise UsageError(f"--profile: the {veh.name} runs on {_tracks_text(veh)}; give one SURFACE:LANE"
+                             + ("" if veh.n_tracks == 1 else " and --same-trace-both-tracks"))
+        return surface, None
+    if veh.n_tracks > 1:
+        if not args.same_trace_both_tracks:
+            pair = "a left,right pair (e.g. soft:left,soft:right) or " if veh.n_tracks == 2 else ""
+            raise UsageError(f"--profile {args.profile}: the {veh.name} has {_tracks_text(veh)}; give {pair}"
+                             "pass --same-trace-both-tracks to run this one trace under every track "
+                             "(no roll input)")
+        return surface, (f"the same trace under {'both tracks' if veh.n_tracks == 2 else 'every track'}: "
+                         "no roll input from the road")
+    if args.same_trace_both_tracks:
+        raise UsageError(f"--same-trace-both-tracks applies to a vehicle with several tracks (the {veh.name} "
+                         "has one track)")
+    return surface, None
+
+
 def _cmd_simulate(args):
     if (args.C is None) == (args.profile is None):
         raise UsageError("give exactly one of --C (random profile) or --profile SURFACE:LANE")
     veh = _get_vehicle(args)
-    note = None
+    surface, note = _road_of(args, veh)
+    drawn = args.C is not None and args.seed is None
     if args.C is not None:
-        if args.same_trace_both_tracks:
-            raise UsageError("--same-trace-both-tracks applies to --profile (a random road has two tracks)")
-        surface, road = args.C, f"random road C = {plain(args.C)} ft ({args.generator}, seed {args.seed})"
+        if drawn:                            # a fresh seed, said once the run is done, so that it can be repeated
+            args.seed = secrets.randbelow(2 ** 32)
+        road = f"random road C = {plain(args.C)} ft ({args.generator}, seed {args.seed})"
     else:
-        surface = _seed_profiles(args.profile)
         road = f"measured profile {args.profile}"
         if isinstance(surface, tuple):
-            if veh.n_tracks != 2:
-                raise UsageError(f"--profile: the {veh.name} runs on {_tracks_text(veh)}; give one SURFACE:LANE"
-                                 + ("" if veh.n_tracks == 1 else " and --same-trace-both-tracks"))
             surface = {"left": surface[0], "right": surface[1]}
-        elif veh.n_tracks > 1:
-            if not args.same_trace_both_tracks:
-                pair = "a left,right pair (e.g. soft:left,soft:right) or " if veh.n_tracks == 2 else ""
-                raise UsageError(f"--profile {args.profile}: the {veh.name} has {_tracks_text(veh)}; give {pair}"
-                                 "pass --same-trace-both-tracks to run this one trace under every track "
-                                 "(no roll input)")
-            note = (f"the same trace under {'both tracks' if veh.n_tracks == 2 else 'every track'}: "
-                    "no roll input from the road")
-        elif args.same_trace_both_tracks:
-            raise UsageError(f"--same-trace-both-tracks applies to a vehicle with several tracks (the {veh.name} "
-                             "has one track)")
     _check_simulate_outputs(args)
     from linveh.nonlinear import simulate
     resp = simulate(veh, args.speed, surface, soil=_SOILS[args.soil], duration_s=args.duration,
                     discard_s=args.discard, seed=args.seed, generator=args.generator)
+    if drawn:
+        print(f"linveh simulate: random road seed {args.seed} (pass --seed {args.seed} to repeat this run)",
+              file=sys.stderr)
     rms = resp.rms()
     sep = {k: float(v) for k, v in resp.separation_fraction.items()}
     written = {}
@@ -367,6 +388,12 @@ def _vehicle(c):
                         "file of the vehicle model")
 
 
+def _same_trace(c):
+    c.add_argument("--same-trace-both-tracks", action="store_true",
+                   help="a vehicle with several tracks and one SURFACE:LANE: run that trace under every track "
+                        "(no roll input)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from linveh.report import SECTIONS
     p = _Parser(
@@ -390,10 +417,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     q = _command(sub, "predict", help="linear random-response RMS for roughness C and speed")
     _vehicle(q)
-    q.add_argument("--C", type=_positive("--C", "ft"), default=None, help="roughness coefficient C, ft")
+    q.add_argument("--C", type=_positive("--C", "ft"), default=None,
+                   help="roughness coefficient C, ft (default: none; give --C or --profile)")
     q.add_argument("--profile", default=None,
                    help="surveyed seed profile SURFACE:LANE (its own spectrum), or LEFT,RIGHT for a two-track "
-                        "vehicle, e.g. soft:left,soft:right")
+                        "vehicle, e.g. soft:left,soft:right (default: none; give --C or --profile)")
+    _same_trace(q)
     q.add_argument("--speed", type=_positive("--speed", "mph"), required=True, help="speed, mph")
     q.add_argument("--coherence", type=_number("--coherence", lo=-1.0, hi=1.0), default=0.0,
                    help="coherence between the tracks of a random road, in [-1, 1] (vehicles with several "
@@ -408,33 +437,34 @@ def build_parser() -> argparse.ArgumentParser:
     s = _command(sub, "simulate", help="nonlinear time-domain run (tire lift-off, soil)")
     _vehicle(s)
     s.add_argument("--speed", type=_positive("--speed", "mph"), required=True, help="speed, mph")
-    s.add_argument("--C", type=_positive("--C", "ft"), default=None, help="random profile of roughness C, ft")
+    s.add_argument("--C", type=_positive("--C", "ft"), default=None,
+                   help="random profile of roughness C, ft (default: none; give --C or --profile)")
     s.add_argument("--profile", default=None,
                    help="surveyed seed profile SURFACE:LANE, e.g. soft:center, or LEFT,RIGHT for a two-track "
-                        "vehicle's tracks")
-    s.add_argument("--same-trace-both-tracks", action="store_true",
-                   help="a vehicle with several tracks and one SURFACE:LANE: run that trace under every track "
-                        "(no roll input)")
+                        "vehicle's tracks (default: none; give --C or --profile)")
+    _same_trace(s)
     s.add_argument("--soil", choices=tuple(_SOILS), default="rigid",
                    help="ground: rigid, or the seed's soft-course soil")
     s.add_argument("--generator", choices=("mimic", "spectral", "random_profile"), default="mimic",
                    help="random-road generator (--C): the seed's MIMIC one, or C·Ω⁻² through the band")
     s.add_argument("--duration", type=_positive("--duration", "s"), default=25.0, help="simulated time, s")
     s.add_argument("--discard", type=_number("--discard", lo=0.0), default=5.0, help="start-up time dropped, s")
-    s.add_argument("--seed", type=_whole("--seed", lo=0), default=None, help="random seed of the random road")
+    s.add_argument("--seed", type=_whole("--seed", lo=0), default=None, help="random seed of the random road (default: a new random seed each run, printed on stderr)")
     s.add_argument("--json", action="store_true", help="print JSON")
-    s.add_argument("--out", default=None, metavar="CSV", help="write the time history (t_s + channels) to this CSV")
+    s.add_argument("--out", default=None, metavar="CSV", help="write the time history (t_s + channels) to this CSV (default: none, not written)")
     s.add_argument("--into", default=None, metavar="SET_DIR",
-                   help="add the run to this measurement set (created with its manifest.json if absent)")
-    s.add_argument("--surface", default=None, help="surface name of the run in the set (with --into)")
+                   help="add the run to this measurement set (created with its manifest.json if absent; "
+                        "default: none, not added)")
+    s.add_argument("--surface", default=None, help="surface name of the run in the set (with --into; default: none, required with --into)")
     s.add_argument("--run-id", default=None, help="run id in the set (with --into; default SURFACE-SPEEDmph)")
     s.add_argument("--force", action="store_true", help="overwrite an existing --out file")
     s.set_defaults(func=_cmd_simulate)
 
     d = _command(sub, "diagnose", help="rank the physical effects a model is missing for a measurement set")
     d.add_argument("dir", help="measurement-set folder (with manifest.json)")
-    d.add_argument("--json", default=None, metavar="FILE", help="write the diagnosis JSON to this file")
-    d.add_argument("--report", default=None, metavar="DIR", help="write a diagnosis report into this folder")
+    d.add_argument("--json", default=None, metavar="FILE", help="write the diagnosis JSON to this file (default: none, not written)")
+    d.add_argument("--report", default=None, metavar="DIR",
+                   help="write a diagnosis report into this folder (default: none, not written)")
     d.add_argument("--force", action="store_true",
                    help="overwrite an existing --json file; write --report into a folder linveh did not write")
     d.add_argument("--jobs", type=_whole("--jobs", lo=1), default=1, metavar="N",
@@ -448,7 +478,8 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("spec", help="study spec, JSON")
     st.add_argument("--out", default=None, metavar="FILE",
                     help="results file, .csv or .parquet (default: SPEC-NAME.results.csv here)")
-    st.add_argument("--scheduler", default=None, metavar="ADDR", help="Dask scheduler address, e.g. tcp://host:8786")
+    st.add_argument("--scheduler", default=None, metavar="ADDR",
+                    help="Dask scheduler address, e.g. tcp://host:8786 (default: none, local worker processes)")
     st.add_argument("--serial", action="store_true", help="run in this process")
     st.add_argument("--workers", type=_whole("--workers", lo=1), default=None,
                     help="local worker processes (default: the CPU count)")
@@ -457,11 +488,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     ca = _command(sub, "campaign", help="diagnose many measurement sets and summarize the campaign")
     ca.add_argument("dirs", nargs="+", metavar="DIR", help="measurement-set folders (with manifest.json)")
-    ca.add_argument("--scheduler", default=None, metavar="ADDR", help="Dask scheduler address, e.g. tcp://host:8786")
+    ca.add_argument("--scheduler", default=None, metavar="ADDR",
+                    help="Dask scheduler address, e.g. tcp://host:8786 (default: none, local worker processes)")
     ca.add_argument("--serial", action="store_true", help="run in this process")
     ca.add_argument("--workers", type=_whole("--workers", lo=1), default=None,
                     help="local worker processes (default: the CPU count)")
-    ca.add_argument("--json", default=None, metavar="FILE", help="write the campaign (summary and diagnoses) as JSON")
+    ca.add_argument("--json", default=None, metavar="FILE", help="write the campaign (summary and diagnoses) as JSON (default: none, not written)")
     ca.add_argument("--force", action="store_true", help="overwrite an existing --json file")
     ca.set_defaults(func=_cmd_campaign)
 

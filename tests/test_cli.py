@@ -143,3 +143,72 @@ def test_import_linveh_is_light_and_reaches_every_documented_submodule():
             assert getattr(linveh, name).__name__ == f"linveh.{name}"
     with pytest.raises(AttributeError, match="no attribute 'nosuch'"):
         linveh.nosuch
+
+
+def _options_of_every_command(parser=None, prog="linveh"):
+    """(prog, action, parser) of every option of the command line and of each sub-command."""
+    import argparse
+    parser = parser or build_parser()
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                yield from _options_of_every_command(sub, f"{prog} {name}")
+        elif action.option_strings:
+            yield prog, action, parser
+
+
+def test_every_option_with_a_default_says_it_in_its_help(capsys):
+    """Each option that takes a value and is not required states its default in ``--help`` (the
+    formatter's "(default: X)" or the help text's own words, e.g. --seed's "a new random seed each
+    run"): a new option cannot leave its default unsaid."""
+    import argparse
+    flags = (argparse._HelpAction, argparse._VersionAction, argparse._StoreTrueAction, argparse._StoreFalseAction)
+    checked = 0
+    for prog, action, parser in _options_of_every_command():
+        if isinstance(action, flags) or action.required or action.default is argparse.SUPPRESS:
+            continue
+        text = " ".join(parser._get_formatter()._expand_help(action).split())
+        assert "default" in text and "(default: None)" not in text, (prog, action.option_strings, text)
+        checked += 1
+    assert checked >= 25, checked
+    seed = next(a for prog, a, p in _options_of_every_command() if prog == "linveh simulate" and a.dest == "seed")
+    assert "a new random seed each run, printed" in seed.help
+    assert main(["predict", "--help"]) == 0
+    assert "(default: 0.0)" in " ".join(capsys.readouterr().out.split())      # a default of 0.0 is shown too
+
+
+def test_simulate_without_seed_draws_one_and_prints_it(capsys):
+    args = ["simulate", "--vehicle", "trailer", "--speed", "3", "--C", "0.000014", "--duration", "3",
+            "--discard", "1", "--json"]
+    assert main(args) == 0
+    cap = capsys.readouterr()
+    seed = int(cap.err.split("random road seed ")[1].split()[0])
+    assert f"pass --seed {seed} to repeat this run" in cap.err
+    first = json.loads(cap.out)
+    assert f"seed {seed})" in first["surface"]
+    assert main(args + ["--seed", str(seed)]) == 0                             # the printed seed repeats it
+    cap = capsys.readouterr()
+    assert json.loads(cap.out)["rms"] == first["rms"] and "random road seed" not in cap.err
+    assert main(["simulate", "--vehicle", "trailer", "--speed", "3", "--profile", "hard:trailer",
+                 "--duration", "3", "--discard", "1"]) == 0
+    assert "seed" not in capsys.readouterr().err                              # a measured trace draws nothing
+
+
+def test_predict_refuses_one_trace_under_several_tracks_as_simulate_does(capsys):
+    road = ["--vehicle", "truck", "--profile", "soft:left", "--speed", "3"]
+    assert main(["predict"] + road) == 2
+    err_predict = capsys.readouterr().err
+    assert main(["simulate"] + road + ["--duration", "2", "--discard", "1"]) == 2
+    err_simulate = capsys.readouterr().err
+    assert "pass --same-trace-both-tracks" in err_predict and err_predict.count("\n") == 1
+    assert err_predict.split(": error: ")[1] == err_simulate.split(": error: ")[1]       # the same message
+    assert main(["predict"] + road + ["--same-trace-both-tracks"]) == 0
+    assert "note: the same trace under both tracks: no roll input" in capsys.readouterr().out
+    assert main(["predict"] + road + ["--same-trace-both-tracks", "--json"]) == 0
+    rms = json.loads(capsys.readouterr().out)
+    assert rms["roll"] < 1e-6 * rms["pitch"]                                  # one trace: no roll input
+    for bad, msg in ((["--vehicle", "trailer", "--profile", "hard:trailer"], "has one track"),
+                     (["--vehicle", "truck", "--C", "1e-5"], "applies to --profile")):
+        for cmd in ("predict", "simulate"):
+            assert main([cmd, "--speed", "3", "--same-trace-both-tracks"] + bad) == 2
+            assert msg in capsys.readouterr().err

@@ -1,4 +1,6 @@
-"""The runnable scripts in examples/ run to completion (they are documentation that must not rot)."""
+"""The runnable scripts in examples/ run to completion (they are documentation that must not rot),
+and write only into an output folder of their own (default ``out/<example>/``, which git ignores):
+never into the repository, nor elsewhere in the folder they are run from."""
 import os
 import subprocess
 import sys
@@ -7,22 +9,49 @@ from pathlib import Path
 import pytest
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+REPO = EXAMPLES.parent
+#: Every script in examples/ and whether it is slow (more than a few seconds).
+SCRIPTS = {"custom_effect.py": False, "add_degree_of_freedom.py": False, "quickstart.py": True,
+           "shake_friction.py": True, "actual_profile.py": True, "damping_study.py": True, "any_vehicle.py": True}
+#: Caches and bytecode that running Python creates anywhere; not an example's output.
+_NOT_OUTPUT = ("__pycache__", ".pytest_cache", ".git", ".hypothesis")
 
 
-@pytest.mark.parametrize("name", [
-    "custom_effect.py",
-    "add_degree_of_freedom.py",
-    pytest.param("quickstart.py", marks=pytest.mark.slow),
-    pytest.param("shake_friction.py", marks=pytest.mark.slow),
-    pytest.param("actual_profile.py", marks=pytest.mark.slow),
-    pytest.param("damping_study.py", marks=pytest.mark.slow),
-])
-def test_example_runs(name, tmp_path):
+def _tree(root: Path) -> dict:
+    """{relative path: (size, mtime_ns)} of every file under ``root`` (caches and .git skipped)."""
+    out = {}
+    for dirpath, dirnames, filenames in os.walk(root):
+        dirnames[:] = [d for d in dirnames if d not in _NOT_OUTPUT and not d.endswith(".egg-info")]
+        for f in filenames:
+            p = Path(dirpath) / f
+            st = p.lstat()
+            out[p.relative_to(root).as_posix()] = (st.st_size, st.st_mtime_ns)
+    return out
+
+
+def test_every_example_is_run():
+    assert set(SCRIPTS) == {p.name for p in EXAMPLES.glob("*.py")}
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if slow else n
+                                  for n, slow in SCRIPTS.items()])
+def test_example_runs_and_writes_only_into_its_output_folder(name, tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg")
+    repo_before = _tree(REPO)
     r = subprocess.run([sys.executable, str(EXAMPLES / name)], cwd=tmp_path, env=env,
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.strip(), f"{name} printed nothing"
+    repo_after = _tree(REPO)
+    changed = sorted(k for k in set(repo_before) | set(repo_after) if repo_before.get(k) != repo_after.get(k))
+    assert not changed, f"{name} wrote into the repository: {changed[:10]}"
+    outside = sorted(k for k in _tree(tmp_path) if not k.startswith("out/"))
+    assert not outside, f"{name} wrote outside its output folder out/: {outside[:10]}"
+
+
+def test_out_is_ignored_by_git():
+    text = (REPO / ".gitignore").read_text(encoding="utf-8").split("\n")
+    assert "out/" in text
 
 
 @pytest.mark.slow
