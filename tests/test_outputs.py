@@ -216,3 +216,34 @@ def test_a_file_edited_or_created_between_check_and_commit_is_not_overwritten(tm
         of.commit()
     assert _snapshot(out) == before
     assert not [p for p in out.iterdir() if p.name.startswith(".linveh-tmp-")]
+
+
+def test_notes_count_what_they_leave_out_and_the_marker_names_the_version(tmp_path):
+    from linveh import __version__
+    out = tmp_path / "out"
+    _write(out, {"index.md": "v1"})
+    for i in range(7):
+        (out / f"user{i}.txt").write_text("mine")
+    notes = _write(out, {"index.md": "v2"})
+    assert any("left alone 7 file(s)" in n and n.endswith("user4.txt and 2 more") for n in notes), notes
+    marker = json.loads((out / MARK).read_text())
+    assert marker["linveh"] == __version__ and marker["n"] == 1
+
+
+def test_commit_after_abort_is_refused(tmp_path):
+    of = OwnedFolder(tmp_path / "out", MARK, "linveh test").check()
+    of.stage()
+    of.abort()
+    with pytest.raises(RuntimeError, match=r"stage\(\) was not called"):
+        of.commit()
+
+
+def test_a_users_run_log_is_not_overwritten_without_force(tmp_path):
+    out = tmp_path / "out"
+    _write(out, {"index.md": "v1"})
+    (out / RUN_LOG).write_text('{"my": "own log"}\n')          # not written by this tool
+    with pytest.raises(OwnershipError, match=r"would overwrite 1 file\(s\).*\.linveh-run\.json"):
+        _write(out, {"index.md": "v2"}, run_log={"seconds_total": 1.0})
+    assert (out / RUN_LOG).read_text() == '{"my": "own log"}\n'
+    _write(out, {"index.md": "v2"})                             # no run log this time: the user's stays
+    assert (out / RUN_LOG).read_text() == '{"my": "own log"}\n'

@@ -42,13 +42,16 @@ REPO = Path(__file__).resolve().parents[1]
 #: Module (path in the repository) -> the fast test files that guard it.
 MODULES = {
     "linveh/outputs.py": ["tests/test_outputs.py"],
-    "linveh/io/manifest.py": ["tests/test_io.py", "tests/test_io_hostile.py", "tests/test_runs.py"],
-    "linveh/io/csvread.py": ["tests/test_io.py", "tests/test_io_hostile.py", "tests/test_runs.py"],
+    "linveh/io/manifest.py": ["tests/test_io.py", "tests/test_io_hostile.py", "tests/test_io_messages.py",
+                              "tests/test_io_writer.py", "tests/test_runs.py"],
+    "linveh/io/csvread.py": ["tests/test_io.py", "tests/test_io_hostile.py", "tests/test_io_messages.py",
+                             "tests/test_runs.py"],
     "linveh/io/runs.py": ["tests/test_runs.py", "tests/test_io.py"],
-    "linveh/io/writer.py": ["tests/test_runs.py", "tests/test_io.py"],
+    "linveh/io/writer.py": ["tests/test_io_writer.py", "tests/test_runs.py", "tests/test_io.py"],
     "linveh/workbench/verdict.py": ["tests/test_verdict.py"],
     "linveh/workbench/selection.py": ["tests/test_selection.py"],
-    "linveh/vehicles/description.py": ["tests/test_vehicle_description.py"],
+    "linveh/vehicles/description.py": ["tests/test_vehicle_description.py",
+                                       "tests/test_vehicle_description_errors.py"],
 }
 #: mutmut's exit-code classes (mutmut.stats.status_by_exit_code) counted as detected.
 KILLED = {"killed", "timeout", "segfault", "caught by type check"}
