@@ -46,7 +46,7 @@ MODULES = {
                               "tests/test_io_writer.py", "tests/test_runs.py"],
     "linveh/io/csvread.py": ["tests/test_io.py", "tests/test_io_hostile.py", "tests/test_io_messages.py",
                              "tests/test_runs.py"],
-    "linveh/io/runs.py": ["tests/test_runs.py", "tests/test_io.py"],
+    "linveh/io/runs.py": ["tests/test_runs.py", "tests/test_runs_details.py", "tests/test_io.py"],
     "linveh/io/writer.py": ["tests/test_io_writer.py", "tests/test_runs.py", "tests/test_io.py"],
     "linveh/workbench/verdict.py": ["tests/test_verdict.py"],
     "linveh/workbench/selection.py": ["tests/test_selection.py"],
