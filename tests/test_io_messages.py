@@ -5,7 +5,7 @@ MeasurementError's location fields."""
 import pytest
 
 from linveh.io import MeasurementError, load_measurements
-from linveh.io.csvread import MAX_CELL_CHARS, read_table, text_cell
+from linveh.io.csvread import MAX_CELL_CHARS, read_bytes, read_table, text_cell
 from test_io_hostile import _err, _make, _set_cell
 
 
@@ -42,3 +42,52 @@ def test_a_shake_error_names_the_vehicle(tmp_path):
 def test_a_valid_set_loads(tmp_path):
     ms = load_measurements(_make(tmp_path))
     assert [r.id for r in ms.runs] == ["ride-3", "psd-6", "lab", "field"]
+
+
+def test_read_bytes_reads_up_to_its_limit_and_never_blocks(tmp_path):
+    import os
+    p = tmp_path / "f.csv"
+    p.write_bytes(b"x" * 1000)
+    assert read_bytes(p, "f.csv", max_bytes=1000) == b"x" * 1000           # exactly the limit: every byte
+    with pytest.raises(MeasurementError, match=r"^f.csv: 1000 bytes; expected at most 999 bytes"):
+        read_bytes(p, "f.csv", max_bytes=999)
+    with pytest.raises(MeasurementError, match=r"^gone.csv: file not found$"):
+        read_bytes(tmp_path / "gone.csv", "gone.csv")
+    if hasattr(os, "mkfifo"):                    # opened without blocking (no writer), refused unread
+        os.mkfifo(tmp_path / "fifo.csv")
+        with pytest.raises(MeasurementError, match=r"^fifo.csv: not a regular file"):
+            read_bytes(tmp_path / "fifo.csv", "fifo.csv")
+
+
+def test_a_wrong_first_column_names_the_file(tmp_path):
+    p = tmp_path / "r.csv"
+    p.write_text("bounce_g,t_s\n1,2\n")
+    with pytest.raises(MeasurementError, match=r"^r.csv, row 1 \(header\), column bounce_g: the first column must "
+                                               r"be t_s, got 'bounce_g'"):
+        read_table(p, required=["t_s", "bounce_g"], first="t_s", label="r.csv")
+
+
+@pytest.mark.parametrize("edit, expected", [
+    (lambda m: m.__setitem__("surfaces", [1]),
+     "manifest.json, top level, key 'surfaces': expected an object of surfaces (may be empty), got a list"),
+    (lambda m: m["surfaces"].__setitem__("hard", {"notes": "x"}),
+     "manifest.json, surfaces.hard, key 'roughness_C_ft/profile_csv': a surface needs exactly one of "
+     "roughness_C_ft or profile_csv, got neither"),
+    (lambda m: m["runs"][2].__setitem__("surface", "hard"),
+     "manifest.json, runs[2] (id 'lab'), key 'surface': a shake run takes no surface"),
+    (lambda m: m["runs"][3].__setitem__("surface", "hard"),
+     "manifest.json, runs[3] (id 'field'), key 'surface': a rms run takes no surface (the rms CSV names surface "
+     "and speed per row)"),
+    (lambda m: m["runs"][0].__setitem__("id", "x" * 101),
+     "manifest.json, runs[0], key 'id': 101 characters; expected a run id of at most 100"),
+])
+def test_manifest_errors_word_for_word(tmp_path, edit, expected):
+    msg = _err(_make(tmp_path, edit=edit))
+    assert msg.endswith(expected) and msg[:-len(expected)] == f"{tmp_path / 'set'}/", msg
+
+
+def test_file_names_up_to_the_path_limit():
+    from linveh.io.manifest import MAX_PATH_CHARS, relative_name_problem
+    assert relative_name_problem("a" * MAX_PATH_CHARS) is None
+    assert relative_name_problem("a" * (MAX_PATH_CHARS + 1)) == f"{MAX_PATH_CHARS + 1} characters; expected a " \
+                                                               f"file name of at most {MAX_PATH_CHARS}"

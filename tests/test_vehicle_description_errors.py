@@ -9,7 +9,9 @@ import pytest
 from linveh.vehicles import VehicleDescriptionError
 from linveh.vehicles.description import load_description
 
-TRAILER = (Path(__file__).resolve().parents[1] / "linveh" / "vehicles" / "data" / "trailer.toml").read_text()
+DATA = Path(__file__).resolve().parents[1] / "linveh" / "vehicles" / "data"
+TRAILER = (DATA / "trailer.toml").read_text()
+TRUCK = (DATA / "truck.toml").read_text()
 
 
 def _error(tmp_path, text, name="v.toml"):
@@ -60,3 +62,23 @@ def test_a_tires_lateral_position_survives_to_dict(tmp_path):
     assert tire["y_in"] == 0.5
     p.write_text(TRAILER)
     assert "y_in" not in load_description(p).to_dict()["tires"][0]
+
+
+@pytest.mark.parametrize("old, new, expected", [
+    # the second entry of a section: its own line, not the first entry's with the same key
+    ('[[suspensions]]\nname = "fr"\nk = "k_susp_front"', '[[suspensions]]\nname = "fr"\nk = "0 - k_susp_front"',
+     "suspensions[1] ('fr').k: spring rate '0 - k_susp_front' = -370.0 lb/in; a spring rate must be >= 0 "
+     "(line {line})"),
+    ('[[suspensions]]\nname = "fr"\nk = "k_susp_front"\nc = "c_susp_front"',
+     '[[suspensions]]\nname = "fr"\nk = "k_susp_front"\nc = "0 - c_susp_front"',
+     "suspensions[1] ('fr').c: damping '0 - c_susp_front' = -7.0 lb*s/in; a damping must be >= 0 (line {line})"),
+    ('name = "front_axle"\nmass = "m_axle_front"', 'name = "front_axle"\nmass = "m_axle_front *"',
+     "bodies[1] ('front_axle').mass: bad expression 'm_axle_front *': unexpected end of the expression (line {line})"),
+    ('name = "front_axle"\nmass = "m_axle_front"', 'name = "front_axle"\nmass = "m_axle_front / (a - a)"',
+     "bodies[1] ('front_axle').mass: 'm_axle_front / (a - a)' divides by zero at the parameters' values "
+     "(line {line})"),
+])
+def test_an_error_in_a_later_entry_names_its_own_line(tmp_path, old, new, expected):
+    assert TRUCK.count(old) == 1, old
+    line = TRUCK[:TRUCK.index(old)].count("\n") + new.count("\n") + 1
+    assert _error(tmp_path, TRUCK.replace(old, new, 1)) == expected.format(line=line)
