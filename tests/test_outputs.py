@@ -247,3 +247,24 @@ def test_a_users_run_log_is_not_overwritten_without_force(tmp_path):
     assert (out / RUN_LOG).read_text() == '{"my": "own log"}\n'
     _write(out, {"index.md": "v2"})                             # no run log this time: the user's stays
     assert (out / RUN_LOG).read_text() == '{"my": "own log"}\n'
+
+
+def test_write_file_stages_a_hidden_temporary_beside_the_file(tmp_path, monkeypatch):
+    seen = []
+    real = os.replace
+    monkeypatch.setattr(os, "replace", lambda src, dst: seen.append(os.path.basename(src)) or real(src, dst))
+    write_file(tmp_path / "a.json", "{}\n")
+    assert len(seen) == 1 and seen[0].startswith(".a.json.") and seen[0].endswith(".tmp")
+
+
+def test_abort_does_not_raise_when_the_staging_folder_cannot_be_removed(tmp_path, monkeypatch):
+    of = OwnedFolder(tmp_path / "out", MARK, "linveh test").check()
+    (of.stage() / "a.md").write_text("half")
+
+    def deny(*a, **k):
+        raise PermissionError("denied")
+    monkeypatch.setattr(os, "unlink", deny)
+    of.abort()                                    # a failed build's clean-up never hides the build's own error
+    monkeypatch.undo()
+    with pytest.raises(RuntimeError, match=r"stage\(\) was not called"):
+        of.commit()

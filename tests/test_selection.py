@@ -41,7 +41,7 @@ class World:
         self.base, self.explained, self.floor = base, explained, floor
         self.table, self.stuck, self.linearized = table or {}, stuck or {}, linearized or {}
         self.error_factor, self.fail = error_factor, set(fail)
-        self.calls = []
+        self.calls, self.warm = [], []
 
     def S(self, names):
         if frozenset(names) in self.table:
@@ -59,6 +59,7 @@ class World:
 
     def fit_on_top(self, names, current):
         self.calls.append(tuple(names))
+        self.warm.append(None if current is None else current.effects)
         if names and names[-1] in self.fail:
             raise ValueError(f"{names[-1]} did not converge")
         new = names[-1] if current is not None and names and names[-1] not in current.effects else None
@@ -83,6 +84,8 @@ def test_acceptance_needs_both_the_margin_and_the_noise_floor():
     assert not ok and "(< 10%)" in why
     ok, why = acceptance(2.0, 1.0, 1.8, 0.1)                       # explains √3 = 1.73 dB < σ_n
     assert not ok and "<= noise floor 1.800 dB" in why
+    ok, why = acceptance(3.0, 1.0, 2.5, 0.1)                       # explains √(9 − 1) = 2.83 dB
+    assert ok and "explains 2.828 dB > noise floor 2.500 dB" in why
     ok, why = acceptance(2.0, 1.0, None, 0.1)                      # no noise floor: the margin alone
     assert ok and why == "score falls 50.0% (>= 10%)"
     assert acceptance(0.0, 0.0, 0.1, 0.1) == (False, "zero discrepancy before: nothing to explain")
@@ -200,6 +203,9 @@ def test_a_hypothesis_still_needed_is_kept():
     assert [(d["candidate"], d["accepted"]) for d in drops] == [("A", False)]
     assert drops[0]["why"].startswith("kept: adding it back")
     assert drops[0]["score_after"] == pytest.approx(w.S(["B"]))
+    # every refit starts from the current selection's fit (a warm start), the backward check's too
+    i = w.calls.index(("B",))
+    assert w.warm[i] == ("A", "B")
 
 
 # ----------------------------------------------------------------------------- failed fits, fit_many
