@@ -31,7 +31,12 @@ def test_a_users_vehicle_given_as_vehicle_goes_into_a_new_set(tmp_path, my_trail
     ms = load_measurements(tmp_path / "b")
     assert ms.vehicle_name == "my_trailer" and ms.runs[0].notes == {"driver": "me"}
     assert json.loads((tmp_path / "b" / "manifest.json").read_text())["runs"][0]["notes"] == {"driver": "me"}
-    assert save_run(out, tmp_path / "b", surface="hard") == "hard-5mph-2"      # the set's own vehicle now
+    # into the existing set: its own vehicle, the run's notes, a new surface's profile file
+    assert save_run(out, tmp_path / "b", surface="hard", notes=[1, 2]) == "hard-5mph-2"
+    assert json.loads((tmp_path / "b" / "manifest.json").read_text())["runs"][1]["notes"] == [1, 2]
+    other = simulate("trailer", 5.0, 1.4e-5, seed=1, duration_s=6.0, discard_s=1.0)
+    with pytest.raises(ValueError, match="result: a trailer result cannot go into .*, a set of the my_trailer"):
+        save_run(other, tmp_path / "b", surface="hard", vehicle="trailer")
 
 
 def test_what_is_not_a_simulate_result_is_refused_by_name(tmp_path):
@@ -43,10 +48,13 @@ def test_what_is_not_a_simulate_result_is_refused_by_name(tmp_path):
 def test_a_two_track_profile_and_a_users_soil_round_trip(tmp_path):
     left, right = seed_profile("soft", "left"), seed_profile("soft", "right")
     out = simulate("truck", 3.0, {"left": left, "right": right}, duration_s=4.0, discard_s=1.0)
-    save_run(out, tmp_path / "t", surface="soft")
-    s = load_measurements(tmp_path / "t").surfaces["soft"]
-    np.testing.assert_allclose(s.profile[0].z_ft, left.z_ft, rtol=1e-9)
-    np.testing.assert_allclose(s.profile[1].z_ft, right.z_ft, rtol=1e-9)
+    save_run(out, tmp_path / "t", surface="soft")                             # a new set
+    save_run(out, tmp_path / "t", surface="soft2")                            # a new surface of an existing set
+    for name in ("soft", "soft2"):
+        s = load_measurements(tmp_path / "t").surfaces[name]
+        np.testing.assert_allclose(s.profile[0].z_ft, left.z_ft, rtol=1e-9)
+        np.testing.assert_allclose(s.profile[1].z_ft, right.z_ft, rtol=1e-9)
+    assert (tmp_path / "t" / "profile_soft2.csv").read_text().startswith("x_ft,")
     base = seed_soil("trailer")
     base = getattr(base, "soils", {"x": base})
     first = next(iter(base.values()))
@@ -55,3 +63,13 @@ def test_a_two_track_profile_and_a_users_soil_round_trip(tmp_path):
     save_run(out, tmp_path / "u", surface="soft")
     entry = json.loads((tmp_path / "u" / "manifest.json").read_text())["surfaces"]["soft"]["soil"]
     assert entry == {"m_e": mine.m_e, "c_s": mine.c_s, "P": mine.P, "R": mine.R, "rt_in": mine.rt_in}
+
+
+def test_a_shake_result_that_does_not_say_its_vehicle_takes_vehicle(tmp_path):
+    from linveh.shake import shake_test
+    res = shake_test("trailer", [1.0, 2.0, 4.0], ["0.1in"])
+    res.meta.pop("vehicle", None)
+    with pytest.raises(ValueError, match=r"result: shake result without a vehicle; set result.meta\['vehicle'\]"):
+        save_run(res, tmp_path / "lab")
+    assert save_run(res, tmp_path / "lab", vehicle="trailer") == "shake"
+    assert load_measurements(tmp_path / "lab").vehicle == "trailer"

@@ -171,7 +171,7 @@ def test_cell_sigma_follows_its_rules():
     """Band groups (≥ 3 bands): 1.4826·median|Δe|/√2 of the band-ordered errors, the smallest over the
     comparisons, at least the cell's sampling scatter and 0.1 dB; shake cells at least 0.25 dB; rms cells
     the stated RMS uncertainty; a group of < 3 bands the median of its kind's groups."""
-    e1 = [0.0, 1.0, 0.0, 1.0, 0.0]                       # |Δe| = 1 in band order (cells listed out of order)
+    e1 = [0.0, 1.0, 2.0, 3.0, 4.0]                       # |Δe| = 1 in band order (cells listed out of order)
     order = [3, 0, 4, 1, 2]
     base = [_cell("a", "ride", "bounce", e1[i], band=BANDS[i]) for i in order]
     base += [_cell("b", "ride", "bounce", e, band=b) for e, b in zip([0.0, 4.0, 0.0], BANDS[:3])]   # |Δe| = 4
