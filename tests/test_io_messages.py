@@ -33,8 +33,13 @@ def test_ride_time_outside_its_range_is_refused_by_the_limit(tmp_path):
     assert "ride.csv, row 5, column t_s: '2e10': outside the accepted range" in msg
 
 
-def test_a_shake_error_names_the_vehicle(tmp_path):
-    msg = _err(_set_cell(_make(tmp_path), "shake.csv", 3, 4, "roll"))
+def test_a_shake_error_names_the_vehicle_and_the_file_as_given(tmp_path, monkeypatch):
+    _set_cell(_make(tmp_path), "shake.csv", 3, 4, "roll")
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(MeasurementError) as ei:
+        load_measurements("set")                                  # a relative folder: named as given
+    assert str(ei.value).startswith("set/shake.csv, row 3"), str(ei.value)
+    msg = _err(tmp_path / "set")
     assert "shake.csv, row 3, column channel: 'roll' is not a channel of the trailer; expected one of bounce, " \
            "pitch, wheel" in msg, msg
 

@@ -82,3 +82,11 @@ def test_an_error_in_a_later_entry_names_its_own_line(tmp_path, old, new, expect
     assert TRUCK.count(old) == 1, old
     line = TRUCK[:TRUCK.index(old)].count("\n") + new.count("\n") + 1
     assert _error(tmp_path, TRUCK.replace(old, new, 1)) == expected.format(line=line)
+
+
+def test_an_undefined_name_is_located_once(tmp_path):
+    old = 'mass = "m_body"'
+    line = TRAILER[:TRAILER.index(old)].count("\n") + 1
+    msg = _error(tmp_path, TRAILER.replace(old, 'mass = "m_bodyy"', 1))
+    assert msg.startswith("bodies[0] ('body').mass: 'm_bodyy' names undefined parameter(s) 'm_bodyy'; defined: ")
+    assert msg.endswith(f"(line {line})") and msg.count("(line ") == 1, msg
