@@ -20,6 +20,10 @@ Usage (the machine is shared: run it niced)::
     python3 tools/mutation.py --work DIR --report-only
     python3 tools/mutation.py --work DIR --rerun NAME [NAME ...]   # after adding tests: tests are re-synced
 
+After tests change, mutmut forgets the results of the mutants whose functions the changed tests
+reach (they show as not checked until run again): keep each run's ``--json`` summary, or re-run the
+whole sample (``--rerun`` with every name of ``WORK/chosen.json``).
+
 A mutant counts as *killed* when a test fails (or the run times out: an infinite loop is found too);
 *survived* when every test passes; a mutant that no selected test reaches counts as survived (the
 tests do not guard that code).
