@@ -64,8 +64,10 @@ NO_MATCH = "linveh.__no_such_function__mutmut_0"
 
 def _mutmut_config(modules, src) -> str:
     tests = sorted({t for m in modules for t in MODULES[m] if (src / t).exists()})
+    # symbolic/ beside the mutated package: a test that derives a user's vehicle imports it, and must not
+    # reach another copy through the installed linveh's path
     lines = ["[mutmut]", "source_paths=linveh", "mutants_dir=mutants", "use_git_change_detection=false",
-             "only_mutate="] + [f"    {m}" for m in modules]
+             "also_copy=", "    symbolic", "only_mutate="] + [f"    {m}" for m in modules]
     # no xdist (the pyproject's -n 2 would fork workers per mutant), no slow tests, no cache writes
     lines += ["pytest_add_cli_args=", "    -o", "    addopts=", "    -p", "    no:xdist", "    -p",
               "    no:cacheprovider", "    -m", "    not slow", "    -q"]
