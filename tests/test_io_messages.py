@@ -85,6 +85,9 @@ def test_a_wrong_first_column_names_the_file(tmp_path):
      "and speed per row)"),
     (lambda m: m["runs"][0].__setitem__("id", "x" * 101),
      "manifest.json, runs[0], key 'id': 101 characters; expected a run id of at most 100"),
+    (lambda m: m["runs"][0].__setitem__("id", "ride\x073"),
+     "manifest.json, runs[0] (id 'ride\\x073'), key 'id': control character U+0007; expected a run id without "
+     "control characters"),
 ])
 def test_manifest_errors_word_for_word(tmp_path, edit, expected):
     msg = _err(_make(tmp_path, edit=edit))
