@@ -16,7 +16,7 @@
    checks the simulation and the tracks,
    prediction / periodic-exact shows what treating 10 m as a random road costs at each speed.
 
-Run: ``python examples/crg_road.py [OUTDIR]`` (default ``./out``; writes ``crg_road.png``; about 20 s).
+Run: ``python examples/crg_road.py [OUTDIR]`` (default ``out/crg_road``; writes ``crg_road.png``; about 20 s).
 """
 import sys
 from pathlib import Path
@@ -43,7 +43,7 @@ def in_band_rms(x, dt_s, band=BAND_HZ):
     return float(np.sqrt(np.sum(p[m]) * (f[1] - f[0])))
 
 
-def main(outdir="out"):
+def main(outdir="out/crg_road"):
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     road = belgian_block()

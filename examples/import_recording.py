@@ -15,7 +15,7 @@
    from the speed channel and writes the measurement set with the file's SHA-256 and the mapping.
 4. ``linveh.diagnose`` reads the set and names the footprint.
 
-Run: ``python examples/import_recording.py [OUT]`` (default ``./out``; the files go to OUT/).
+Run: ``python examples/import_recording.py [OUT]`` (default ``out/import_recording``; the files go to OUT/).
 """
 import sys
 import time
@@ -90,7 +90,7 @@ def drive(out: Path, road):
     return path
 
 
-def main(out="out"):
+def main(out="out/import_recording"):
     t_start = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

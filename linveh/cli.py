@@ -29,6 +29,7 @@ from __future__ import annotations
 import argparse
 import json
 import re
+import secrets
 import sys
 import traceback
 from collections.abc import Sequence
@@ -82,7 +83,8 @@ class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
 
     def _get_help_string(self, action):
         text = action.help or ""
-        if "%(default)" in text or action.default in (None, False, argparse.SUPPRESS) \
+        # identity, not ==: a default of 0 or 0.0 equals False but is a real default
+        if "%(default)" in text or any(action.default is x for x in (None, False, argparse.SUPPRESS)) \
                 or isinstance(action, (argparse._StoreTrueAction, argparse._VersionAction)):
             return text
         return text + " (default: %(default)s)"
@@ -186,6 +188,8 @@ def _cmd_predict(args):
     if (args.profile is not None or args.road is not None) and args.coherence != 0.0:
         raise UsageError("--coherence does not apply to --profile or --road (a pair of tracks carries its own)")
     if args.road is not None:
+        if args.same_trace_both_tracks:
+            raise UsageError("--same-trace-both-tracks applies to --profile (--road gives every track its own)")
         if veh.n_tracks > 2:
             raise UsageError(f"--road: the {veh.name} runs on {_tracks_text(veh)}; the prediction on measured tracks "
                              "takes one track or a left/right pair (simulate takes any number)")
@@ -199,16 +203,15 @@ def _cmd_predict(args):
         _print_rms(rms, veh.channel_units)
         return 0
     _no_road_options(args)
-    road = args.C if args.C is not None else _seed_profiles(args.profile)
-    if isinstance(road, tuple) and veh.n_tracks != 2:
-        raise UsageError(f"--profile: the {veh.name} runs on {_tracks_text(veh)}; give one SURFACE:LANE"
-                         + ("" if veh.n_tracks == 1 else " (its trace under every track)"))
+    road, note = _road_of(args, veh)
     rms = predict_rms(road, args.speed, vehicle=veh, coherence=args.coherence)
     if args.json:
         print(json.dumps({k: _round(v) for k, v in rms.items()}))
         return 0
     if args.profile is not None:
         print(f"{veh.name}, measured profile {args.profile} (its own spectrum), {plain(args.speed)} mph")
+        if note:
+            print(f"  note: {note}")
     else:
         coh = f", coherence {plain(args.coherence)}" if veh.n_tracks > 1 else ""
         print(f"{veh.name}, C = {plain(args.C)} ft, {plain(args.speed)} mph{coh}")
@@ -239,46 +242,67 @@ def _check_simulate_outputs(args):
         raise UsageError("--surface names the surface of a run written with --into SET_DIR; give --into too")
 
 
+def _road_of(args, veh):
+    """The road of ``predict`` / ``simulate``: ``(surface, note)`` from ``--C`` or ``--profile``.
+
+    ``surface`` is ``--C`` (float), one seed Profile or a (left, right) pair of them; one trace under a
+    vehicle with several tracks needs ``--same-trace-both-tracks`` (it has no roll input), and ``note``
+    then says so.
+    """
+    if args.C is not None:
+        if args.same_trace_both_tracks:
+            raise UsageError("--same-trace-both-tracks applies to --profile (a random road has two tracks)")
+        return args.C, None
+    surface = _seed_profiles(args.profile)
+    if isinstance(surface, tuple):
+        if veh.n_tracks != 2:
+            raise UsageError(f"--profile: the {veh.name} runs on {_tracks_text(veh)}; give one SURFACE:LANE"
+                             + ("" if veh.n_tracks == 1 else " and --same-trace-both-tracks"))
+        return surface, None
+    if veh.n_tracks > 1:
+        if not args.same_trace_both_tracks:
+            pair = "a left,right pair (e.g. soft:left,soft:right) or " if veh.n_tracks == 2 else ""
+            raise UsageError(f"--profile {args.profile}: the {veh.name} has {_tracks_text(veh)}; give {pair}"
+                             "pass --same-trace-both-tracks to run this one trace under every track "
+                             "(no roll input)")
+        return surface, (f"the same trace under {'both tracks' if veh.n_tracks == 2 else 'every track'}: "
+                         "no roll input from the road")
+    if args.same_trace_both_tracks:
+        raise UsageError(f"--same-trace-both-tracks applies to a vehicle with several tracks (the {veh.name} "
+                         "has one track)")
+    return surface, None
+
+
 def _cmd_simulate(args):
     if sum(a is not None for a in (args.C, args.profile, args.road)) != 1:
         raise UsageError("give exactly one of --C (random profile), --profile SURFACE:LANE or --road FILE.crg")
     veh = _get_vehicle(args)
-    note = None
     if args.road is not None:
         if args.same_trace_both_tracks:
             raise UsageError("--same-trace-both-tracks applies to --profile (--road gives every track its own)")
+        drawn, note = False, None
         surface, road = _crg_tracks(args, veh, repeat=args.road_repeat, duration_s=args.duration)
         if isinstance(surface, tuple):
             surface = list(surface)
-    elif args.C is not None:
-        if args.same_trace_both_tracks:
-            raise UsageError("--same-trace-both-tracks applies to --profile (a random road has two tracks)")
-        surface, road = args.C, f"random road C = {plain(args.C)} ft ({args.generator}, seed {args.seed})"
     else:
-        surface = _seed_profiles(args.profile)
-        road = f"measured profile {args.profile}"
-        if isinstance(surface, tuple):
-            if veh.n_tracks != 2:
-                raise UsageError(f"--profile: the {veh.name} runs on {_tracks_text(veh)}; give one SURFACE:LANE"
-                                 + ("" if veh.n_tracks == 1 else " and --same-trace-both-tracks"))
-            surface = {"left": surface[0], "right": surface[1]}
-        elif veh.n_tracks > 1:
-            if not args.same_trace_both_tracks:
-                pair = "a left,right pair (e.g. soft:left,soft:right) or " if veh.n_tracks == 2 else ""
-                raise UsageError(f"--profile {args.profile}: the {veh.name} has {_tracks_text(veh)}; give {pair}"
-                                 "pass --same-trace-both-tracks to run this one trace under every track "
-                                 "(no roll input)")
-            note = (f"the same trace under {'both tracks' if veh.n_tracks == 2 else 'every track'}: "
-                    "no roll input from the road")
-        elif args.same_trace_both_tracks:
-            raise UsageError(f"--same-trace-both-tracks applies to a vehicle with several tracks (the {veh.name} "
-                             "has one track)")
-    if args.road is None:
         _no_road_options(args)
+        surface, note = _road_of(args, veh)
+        drawn = args.C is not None and args.seed is None
+        if args.C is not None:
+            if drawn:                        # a fresh seed, said once the run is done, so that it can be repeated
+                args.seed = secrets.randbelow(2 ** 32)
+            road = f"random road C = {plain(args.C)} ft ({args.generator}, seed {args.seed})"
+        else:
+            road = f"measured profile {args.profile}"
+            if isinstance(surface, tuple):
+                surface = {"left": surface[0], "right": surface[1]}
     _check_simulate_outputs(args)
     from linveh.nonlinear import simulate
     resp = simulate(veh, args.speed, surface, soil=_SOILS[args.soil], duration_s=args.duration,
                     discard_s=args.discard, seed=args.seed, generator=args.generator)
+    if drawn:
+        print(f"linveh simulate: random road seed {args.seed} (pass --seed {args.seed} to repeat this run)",
+              file=sys.stderr)
     rms = resp.rms()
     sep = {k: float(v) for k, v in resp.separation_fraction.items()}
     written = {}
@@ -527,7 +551,7 @@ def _vehicle(c):
 def _road_options(c):
     c.add_argument("--road", default=None, metavar="FILE.crg",
                    help="an OpenCRG road surface: the tracks under the vehicle's tires (their own spectra and "
-                        "measured coherence)")
+                        "measured coherence) (default: none; give one of --C, --profile or --road)")
     c.add_argument("--road-offset-m", type=_number("--road-offset-m", lo=-100.0, hi=100.0), default=0.0,
                    metavar="M", help="with --road: lateral offset of the vehicle's centreline from the CRG reference "
                                      "line, m, left positive; each track lies at this plus its tire y position "
@@ -546,6 +570,12 @@ class _ReportSections(Sequence):
 
     def __len__(self):
         return len(self._names())
+
+
+def _same_trace(c):
+    c.add_argument("--same-trace-both-tracks", action="store_true",
+                   help="a vehicle with several tracks and one SURFACE:LANE: run that trace under every track "
+                        "(no roll input)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -571,10 +601,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     q = _command(sub, "predict", help="linear random-response RMS for roughness C and speed")
     _vehicle(q)
-    q.add_argument("--C", type=_positive("--C", "ft"), default=None, help="roughness coefficient C, ft")
+    q.add_argument("--C", type=_positive("--C", "ft"), default=None,
+                   help="roughness coefficient C, ft (default: none; give one of --C, --profile or --road)")
     q.add_argument("--profile", default=None,
                    help="surveyed seed profile SURFACE:LANE (its own spectrum), or LEFT,RIGHT for a two-track "
-                        "vehicle, e.g. soft:left,soft:right")
+                        "vehicle, e.g. soft:left,soft:right (default: none; give one of --C, --profile or --road)")
+    _same_trace(q)
     q.add_argument("--speed", type=_positive("--speed", "mph"), required=True, help="speed, mph")
     q.add_argument("--coherence", type=_number("--coherence", lo=-1.0, hi=1.0), default=0.0,
                    help="coherence between the tracks of a random road, in [-1, 1] (vehicles with several "
@@ -590,37 +622,38 @@ def build_parser() -> argparse.ArgumentParser:
     s = _command(sub, "simulate", help="nonlinear time-domain run (tire lift-off, soil)")
     _vehicle(s)
     s.add_argument("--speed", type=_positive("--speed", "mph"), required=True, help="speed, mph")
-    s.add_argument("--C", type=_positive("--C", "ft"), default=None, help="random profile of roughness C, ft")
+    s.add_argument("--C", type=_positive("--C", "ft"), default=None,
+                   help="random profile of roughness C, ft (default: none; give one of --C, --profile or --road)")
     s.add_argument("--profile", default=None,
                    help="surveyed seed profile SURFACE:LANE, e.g. soft:center, or LEFT,RIGHT for a two-track "
-                        "vehicle's tracks")
+                        "vehicle's tracks (default: none; give one of --C, --profile or --road)")
     _road_options(s)
     s.add_argument("--road-repeat", type=_whole("--road-repeat", lo=1), default=1, metavar="N",
                    help="with --road: run on the record repeated N times (a periodic extension, end-to-end line "
                         "removed), for a record shorter than the run")
-    s.add_argument("--same-trace-both-tracks", action="store_true",
-                   help="a vehicle with several tracks and one SURFACE:LANE: run that trace under every track "
-                        "(no roll input)")
+    _same_trace(s)
     s.add_argument("--soil", choices=tuple(_SOILS), default="rigid",
                    help="ground: rigid, or the seed's soft-course soil")
     s.add_argument("--generator", choices=("mimic", "spectral", "random_profile"), default="mimic",
                    help="random-road generator (--C): the seed's MIMIC one, or C·Ω⁻² through the band")
     s.add_argument("--duration", type=_positive("--duration", "s"), default=25.0, help="simulated time, s")
     s.add_argument("--discard", type=_number("--discard", lo=0.0), default=5.0, help="start-up time dropped, s")
-    s.add_argument("--seed", type=_whole("--seed", lo=0), default=None, help="random seed of the random road")
+    s.add_argument("--seed", type=_whole("--seed", lo=0), default=None, help="random seed of the random road (default: a new random seed each run, printed on stderr)")
     s.add_argument("--json", action="store_true", help="print JSON")
-    s.add_argument("--out", default=None, metavar="CSV", help="write the time history (t_s + channels) to this CSV")
+    s.add_argument("--out", default=None, metavar="CSV", help="write the time history (t_s + channels) to this CSV (default: none, not written)")
     s.add_argument("--into", default=None, metavar="SET_DIR",
-                   help="add the run to this measurement set (created with its manifest.json if absent)")
-    s.add_argument("--surface", default=None, help="surface name of the run in the set (with --into)")
+                   help="add the run to this measurement set (created with its manifest.json if absent; "
+                        "default: none, not added)")
+    s.add_argument("--surface", default=None, help="surface name of the run in the set (with --into; default: none, required with --into)")
     s.add_argument("--run-id", default=None, help="run id in the set (with --into; default SURFACE-SPEEDmph)")
     s.add_argument("--force", action="store_true", help="overwrite an existing --out file")
     s.set_defaults(func=_cmd_simulate)
 
     d = _command(sub, "diagnose", help="rank the physical effects a model is missing for a measurement set")
     d.add_argument("dir", help="measurement-set folder (with manifest.json)")
-    d.add_argument("--json", default=None, metavar="FILE", help="write the diagnosis JSON to this file")
-    d.add_argument("--report", default=None, metavar="DIR", help="write a diagnosis report into this folder")
+    d.add_argument("--json", default=None, metavar="FILE", help="write the diagnosis JSON to this file (default: none, not written)")
+    d.add_argument("--report", default=None, metavar="DIR",
+                   help="write a diagnosis report into this folder (default: none, not written)")
     d.add_argument("--force", action="store_true",
                    help="overwrite an existing --json file; write --report into a folder linveh did not write")
     d.add_argument("--jobs", type=_whole("--jobs", lo=1), default=1, metavar="N",
@@ -634,7 +667,8 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("spec", help="study spec, JSON")
     st.add_argument("--out", default=None, metavar="FILE",
                     help="results file, .csv or .parquet (default: SPEC-NAME.results.csv here)")
-    st.add_argument("--scheduler", default=None, metavar="ADDR", help="Dask scheduler address, e.g. tcp://host:8786")
+    st.add_argument("--scheduler", default=None, metavar="ADDR",
+                    help="Dask scheduler address, e.g. tcp://host:8786 (default: none, local worker processes)")
     st.add_argument("--serial", action="store_true", help="run in this process")
     st.add_argument("--workers", type=_whole("--workers", lo=1), default=None,
                     help="local worker processes (default: the CPU count)")
@@ -643,11 +677,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     ca = _command(sub, "campaign", help="diagnose many measurement sets and summarize the campaign")
     ca.add_argument("dirs", nargs="+", metavar="DIR", help="measurement-set folders (with manifest.json)")
-    ca.add_argument("--scheduler", default=None, metavar="ADDR", help="Dask scheduler address, e.g. tcp://host:8786")
+    ca.add_argument("--scheduler", default=None, metavar="ADDR",
+                    help="Dask scheduler address, e.g. tcp://host:8786 (default: none, local worker processes)")
     ca.add_argument("--serial", action="store_true", help="run in this process")
     ca.add_argument("--workers", type=_whole("--workers", lo=1), default=None,
                     help="local worker processes (default: the CPU count)")
-    ca.add_argument("--json", default=None, metavar="FILE", help="write the campaign (summary and diagnoses) as JSON")
+    ca.add_argument("--json", default=None, metavar="FILE", help="write the campaign (summary and diagnoses) as JSON (default: none, not written)")
     ca.add_argument("--force", action="store_true", help="overwrite an existing --json file")
     ca.set_defaults(func=_cmd_campaign)
 
@@ -664,7 +699,8 @@ def build_parser() -> argparse.ArgumentParser:
                                       "(default: %(default)s)")
     rd.add_argument("--offsets", default=None, metavar="V,V,...",
                     help="tracks at these lateral offsets from the reference line instead, m, left positive, "
-                         "e.g. --offsets=-0.79,0,0.79 (with '=' when the first is negative)")
+                         "e.g. --offsets=-0.79,0,0.79 (with '=' when the first is negative) (default: the tracks under "
+                         "--vehicle's tires)")
     rd.add_argument("--json", action="store_true", help="print JSON")
     rd.set_defaults(func=_cmd_road)
 
