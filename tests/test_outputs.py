@@ -176,3 +176,95 @@ def test_run_log_is_written_beside_and_not_listed(tmp_path):
     _write(out, {"index.md": "v1"}, run_log={"seconds_total": 2.5})
     assert json.loads((out / RUN_LOG).read_text())["seconds_total"] == 2.5
     assert RUN_LOG not in json.loads((out / MARK).read_text())["files"]
+
+
+def _staged_run(folder, files):
+    """Start a run: check, stage ``files``; returns (folder object, notes) before the commit."""
+    notes = []
+    of = OwnedFolder(folder, MARK, "linveh test", say=notes.append).check()
+    st = of.stage()
+    for rel, text in files.items():
+        (st / rel).parent.mkdir(parents=True, exist_ok=True)
+        (st / rel).write_text(text)
+    return of, notes
+
+
+def test_a_file_edited_between_check_and_commit_is_kept_and_named(tmp_path):
+    """The long work runs between check() and commit(): a stale file of the tool's that the user
+    edits meanwhile is not deleted (its SHA-256 is checked again at commit) and is named."""
+    out = tmp_path / "out"
+    _write(out, {"index.md": "v1", "figures/old.png": "old", "tables/gone.csv": "g"})
+    of, notes = _staged_run(out, {"index.md": "v2"})
+    assert of._old.keys() == {"index.md", "figures/old.png", "tables/gone.csv"}   # all unchanged at check
+    edited = b"the user's annotations\n"
+    (out / "figures" / "old.png").write_bytes(edited)       # during the long work
+    of.commit()
+    assert (out / "figures" / "old.png").read_bytes() == edited
+    assert not (out / "tables" / "gone.csv").exists()          # unchanged stale file: removed
+    assert any("left alone 1 file(s)" in n and "figures/old.png" in n for n in notes), notes
+    assert "figures/old.png" not in json.loads((out / MARK).read_text())["files"]
+
+
+def test_a_file_edited_or_created_between_check_and_commit_is_not_overwritten(tmp_path):
+    out = tmp_path / "out"
+    _write(out, {"index.md": "v1"})
+    of, _ = _staged_run(out, {"index.md": "v2", "new.md": "n"})
+    (out / "index.md").write_text("edited during the run")
+    (out / "new.md").write_text("the user's new.md")
+    before = {k: v for k, v in _snapshot(out).items() if not k.startswith(".linveh-tmp-")}
+    with pytest.raises(OwnershipError, match=r"would overwrite 2 file\(s\).*index\.md, new\.md"):
+        of.commit()
+    assert _snapshot(out) == before
+    assert not [p for p in out.iterdir() if p.name.startswith(".linveh-tmp-")]
+
+
+def test_notes_count_what_they_leave_out_and_the_marker_names_the_version(tmp_path):
+    from linveh import __version__
+    out = tmp_path / "out"
+    _write(out, {"index.md": "v1"})
+    for i in range(7):
+        (out / f"user{i}.txt").write_text("mine")
+    notes = _write(out, {"index.md": "v2"})
+    assert any("left alone 7 file(s)" in n and n.endswith("user4.txt and 2 more") for n in notes), notes
+    marker = json.loads((out / MARK).read_text())
+    assert marker["linveh"] == __version__ and marker["n"] == 1
+
+
+def test_commit_after_abort_is_refused(tmp_path):
+    of = OwnedFolder(tmp_path / "out", MARK, "linveh test").check()
+    of.stage()
+    of.abort()
+    with pytest.raises(RuntimeError, match=r"stage\(\) was not called"):
+        of.commit()
+
+
+def test_a_users_run_log_is_not_overwritten_without_force(tmp_path):
+    out = tmp_path / "out"
+    _write(out, {"index.md": "v1"})
+    (out / RUN_LOG).write_text('{"my": "own log"}\n')          # not written by this tool
+    with pytest.raises(OwnershipError, match=r"would overwrite 1 file\(s\).*\.linveh-run\.json"):
+        _write(out, {"index.md": "v2"}, run_log={"seconds_total": 1.0})
+    assert (out / RUN_LOG).read_text() == '{"my": "own log"}\n'
+    _write(out, {"index.md": "v2"})                             # no run log this time: the user's stays
+    assert (out / RUN_LOG).read_text() == '{"my": "own log"}\n'
+
+
+def test_write_file_stages_a_hidden_temporary_beside_the_file(tmp_path, monkeypatch):
+    seen = []
+    real = os.replace
+    monkeypatch.setattr(os, "replace", lambda src, dst: seen.append(os.path.basename(src)) or real(src, dst))
+    write_file(tmp_path / "a.json", "{}\n")
+    assert len(seen) == 1 and seen[0].startswith(".a.json.") and seen[0].endswith(".tmp")
+
+
+def test_abort_does_not_raise_when_the_staging_folder_cannot_be_removed(tmp_path, monkeypatch):
+    of = OwnedFolder(tmp_path / "out", MARK, "linveh test").check()
+    (of.stage() / "a.md").write_text("half")
+
+    def deny(*a, **k):
+        raise PermissionError("denied")
+    monkeypatch.setattr(os, "unlink", deny)
+    of.abort()                                    # a failed build's clean-up never hides the build's own error
+    monkeypatch.undo()
+    with pytest.raises(RuntimeError, match=r"stage\(\) was not called"):
+        of.commit()
