@@ -18,11 +18,11 @@ own field measurements of its trailer and truck.
 from __future__ import annotations
 
 import importlib
-from pathlib import Path
 
 from .csvread import MeasurementError, UNIFORM_RTOL
 from .manifest import (CHANNEL_COLUMN, CHANNEL_UNITS, KINDS, SHAKE_INPUTS, VEHICLE_CHANNELS,
-                       MeasurementSet, PsdData, RideData, RmsData, Run, Surface, load_measurements)
+                       MeasurementSet, NAMED_SETS, PsdData, RideData, RmsData, Run, SEED_SET_DIR, Surface,
+                       load_measurements)
 
 # start-up: the writers are imported on first use (PEP 562); reading a profile or a set does not need them
 _LAZY = {"save_measurements": "writer", "RunExistsError": "runs", "save_run": "runs", "write_time_history": "runs",
@@ -41,10 +41,7 @@ __all__ = ["load_measurements", "save_measurements", "save_run", "write_time_his
            "seed_measurements", "MeasurementSet", "Surface",
            "Run", "RideData", "PsdData", "RmsData", "MeasurementError", "VEHICLE_CHANNELS",
            "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "UNIFORM_RTOL", "SEED_SET_DIR",
-           "SEED_TRACE_LANES"]
-
-#: Folder of the seed's measurement sets (package data).
-SEED_SET_DIR = Path(__file__).resolve().parent.parent / "data" / "measurements"
+           "SEED_TRACE_LANES", "NAMED_SETS"]
 
 
 #: The seed's surveyed traces under each vehicle's tires (Table A-1): vehicle -> surface -> lanes.

@@ -168,7 +168,7 @@ from linveh.vehicles import get_vehicle, shipped_vehicles
 from linveh.vehicles.description import load_description
 from linveh.shake.result import read_shake_csv
 
-__all__ = ["VEHICLE_CHANNELS", "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "LIMITS",
+__all__ = ["NAMED_SETS", "SEED_SET_DIR", "named_set_dir", "VEHICLE_CHANNELS", "CHANNEL_COLUMN", "CHANNEL_UNITS", "SHAKE_INPUTS", "KINDS", "LIMITS",
            "SOIL_KEYS", "DESCRIPTION_SUFFIXES", "MAX_DESCRIPTION_BYTES", "relative_name_problem", "set_vehicle",
            "Surface", "RideData", "PsdData", "RmsData", "Run", "MeasurementSet",
            "load_measurements"]
@@ -186,6 +186,27 @@ DESCRIPTION_SUFFIXES = (".toml", ".json")
 KINDS = ("ride", "psd", "shake", "rms")
 
 _TOP_KEYS = {"vehicle", "surfaces", "runs", "notes", "provenance"}
+
+#: Folder of the seed's measurement sets (package data).
+SEED_SET_DIR = Path(__file__).resolve().parent.parent / "data" / "measurements"
+#: Named sets of the data shipped with linveh: name -> folder name under :data:`SEED_SET_DIR` (the seed's
+#: Table C-1 field RMS values, :func:`linveh.io.seed_measurements` with ``road="C"``).
+NAMED_SETS = {"seed:trailer": "seed_trailer", "seed:truck": "seed_truck"}
+
+
+def named_set_dir(path):
+    """The folder of a named set (``"seed:trailer"``, ``"seed:truck"``); None for anything else.
+
+    A string starting with ``seed:`` that is not a named set raises :class:`MeasurementError`
+    listing the names (a folder of that name is not looked for).
+    """
+    if not isinstance(path, str) or not path.startswith("seed:"):
+        return None
+    if path not in NAMED_SETS:
+        raise MeasurementError(f"unknown named set {path!r}; named sets: {', '.join(NAMED_SETS)} "
+                               "(or give a measurement-set folder)")
+    return SEED_SET_DIR / NAMED_SETS[path]
+
 _SURFACE_KEYS = {"roughness_C_ft", "profile_csv", "crg", "crg_offset_m", "soil", "notes"}
 _RUN_KEYS = {"id", "kind", "surface", "speed_mph", "csv", "notes"}
 
@@ -874,7 +895,8 @@ def load_measurements(path) -> MeasurementSet:
     Parameters
     ----------
     path : str or Path
-        The folder (or the manifest file itself).
+        The folder (or the manifest file itself), or the name of a shipped set:
+        ``"seed:trailer"``, ``"seed:truck"`` (:data:`NAMED_SETS`, the seed's Table C-1).
 
     Returns
     -------
@@ -894,7 +916,7 @@ def load_measurements(path) -> MeasurementSet:
     """
     if not isinstance(path, (str, os.PathLike)):
         raise MeasurementError(f"path: expected a folder (str or Path), got {_show(path)}")
-    path = Path(path)
+    path = Path(named_set_dir(path) or path)
     try:
         if path.name == "manifest.json" and path.is_file():
             path = path.parent

@@ -61,7 +61,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from linveh.io import load_measurements
+from linveh.io import NAMED_SETS, load_measurements
 from linveh.workbench.ambiguity import about_as_well, describe_measurement, separating_measurement
 from linveh.workbench.comparison import compare, measured_ride_psd
 from linveh.workbench.fitting import (FIT_ERRORS, Fitter, heldout_exact, heldout_linearized, run_in_workers,
@@ -627,7 +627,8 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
     Parameters
     ----------
     mset_or_path : MeasurementSet or path
-        A measurement set or its folder (``manifest.json``).
+        A measurement set, its folder (``manifest.json``) or a shipped set's name (``"seed:trailer"``,
+        ``"seed:truck"``: the seed's Table C-1, :func:`linveh.io.load_measurements`).
     candidates : iterable of str, optional
         Hypothesis names: effects of the catalog and ``parameter:<name>`` (default: every applicable
         effect and, with ``parameters``, every parameter hypothesis of the vehicle).
@@ -959,11 +960,13 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
                      "(envelopment, processing) are confounded with level changes; the residual test uses the "
                      f"stated RMS uncertainty {rms_uncertainty_db:g} dB")
     el = time.perf_counter() - t0
+    named = isinstance(mset_or_path, str) and mset_or_path in NAMED_SETS
+    set_path = mset_or_path if named else str(getattr(mset, "path", "") or "")
     say(f"done in {el:.1f} s ({fitter.nfev} model comparisons); selected: {selected or 'nothing'}; verdict {verdict}")
     return Diagnosis(vehicle=mset.vehicle_name, baseline_error=D0, ranking=ranking, selected=selected,
                      final_error=float(Df), final_heldout_error=float(D_ho_final),
                      heldout_scheme=scheme, improvement_basis=basis, noise_floor_db=nf, n_cells=n,
-                     steps=steps, time_s=el, set_path=str(getattr(mset, "path", "") or ""),
+                     steps=steps, time_s=el, set_path=set_path,
                      candidates_skipped=skipped, notes=notes, baseline_comparison=comp0,
                      final_comparison=final_comp, comparisons=comps, final_model=cur_model,
                      base_model=base, mset=mset, step_comparisons=step_comps, processing=processing,
