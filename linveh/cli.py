@@ -275,10 +275,14 @@ def _cmd_simulate(args):
                              "has one track)")
     if args.road is None:
         _no_road_options(args)
+    vehicle, soil, opts, hidden = veh, _SOILS[args.soil], {}, None
+    if args.with_:
+        vehicle, opts, hidden = _hidden_effects(args, veh)
+        soil = opts.pop("soil", soil)      # an effect's own soil (soil_compliance) is the ground under the tires
     _check_simulate_outputs(args)
     from linveh.nonlinear import simulate
-    resp = simulate(veh, args.speed, surface, soil=_SOILS[args.soil], duration_s=args.duration,
-                    discard_s=args.discard, seed=args.seed, generator=args.generator)
+    resp = simulate(vehicle, args.speed, surface, soil=soil, duration_s=args.duration,
+                    discard_s=args.discard, seed=args.seed, generator=args.generator, **opts)
     rms = resp.rms()
     sep = {k: float(v) for k, v in resp.separation_fraction.items()}
     written = {}
@@ -297,6 +301,8 @@ def _cmd_simulate(args):
                "separation_fraction": {k: _round(v) for k, v in sep.items()}}
         if note:
             out["note"] = note
+        if hidden:
+            out["hidden_effects"] = hidden
         out.update(written)
         print(json.dumps(out, indent=2))
         return 0
@@ -304,6 +310,8 @@ def _cmd_simulate(args):
           f"{plain(args.duration - args.discard)} s analysed")
     if note:
         print(f"  note: {note}")
+    if hidden:
+        print(f"  with {hidden} (hidden: not written into a set)")
     _print_rms(rms, veh.channel_units)
     for k, v in sep.items():
         print(f"  {'tire' if k == 'tire' else 'tire ' + k} off the ground {plain(100 * v, 3)} % of the time")
@@ -435,7 +443,137 @@ def _cmd_road(args):
 
 def _cmd_diagnose(args):
     from linveh.workbench.diagnosis_files import run_cli
-    run_cli(args.dir, json_out=args.json, report_out=args.report, force=args.force, n_jobs=args.jobs)
+    if args.save_model is not None:
+        from linveh.outputs import check_file
+        check_file(args.save_model, "--save-model", force=args.force)
+    d = run_cli(args.dir, json_out=args.json, report_out=args.report, force=args.force, n_jobs=args.jobs)
+    if args.save_model is not None:
+        d.final_model.to_json(args.save_model, overwrite=args.force)
+        print(f"final model written: {args.save_model} ({d.final_model!r})")
+    return 0
+
+
+# ----------------------------------------------------------------------------- compare (and --with)
+def _effect_specs(items, option="--with"):
+    """``["suspension_friction:friction_lb=30", "channel_gain:bounce:gain=1.2"]`` -> [(name, {param: value})]."""
+    out = []
+    for text in items or ():
+        name, values = text, {}
+        head, sep, tail = text.rpartition(":")
+        if sep and "=" in tail:
+            name = head
+            for pair in tail.split(","):
+                key, eq, val = pair.partition("=")
+                try:
+                    if not eq or not key.strip():
+                        raise ValueError
+                    v = float(val)
+                    if v != v or v in (float("inf"), float("-inf")):
+                        raise ValueError
+                except ValueError:
+                    raise UsageError(f"{option} {text}: expected EFFECT[:param=value,...] with finite numbers, "
+                                     f"e.g. suspension_friction:friction_lb=30, got {pair!r}") from None
+                values[key.strip()] = v
+        elif "=" in text:
+            raise UsageError(f"{option} {text}: expected EFFECT[:param=value,...], e.g. "
+                             "suspension_friction:friction_lb=30")
+        out.append((name, values))
+    return out
+
+
+def _compose(model, specs, option="--with"):
+    """``model`` with the effects of ``specs`` (:func:`_effect_specs`) added; errors name the option."""
+    for name, values in specs:
+        try:
+            model = model.with_effect(name, **values)
+        except ValueError as err:
+            msg = _one_line(err).removeprefix("effect: ").removeprefix(f"{name}: ")
+            raise UsageError(f"{option} {name}: {msg}") from None
+    return model
+
+
+def _hidden_effects(args, veh):
+    """``simulate --with``: (the structure, the nonlinear options, a label) of the vehicle with its effects."""
+    from linveh.workbench import VehicleModel, catalog
+    from linveh.workbench.timecheck import time_domain_realizable
+    model = _compose(VehicleModel(veh), _effect_specs(args.with_))
+    for e, _ in model.effects:
+        if not time_domain_realizable(e):
+            can = sorted(n for n, cls in catalog().items()
+                         if cls().applies_to(model.vehicle) and time_domain_realizable(cls()))
+            raise UsageError(f"--with {e.name}: simulate cannot realize this effect in the time domain (it acts on "
+                             f"the road input or the measurement chain, not on the vehicle); it realizes "
+                             f"{', '.join(can)} and parameter:<name> (a vehicle parameter)")
+    opts = dict(model.nonlinear_options())
+    label = ", ".join(f"{e.name}({', '.join(f'{k}={plain(v)}' for k, v in vals.items())})"
+                      for e, vals in model.effects)
+    return model.structure(), opts, label
+
+
+def _with_params(model, items):
+    """``--param NAME=VALUE``: a vehicle parameter of the base model, or ``<effect>.<param>`` of an effect."""
+    from linveh import models
+    from linveh.workbench import VehicleModel
+    for text in items or ():
+        key, eq, val = text.partition("=")
+        try:
+            v = float(val) if eq and key else None
+        except ValueError:
+            v = None
+        if v is None or v != v or v in (float("inf"), float("-inf")):
+            raise UsageError(f"--param {text}: expected NAME=VALUE with a finite number, e.g. k_tire=1190 or "
+                             "suspension_friction.friction_lb=30")
+        try:
+            if "." in key:
+                model = model.with_values({key: v})
+            else:
+                ps = model.vehicle_params if model.vehicle_params is not None else models.default_params(model.vehicle)
+                model = VehicleModel(model.vehicle, ps.replace(**{key: v}), model.effects)
+        except ValueError as err:
+            msg = _one_line(err).removeprefix("replace(): ")
+            raise UsageError(f"--param {text}: {msg}") from None
+    return model
+
+
+def _load_set(arg, option="SET"):
+    from linveh.io import MeasurementError, load_measurements
+    try:
+        return load_measurements(arg)
+    except MeasurementError as err:
+        raise UsageError(f"{option}: {_one_line(err)}") from None
+
+
+def _cmd_compare(args):
+    from linveh.outputs import check_file
+    from linveh.workbench import VehicleModel, compare
+    from linveh.workbench.compare_files import (comparison_dict, comparison_text, compare_folder,
+                                                write_compare_json, write_compare_report)
+    from linveh.workbench.model_json import ModelFileError
+    if args.json is not None:
+        check_file(args.json, "--json", force=args.force)
+    folder = compare_folder(args.report, force=args.force) if args.report is not None else None
+    mset = _load_set(args.set)
+    if args.model is not None:
+        try:
+            model = VehicleModel.from_json(args.model)
+        except ModelFileError as err:
+            raise UsageError(f"--model: {_one_line(err)}") from None
+        if model.spec.name != mset.vehicle_name:
+            raise UsageError(f"--model {args.model}: a model of the {model.spec.name}; the set {args.set} is of the "
+                             f"{mset.vehicle_name}")
+    else:
+        model = VehicleModel(mset.vehicle)
+    model = _with_params(_compose(model, _effect_specs(args.with_)), args.param)
+    comp = compare(mset, model)
+    label = f"{comp.model} with {', '.join(args.param)}" if args.param else None
+    text = comparison_text(comp, mset, args.set, label)
+    print(text)
+    if args.json is not None:
+        write_compare_json(comparison_dict(comp, mset, args.set, model), args.json)
+        print(f"comparison JSON written: {args.json}")
+    if folder is not None:
+        md = write_compare_report(comp, text, args.report, force=args.force, folder=folder)
+        print(f"error map written: {md.parent / 'error_map.png'} (cells: error_map.csv, text: {md.name})")
     return 0
 
 
@@ -615,6 +753,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--surface", default=None, help="surface name of the run in the set (with --into)")
     s.add_argument("--run-id", default=None, help="run id in the set (with --into; default SURFACE-SPEEDmph)")
     s.add_argument("--force", action="store_true", help="overwrite an existing --out file")
+    s.add_argument("--with", dest="with_", action="append", default=None, metavar="EFFECT[:param=value,...]",
+                   help="simulate the vehicle with this effect (repeatable; hidden: a set made with --into does not "
+                        "record it): suspension_friction, bump_stop, soil_compliance or parameter:<name>, e.g. "
+                        "suspension_friction:friction_lb=30")
     s.set_defaults(func=_cmd_simulate)
 
     d = _command(sub, "diagnose", help="rank the physical effects a model is missing for a measurement set")
@@ -625,7 +767,33 @@ def build_parser() -> argparse.ArgumentParser:
                    help="overwrite an existing --json file; write --report into a folder linveh did not write")
     d.add_argument("--jobs", type=_whole("--jobs", lo=1), default=1, metavar="N",
                    help="worker processes for the candidate fits (the result does not depend on it)")
+    d.add_argument("--save-model", default=None, metavar="OUT.json",
+                   help="write the final model (the selection at its fitted values) as JSON, for compare --model "
+                        "and VehicleModel.from_json")
     d.set_defaults(func=_cmd_diagnose)
+
+    co = _command(sub, "compare", help="compare a measurement set with a model: where it fails, D per run and "
+                                       "channel, the error maps",
+                  description="Compare every run of a measurement set with a model (the set's vehicle, or --model "
+                              "a saved one, plus --with effects and --param changes): the overall discrepancy D, "
+                              "where the model fails in words, and D per run and channel with the sign in words.")
+    co.add_argument("set", metavar="SET", help="measurement-set folder (with manifest.json), or seed:trailer / "
+                                               "seed:truck (the seed's Table C-1)")
+    co.add_argument("--model", default=None, metavar="MODEL.json",
+                    help="a saved model (linveh diagnose --save-model, VehicleModel.to_json); default: the set's "
+                         "vehicle without effects")
+    co.add_argument("--with", dest="with_", action="append", default=None, metavar="EFFECT[:param=value,...]",
+                    help="add an effect of the catalog with these values (repeatable), e.g. "
+                         "suspension_friction:friction_lb=30 or parameter:k_tire:value=1190")
+    co.add_argument("--param", action="append", default=None, metavar="NAME=VALUE",
+                    help="change a vehicle parameter of the model (e.g. k_tire=1190) or an effect's value "
+                         "(suspension_friction.friction_lb=30); repeatable")
+    co.add_argument("--report", default=None, metavar="DIR",
+                    help="write the error map (PNG, CSV) and the text into this folder")
+    co.add_argument("--json", default=None, metavar="OUT", help="write the comparison as JSON to this file")
+    co.add_argument("--force", action="store_true",
+                    help="overwrite an existing --json file; write --report into a folder linveh did not write")
+    co.set_defaults(func=_cmd_compare)
 
     st = _command(sub, "study", help="run a study (sweep, Monte Carlo) described in a JSON file",
                   description="Run every case of a study spec (linveh.study.spec) serially, on local worker "

@@ -262,6 +262,9 @@ class ErrorMap:
     rows: list
     notes: str = ""
 
+    def __repr__(self):
+        return f"<ErrorMap {self.name!r}: {len(self.rows)} rows x {len(self.columns)} columns ({self.title})>"
+
     def column(self, name):
         """The cells of column ``name`` (list, in row order); ``ValueError`` for an unknown column."""
         if name not in self.columns:
@@ -305,6 +308,11 @@ class Comparison:
     band_hz : (float, float)
     overall : float
         The overall discrepancy D (dB), see the module docstring.
+
+    Notes
+    -----
+    ``print(comparison)`` shows :meth:`summary` (D, per-run errors, the worst cells in words);
+    ``repr`` is one line. The cells in full: :meth:`error_map` (``.to_frame()``), :attr:`cells`.
     """
 
     vehicle: str
@@ -383,12 +391,33 @@ class Comparison:
         return [self.describe(self.cells[i]) for i in order[:int(n)]]
 
     def summary(self):
-        """A few lines: the overall discrepancy, per-run RMS error and the worst places."""
-        lines = [f"{self.vehicle} vs {self.model}: overall discrepancy {self.overall:.2f} dB "
-                 f"({len(self.cells)} cells, {len(self.run_ids)} runs weighted equally)"]
+        """A few lines: the overall discrepancy D, each run's RMS cell error and the three worst cells in words.
+
+        This is ``str(comparison)`` (``print(comparison)``); ``repr`` is its first line. Every number is
+        rounded to the digits shown (0.01 dB for D and the runs, 0.1 dB for a cell).
+
+        Returns
+        -------
+        str
+            e.g. ``"trailer vs VehicleModel('trailer'): overall discrepancy 7.27 dB (8 cells, 1 run weighted
+            equally)"``, then ``"  run table_C1: 7.27 dB rms"`` and ``"  worst: trailer pitch RMS, ...:
+            predicted 9.7 dB too low over 0.318–31.8 Hz"`` lines.
+        """
+        lines = [self._headline()]
         lines += [f"  run {r}: {v:.2f} dB rms" for r, v in self.run_rms_db.items()]
         lines += ["  worst: " + s for s in self.worst(3)]
         return "\n".join(lines)
+
+    def _headline(self):
+        runs = len(self.run_ids)
+        return (f"{self.vehicle} vs {self.model}: overall discrepancy {self.overall:.2f} dB "
+                f"({len(self.cells)} cells, {runs} run{'s' if runs != 1 else ''} weighted equally)")
+
+    def __str__(self):
+        return self.summary()
+
+    def __repr__(self):
+        return f"<Comparison {self._headline()}>"
 
     # ------------------------------------------------------------------ figure
     def plot_map(self, ax=None, vmax_db=None, title=None, caption=None):

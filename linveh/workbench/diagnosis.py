@@ -177,6 +177,11 @@ class CandidateResult:
     def _model(self):
         return self.model
 
+    def __repr__(self):
+        ps = ", ".join(f"{k}={_fmt(v)}" for k, v in self.params.items())
+        return (f"<CandidateResult {self.effect}({ps}): D fit {self.error:.3f} dB, held-out "
+                f"{self.heldout_error:.3f} dB, score {self.score:.3f} dB>")
+
     def row(self, basis):
         return {"effect": self.effect, "params": {k: _round(v) for k, v in self.params.items()},
                 "error": _round(self.error), "heldout_error": _round(self.heldout_error),
@@ -208,7 +213,32 @@ def _value_words(model, full, value, info=None):
 # ----------------------------------------------------------------------------- Diagnosis
 @dataclass
 class Diagnosis:
-    """Result of :func:`diagnose` (``to_json``, ``report``, ``plots``)."""
+    """Result of :func:`diagnose` (``to_json``, ``report``, ``plots``).
+
+    ``print(d)`` shows :meth:`summary` (verdict, D before and after, what was selected, the final
+    model); ``repr`` is one line; :meth:`report` is the whole text.
+
+    Attributes
+    ----------
+    verdict : str
+        ``"explained"``, ``"partly explained"``, ``"not explained"`` or ``"nothing to explain"``.
+    baseline_error, final_error, final_heldout_error : float
+        Overall discrepancy D (dB) of the base model, of the final model (in-sample) and of its
+        held-out predictions.
+    selected : list of str
+        The hypotheses selected, in order.
+    final_model : VehicleModel
+        The base model with the selected hypotheses at their fitted values (the base model when
+        nothing is selected): ``d.final_model.to_json("m.json")`` saves it,
+        ``VehicleModel.from_json`` reads it back, ``linveh compare SET --model m.json`` compares it.
+    final_comparison : Comparison
+        :func:`~linveh.workbench.comparison.compare` of the set with :attr:`final_model` (for an
+        amplitude-dependent selection refitted in the time domain, the time-domain corrected one).
+    baseline_comparison : Comparison
+        The same for the base model.
+    ranking : list of CandidateResult
+        Every single hypothesis fitted (step 1), best score first.
+    """
 
     vehicle: str
     baseline_error: float
@@ -244,6 +274,30 @@ class Diagnosis:
     closest: list = field(default_factory=list)
     rms_uncertainty_db: float = RMS_UNCERTAINTY_DB
     n_evaluations: int = 0
+
+    # ------------------------------------------------------------------ summary
+    def _headline(self):
+        sel = ", ".join(self.selected) if self.selected else "nothing"
+        return (f"Diagnosis of {self.set_path or 'a measurement set'} ({self.vehicle}): {self.verdict}; "
+                f"D {self.baseline_error:.2f} dB -> {self.final_error:.2f} dB (held-out "
+                f"{self.final_heldout_error:.2f} dB), selected: {sel}")
+
+    def summary(self) -> str:
+        """A few lines: the verdict with D before and after, what was selected with its fitted values,
+        and the final model (:meth:`report` has the whole text). This is ``str(d)``."""
+        lines = [self._headline()]
+        if self.selected and self.final_model is not None:
+            vals = self.final_model.parameters.values()
+            lines.append("  fitted: " + "; ".join(_value_words(self.final_model, k, v, self.uncertainty.get(k))
+                                                  for k, v in vals.items()))
+        lines.append(f"  final model: {self.final_model!r}")
+        return "\n".join(lines)
+
+    def __str__(self):
+        return self.summary()
+
+    def __repr__(self):
+        return f"<{self._headline()}>"
 
     # ------------------------------------------------------------------ numbers
     def final_params(self) -> dict:

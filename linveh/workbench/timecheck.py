@@ -77,7 +77,7 @@ from linveh.workbench.selection import acceptance
 from linveh.workbench.uncertainty import parameter_uncertainty
 from linveh.workbench.verdict import residual_tests
 
-__all__ = ["is_amplitude_dependent", "time_domain_check", "time_domain_refit", "linearization_gap",
+__all__ = ["time_domain_realizable", "is_amplitude_dependent", "time_domain_check", "time_domain_refit", "linearization_gap",
            "corrected_comparison", "SIM_S", "MAX_CONDITIONS", "REFIT_SCAN_POINTS", "REFIT_STARTS", "REFIT_STEPS"]
 
 #: Simulated seconds per condition (after a 5 s start).
@@ -100,6 +100,15 @@ _OTHER_HOOKS = ("input_gain", "coherence", "extra_psd", "process_psd", "channel_
 
 def _overrides(e, hook):
     return getattr(type(e), hook) is not getattr(Effect, hook)
+
+
+def time_domain_realizable(effect) -> bool:
+    """Whether :func:`linveh.nonlinear.simulate` realizes ``effect`` on the vehicle itself: it changes only the
+    vehicle's parameters or structure, nonlinear elements (with their ``nonlinear_options``) or soil, not the
+    road input, the tracks' coherence or the measurement chain (``linveh simulate --with``)."""
+    if any(_overrides(effect, h) for h in _OTHER_HOOKS):
+        return False
+    return not _overrides(effect, "equivalent_linear") or _overrides(effect, "nonlinear_options")
 
 
 def is_amplitude_dependent(model) -> bool:
