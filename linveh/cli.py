@@ -311,7 +311,7 @@ def _cmd_simulate(args):
     if note:
         print(f"  note: {note}")
     if hidden:
-        print(f"  with {hidden} (hidden: not written into a set)")
+        print(f"  with {hidden} (hidden: the set does not record it)")
     _print_rms(rms, veh.channel_units)
     for k, v in sep.items():
         print(f"  {'tire' if k == 'tire' else 'tire ' + k} off the ground {plain(100 * v, 3)} % of the time")
@@ -449,7 +449,7 @@ def _cmd_diagnose(args):
     d = run_cli(args.dir, json_out=args.json, report_out=args.report, force=args.force, n_jobs=args.jobs)
     if args.save_model is not None:
         d.final_model.to_json(args.save_model, overwrite=args.force)
-        print(f"final model written: {args.save_model} ({d.final_model!r})")
+        print(f"final model written: {args.save_model} ({_model_text(d.final_model)})")
     return 0
 
 
@@ -504,10 +504,20 @@ def _hidden_effects(args, veh):
             raise UsageError(f"--with {e.name}: simulate cannot realize this effect in the time domain (it acts on "
                              f"the road input or the measurement chain, not on the vehicle); it realizes "
                              f"{', '.join(can)} and parameter:<name> (a vehicle parameter)")
-    opts = dict(model.nonlinear_options())
-    label = ", ".join(f"{e.name}({', '.join(f'{k}={plain(v)}' for k, v in vals.items())})"
+    return model.structure(), dict(model.nonlinear_options()), _effects_text(model)
+
+
+def _effects_text(model):
+    """``"suspension_friction(friction_lb=73.38) + ..."``: a model's effects, values to 4 significant digits."""
+    return " + ".join(f"{e.name}({', '.join(f'{k}={plain(v)}' for k, v in vals.items())})"
                       for e, vals in model.effects)
-    return model.structure(), opts, label
+
+
+def _model_text(model, changes=()):
+    """``"the trailer model + suspension_friction(friction_lb=73.38)"`` (and ``with k_tire=1190`` changes)."""
+    eff = _effects_text(model)
+    return (f"the {model.spec.name} model" + (f" + {eff}" if eff else " (no effects)")
+            + (f" with {', '.join(changes)}" if changes else ""))
 
 
 def _with_params(model, items):
@@ -565,8 +575,7 @@ def _cmd_compare(args):
         model = VehicleModel(mset.vehicle)
     model = _with_params(_compose(model, _effect_specs(args.with_)), args.param)
     comp = compare(mset, model)
-    label = f"{comp.model} with {', '.join(args.param)}" if args.param else None
-    text = comparison_text(comp, mset, args.set, label)
+    text = comparison_text(comp, mset, args.set, _model_text(model, args.param or ()))
     print(text)
     if args.json is not None:
         write_compare_json(comparison_dict(comp, mset, args.set, model), args.json)

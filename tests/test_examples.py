@@ -29,15 +29,13 @@ def test_example_runs(name, tmp_path):
 
 @pytest.mark.slow
 def test_readme_python_blocks_run(monkeypatch, tmp_path):
-    """The README's Python blocks run (diagnosis paths replaced by the seed's Table C-1 set)."""
+    """The README's Python blocks run as written (no placeholder path: the named sets ship with linveh)."""
     import re
-    import linveh
-    from linveh.io import seed_measurements
     monkeypatch.chdir(tmp_path)
     text = (EXAMPLES.parent / "README.md").read_text(encoding="utf-8")
     blocks = re.findall(r"```python\n(.*?)```", text, re.S)
     assert len(blocks) >= 2
-    real = linveh.diagnose
-    monkeypatch.setattr(linveh, "diagnose", lambda path, **kw: real(seed_measurements("trailer"), progress=False))
+    assert not any("path/to" in b or "my-measurements" in b for b in blocks), "a README block has a placeholder"
     for i, code in enumerate(blocks):
         exec(compile(code, f"README block {i}", "exec"), {})
+    assert (tmp_path / "truck-model.json").is_file()      # the workbench block saved its final model here
