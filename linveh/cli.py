@@ -8,6 +8,7 @@ modes     modal table of a vehicle model beside the seed's Tables D-2 / D-4
 simulate  nonlinear time-domain run (Appendix E) on a random or surveyed profile
 road      a road's tracks: IRI, ISO 8608 class and Gd(n0) of an OpenCRG file or a seed trace
 diagnose  compare a measurement set with the model and rank the missing physical effects
+compare   compare a measurement set with a model (saved, or with effects): D, where it fails, error maps
 study     run a study (parameter sweep, Monte Carlo) from a JSON spec, locally or on Dask
 campaign  diagnose many measurement sets and summarize the campaign
 
