@@ -770,7 +770,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_simulate)
 
     d = _command(sub, "diagnose", help="rank the physical effects a model is missing for a measurement set")
-    d.add_argument("dir", help="measurement-set folder (with manifest.json)")
+    d.add_argument("dir", help="measurement-set folder (with manifest.json), or seed:trailer / seed:truck (the "
+                               "seed's Table C-1)")
     d.add_argument("--json", default=None, metavar="FILE", help="write the diagnosis JSON to this file")
     d.add_argument("--report", default=None, metavar="DIR", help="write a diagnosis report into this folder")
     d.add_argument("--force", action="store_true",

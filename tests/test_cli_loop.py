@@ -186,3 +186,23 @@ def test_repr_and_print_are_summaries():
     assert str(c) == c.summary() and len(str(c)) < 1000
     assert repr(c).startswith("<Comparison trailer vs VehicleModel('trailer'): overall discrepancy")
     assert "\n" not in repr(c) and len(repr(c.error_map())) < 300
+
+
+# ----------------------------------------------------------------------------- diagnose --save-model
+def test_diagnose_save_model_reads_back_and_compares(tmp_path, capsys):
+    import linveh
+    out = tmp_path / "m.json"
+    assert main(["diagnose", "seed:trailer", "--save-model", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith("Diagnosis of seed:trailer (trailer,")
+    d = linveh.diagnose("seed:trailer", progress=False)
+    m = VehicleModel.from_json(out)
+    assert m.effect_names == d.final_model.effect_names
+    assert m.parameters.values() == pytest.approx(d.final_model.parameters.values(), rel=1e-9)
+    assert f"final model written: {out} (the trailer model + " in text
+    # compare --model gives the final model's D (a rms set: no time-domain correction)
+    assert main(["compare", "seed:trailer", "--model", str(out)]) == 0
+    assert f"overall discrepancy D = {d.final_comparison.overall:.2f} dB" in capsys.readouterr().out
+    # an existing file is refused before the diagnosis runs, without --force
+    assert main(["diagnose", "seed:trailer", "--save-model", str(out)]) == 2
+    assert "--save-model" in capsys.readouterr().err
