@@ -276,10 +276,11 @@ def _cmd_simulate(args):
                              "has one track)")
     if args.road is None:
         _no_road_options(args)
-    vehicle, soil, opts, hidden = veh, _SOILS[args.soil], {}, None
+    vehicle, soil, opts, hidden, ground = veh, _SOILS[args.soil], {}, None, args.soil
     if args.with_:
         vehicle, opts, hidden = _hidden_effects(args, veh)
-        soil = opts.pop("soil", soil)      # an effect's own soil (soil_compliance) is the ground under the tires
+        if "soil" in opts:                 # an effect's own soil (soil_compliance) is the ground under the tires
+            soil, ground = opts.pop("soil"), "the effect's soil"     # in words: "on the effect's soil"
     _check_simulate_outputs(args)
     from linveh.nonlinear import simulate
     resp = simulate(vehicle, args.speed, surface, soil=soil, duration_s=args.duration,
@@ -296,7 +297,7 @@ def _cmd_simulate(args):
         written["set_dir"] = str(args.into)
     if args.json:
         units = veh.channel_units
-        out = {"vehicle": veh.name, "speed_mph": args.speed, "surface": road, "soil": args.soil,
+        out = {"vehicle": veh.name, "speed_mph": args.speed, "surface": road, "soil": ground,
                "duration_s": args.duration, "discard_s": args.discard,
                "rms": {k: _round(v) for k, v in rms.items()}, "units": {k: units.get(k, "") for k in rms},
                "separation_fraction": {k: _round(v) for k, v in sep.items()}}
@@ -307,7 +308,8 @@ def _cmd_simulate(args):
         out.update(written)
         print(json.dumps(out, indent=2))
         return 0
-    print(f"{veh.name}, {road}, {plain(args.speed)} mph, {args.soil} ground, "
+    print(f"{veh.name}, {road}, {plain(args.speed)} mph, "
+          f"{'on ' + ground if ground not in _SOILS else ground + ' ground'}, "
           f"{plain(args.duration - args.discard)} s analysed")
     if note:
         print(f"  note: {note}")

@@ -206,3 +206,25 @@ def test_diagnose_save_model_reads_back_and_compares(tmp_path, capsys):
     # an existing file is refused before the diagnosis runs, without --force
     assert main(["diagnose", "seed:trailer", "--save-model", str(out)]) == 2
     assert "--save-model" in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------------------- simulate --with
+def test_simulate_with_is_the_nonlinear_run_with_that_element(tmp_path, capsys):
+    import linveh
+    from linveh import models
+    args = ["simulate", "--C", "0.000232", "--speed", "3", "--duration", "6", "--discard", "1", "--seed", "4",
+            "--generator", "spectral", "--json"]
+    assert main(args + ["--with", "suspension_friction:friction_lb=120", "--with", "parameter:k_tire:value=1190",
+                        "--into", str(tmp_path / "s"), "--surface", "soft"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    ps = models.default_params("trailer").replace(k_tire=1190.0)
+    ref = linveh.simulate("trailer", 3.0, 0.000232, duration_s=6, discard_s=1, seed=4, generator="spectral",
+                          params=ps, susp_friction_lb=120.0).rms()
+    plain_run = linveh.simulate("trailer", 3.0, 0.000232, duration_s=6, discard_s=1, seed=4,
+                                generator="spectral").rms()
+    for ch, v in ref.items():
+        assert got["rms"][ch] == pytest.approx(v, rel=1e-3)          # printed to 4 significant digits
+    assert abs(ref["bounce"] / plain_run["bounce"] - 1) > 0.01          # the hidden effects change the response
+    assert got["hidden_effects"] == "suspension_friction(friction_lb=120) + parameter:k_tire(value=1190)"
+    man = (tmp_path / "s" / "manifest.json").read_text()
+    assert "friction" not in man and "1190" not in man

@@ -393,7 +393,7 @@ class Comparison:
     def summary(self):
         """A few lines: the overall discrepancy D, each run's RMS cell error and the three worst cells in words.
 
-        This is ``str(comparison)`` (``print(comparison)``); ``repr`` is its first line. Every number is
+        This is ``str(comparison)`` (``print(comparison)``); ``repr`` is its first line, in angle brackets. Every number is
         rounded to the digits shown (0.01 dB for D and the runs, 0.1 dB for a cell).
 
         Returns
