@@ -1,17 +1,16 @@
 """The loop in the shell: ``linveh simulate --with`` -> ``compare`` -> ``diagnose --save-model`` -> ``compare --model``.
 
-* the README's transcript (the ``console`` block after ``<!-- transcript: tests/test_cli_loop.py -->``) is run
-  command by command in a temporary folder: every quoted output line (``...`` marks what the README leaves
-  out) must be a line the command really prints, and D after the diagnosis must be below D before;
+* the README's transcript (the ``console`` block after ``<!-- transcript: tests/test_cli_loop.py -->``,
+  read and run by ``tools/readme_transcript.py``) is run command by command in a temporary folder: every
+  quoted output line (``...`` marks what the README leaves out) must be a line the command really prints,
+  and D after the diagnosis must be below D before (``python3 tools/readme_transcript.py`` rewrites the
+  quoted lines when a change of linveh legitimately changes the numbers);
 * one-line named errors (exit 2) for bad ``compare`` / ``simulate --with`` / ``diagnose --save-model`` arguments;
 * named sets (``seed:trailer``) wherever a set path goes; the saved model reads back.
 """
+import importlib.util
 import json
-import os
 import re
-import shlex
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -21,29 +20,9 @@ from linveh.io import load_measurements
 from linveh.workbench import VehicleModel
 
 ROOT = Path(__file__).resolve().parents[1]
-MARK = "<!-- transcript: tests/test_cli_loop.py -->"
-
-
-def _transcript():
-    """[(command, [expected lines])] of the README's transcript."""
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    assert MARK in text, "README has no transcript marker"
-    block = re.search(r"```console\n(.*?)```", text[text.index(MARK):], re.S).group(1)
-    steps = []
-    for line in block.splitlines():
-        if line.startswith("$ "):
-            steps.append((line[2:], []))
-        elif steps and line.strip() != "...":
-            steps[-1][1].append(line.rstrip())
-    return steps
-
-
-def _run(cmd, cwd):
-    argv = shlex.split(cmd)
-    assert argv[0] == "linveh"
-    env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    return subprocess.run([sys.executable, "-m", "linveh", *argv[1:]], cwd=cwd, env=env, capture_output=True,
-                          text=True, timeout=900)
+_spec = importlib.util.spec_from_file_location("readme_transcript", ROOT / "tools" / "readme_transcript.py")
+transcript_tool = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(transcript_tool)
 
 
 def _D(out):
@@ -52,13 +31,13 @@ def _D(out):
 
 @pytest.mark.slow
 def test_readme_transcript_runs_and_matches(tmp_path):
-    steps = _transcript()
+    steps = transcript_tool.transcript()
     cmds = [c for c, _ in steps]
     assert any(c.startswith("linveh simulate") and "--with" in c for c in cmds)
     assert any(c.startswith("linveh diagnose") and "--save-model" in c for c in cmds)
     compares = []
     for cmd, expected in steps:
-        r = _run(cmd, tmp_path)
+        r = transcript_tool.run(cmd, tmp_path)
         assert r.returncode == 0, f"{cmd}: {r.stderr[-1500:]}"
         got = [ln.rstrip() for ln in r.stdout.splitlines()]
         missing = [ln for ln in expected if ln not in got]
