@@ -6,7 +6,7 @@ runs the commands in a temporary folder and requires every quoted line among the
 
 ``python3 tools/readme_transcript.py`` re-runs the commands (in a temporary folder, with this tree's
 linveh) and rewrites each quoted line with the printed line of the same shape (its text with every number
-replaced by ``#``), for when a change of linveh legitimately changes the numbers; lines whose shape no
+replaced by ``#``, its signs in words by ``~``), for when a change of linveh legitimately changes the numbers; lines whose shape no
 longer appears are named and left as they are. The prose after the block quotes some numbers too:
 read it again after an update.
 """
@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 MARK = "<!-- transcript: tests/test_cli_loop.py -->"
 _BLOCK = re.compile(r"```console\n(.*?)```", re.S)
-_NUMBER = re.compile(r"[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?")
+_NUMBER = re.compile(r"(?<![\w.-])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?")   # not inside a name (hard-6mph)
 
 
 def transcript(text=None):
@@ -53,9 +53,13 @@ def run(cmd, cwd, timeout_s=900):
                           text=True, timeout=timeout_s)
 
 
+_SIGN_WORDS = re.compile(r"\b(?:above|below|high|low|rises|falls)\b")
+
+
 def shape(line):
-    """A line with every number replaced by ``#``."""
-    return _NUMBER.sub("#", line)
+    """A line with every number replaced by ``#`` and every sign in words (above/below, too high/low,
+    rises/falls) by ``~``."""
+    return _SIGN_WORDS.sub("~", _NUMBER.sub("#", line))
 
 
 def update():
@@ -75,13 +79,17 @@ def update():
                 printed = [ln.rstrip() for ln in r.stdout.splitlines()]
                 new_lines.append(line)
                 continue
-            if line.strip() == "..." or line in printed:
+            if line.strip() == "...":
                 new_lines.append(line)
+                continue
+            if line in printed:                # printed in order: what is left follows this line
+                new_lines.append(line)
+                del printed[:printed.index(line) + 1]
                 continue
             same = [p for p in printed if shape(p) == shape(line)]
             if same:
                 new_lines.append(same[0])
-                printed.remove(same[0])
+                del printed[:printed.index(same[0]) + 1]
             else:
                 unmatched.append(line)
                 new_lines.append(line)
