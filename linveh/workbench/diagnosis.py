@@ -61,7 +61,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from linveh.io import load_measurements
+from linveh.io import NAMED_SETS, load_measurements
 from linveh.numfmt import REL_NOISE, num
 from linveh.workbench.ambiguity import about_as_well, describe_measurement, separating_measurement
 from linveh.workbench.comparison import compare, measured_ride_psd
@@ -178,6 +178,11 @@ class CandidateResult:
     def _model(self):
         return self.model
 
+    def __repr__(self):
+        ps = ", ".join(f"{k}={_fmt(v)}" for k, v in self.params.items())
+        return (f"<CandidateResult {self.effect}({ps}): D fit {self.error:.3f} dB, held-out "
+                f"{self.heldout_error:.3f} dB, score {self.score:.3f} dB>")
+
     def row(self, basis):
         return {"effect": self.effect, "params": {k: _round(v) for k, v in self.params.items()},
                 "error": _round(self.error), "heldout_error": _round(self.heldout_error),
@@ -213,7 +218,32 @@ def _value_words(model, full, value, info=None):
 # ----------------------------------------------------------------------------- Diagnosis
 @dataclass
 class Diagnosis:
-    """Result of :func:`diagnose` (``to_json``, ``report``, ``plots``)."""
+    """Result of :func:`diagnose` (``to_json``, ``report``, ``plots``).
+
+    ``print(d)`` shows :meth:`summary` (verdict, D before and after, what was selected, the final
+    model); ``repr`` is one line; :meth:`report` is the whole text.
+
+    Attributes
+    ----------
+    verdict : str
+        ``"explained"``, ``"partly explained"``, ``"not explained"`` or ``"nothing to explain"``.
+    baseline_error, final_error, final_heldout_error : float
+        Overall discrepancy D (dB) of the base model, of the final model (in-sample) and of its
+        held-out predictions.
+    selected : list of str
+        The hypotheses selected, in order.
+    final_model : VehicleModel
+        The base model with the selected hypotheses at their fitted values (the base model when
+        nothing is selected): ``d.final_model.to_json("m.json")`` saves it,
+        ``VehicleModel.from_json`` reads it back, ``linveh compare SET --model m.json`` compares it.
+    final_comparison : Comparison
+        :func:`~linveh.workbench.comparison.compare` of the set with :attr:`final_model` (for an
+        amplitude-dependent selection refitted in the time domain, the time-domain corrected one).
+    baseline_comparison : Comparison
+        The same for the base model.
+    ranking : list of CandidateResult
+        Every single hypothesis fitted (step 1), best score first.
+    """
 
     vehicle: str
     baseline_error: float
@@ -249,6 +279,30 @@ class Diagnosis:
     closest: list = field(default_factory=list)
     rms_uncertainty_db: float = RMS_UNCERTAINTY_DB
     n_evaluations: int = 0
+
+    # ------------------------------------------------------------------ summary
+    def _headline(self):
+        sel = ", ".join(self.selected) if self.selected else "nothing"
+        return (f"Diagnosis of {self.set_path or 'a measurement set'} ({self.vehicle}): {self.verdict}; "
+                f"D {self.baseline_error:.2f} dB -> {self.final_error:.2f} dB (held-out "
+                f"{self.final_heldout_error:.2f} dB), selected: {sel}")
+
+    def summary(self) -> str:
+        """A few lines: the verdict with D before and after, what was selected with its fitted values,
+        and the final model (:meth:`report` has the whole text). This is ``str(d)``."""
+        lines = [self._headline()]
+        if self.selected and self.final_model is not None:
+            vals = self.final_model.parameters.values()
+            lines.append("  fitted: " + "; ".join(_value_words(self.final_model, k, v, self.uncertainty.get(k))
+                                                  for k, v in vals.items()))
+        lines.append(f"  final model: {self.final_model!r}")
+        return "\n".join(lines)
+
+    def __str__(self):
+        return self.summary()
+
+    def __repr__(self):
+        return f"<{self._headline()}>"
 
     # ------------------------------------------------------------------ numbers
     def final_params(self) -> dict:
@@ -632,7 +686,8 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
     Parameters
     ----------
     mset_or_path : MeasurementSet or path
-        A measurement set or its folder (``manifest.json``).
+        A measurement set, its folder (``manifest.json``) or a shipped set's name (``"seed:trailer"``,
+        ``"seed:truck"``: the seed's Table C-1, :func:`linveh.io.load_measurements`).
     candidates : iterable of str, optional
         Hypothesis names: effects of the catalog and ``parameter:<name>`` (default: every applicable
         effect and, with ``parameters``, every parameter hypothesis of the vehicle).
@@ -964,11 +1019,13 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
                      "(envelopment, processing) are confounded with level changes; the residual test uses the "
                      f"stated RMS uncertainty {rms_uncertainty_db:g} dB")
     el = time.perf_counter() - t0
+    named = isinstance(mset_or_path, str) and mset_or_path in NAMED_SETS
+    set_path = mset_or_path if named else str(getattr(mset, "path", "") or "")
     say(f"done in {el:.1f} s ({fitter.nfev} model comparisons); selected: {selected or 'nothing'}; verdict {verdict}")
     return Diagnosis(vehicle=mset.vehicle_name, baseline_error=D0, ranking=ranking, selected=selected,
                      final_error=float(Df), final_heldout_error=float(D_ho_final),
                      heldout_scheme=scheme, improvement_basis=basis, noise_floor_db=nf, n_cells=n,
-                     steps=steps, time_s=el, set_path=str(getattr(mset, "path", "") or ""),
+                     steps=steps, time_s=el, set_path=set_path,
                      candidates_skipped=skipped, notes=notes, baseline_comparison=comp0,
                      final_comparison=final_comp, comparisons=comps, final_model=cur_model,
                      base_model=base, mset=mset, step_comparisons=step_comps, processing=processing,
