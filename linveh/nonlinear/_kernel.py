@@ -267,3 +267,44 @@ def step(b0, K, nsub, n_steps, h, tol, scale_lim, max_ev, nx, nu, io0,
         KK[b] = k
         REG[b] = r
     return DONE, B, 0
+
+
+@_jit
+def rows_on_samples(A, rid, X, Us, Wd, use_w, out):
+    """``out[:, s] = A[rid[s]] @ [X[:, s]; Us[:, s]; Wd[:, s]; 1]`` for every sample s (no BLAS).
+
+    ``A`` (n_reg, m, N) rows over xi per regime id, ``rid`` (n_samp,) the regime id of each sample
+    (an empty array: ``A[0]`` for all), ``X`` (nx, n_samp), ``Us`` (nu, n_samp), ``Wd`` (nu, n_samp)
+    read only when ``use_w``; ``out`` (m, n_samp). Summed in index order (as a dot product).
+    """
+    nx = X.shape[0]
+    nu = Us.shape[0]
+    ns = X.shape[1]
+    m = A.shape[1]
+    one = A.shape[2] - 1
+    whole = rid.shape[0] == 0
+    for s in range(ns):
+        r = 0 if whole else rid[s]
+        for i in range(m):
+            acc = 0.0
+            for j in range(nx):
+                acc += A[r, i, j] * X[j, s]
+            for j in range(nu):
+                acc += A[r, i, nx + j] * Us[j, s]
+            if use_w:
+                for j in range(nu):
+                    acc += A[r, i, nx + nu + j] * Wd[j, s]
+            out[i, s] = acc + A[r, i, one]
+
+
+@_jit
+def matmul(A, B, out):
+    """``out = A @ B`` for a small ``A`` (m, n) and a long ``B`` (n, n_samp), without BLAS threads."""
+    m, n = A.shape
+    ns = B.shape[1]
+    for s in range(ns):
+        for i in range(m):
+            acc = 0.0
+            for j in range(n):
+                acc += A[i, j] * B[j, s]
+            out[i, s] = acc

@@ -1172,9 +1172,10 @@ def _diverged(t_s, x, prefix=""):
 
 def _modes_per_sample(RID, regs_by_id):
     """(n_el, n_samp) int8 modes of the regime ``RID`` of each sample."""
-    ids = np.array(sorted(regs_by_id))
-    table = np.array([regs_by_id[i][0] for i in ids], dtype=np.int8)
-    return table[np.searchsorted(ids, RID)].T.copy()
+    ids = sorted(regs_by_id)
+    table = np.zeros((len(regs_by_id[ids[0]][0]), ids[-1] + 1), dtype=np.int8)      # (n_el, id)
+    table[:, ids] = np.array([regs_by_id[i][0] for i in ids], dtype=np.int8).T
+    return np.take(table, RID, axis=1)
 
 
 class _RegimeTables:
@@ -1320,10 +1321,20 @@ def _on_samples(A, X, Us, Wd, lay):
     return y + A[:, lay.one][:, None]
 
 
+def _rows_compiled(kern, A, rid, X, Us, Wd, lay):
+    """Rows ``A`` (n_reg, m, N) of each sample's regime ``rid`` on the samples, in the compiled loop."""
+    nx, nu = lay.nx, lay.nu
+    use_w = bool(np.any(A[:, :, nx + nu:nx + 2 * nu]))
+    out = np.empty((A.shape[1], X.shape[1]))
+    kern.rows_on_samples(A, rid, X, Us, Wd() if use_w else np.zeros((nu, 1)), use_w, out)
+    return out
+
+
 def _collect(struct, sysw, info, t, Us, X, RID, MODES, regs_by_id, n_events):
     lay = sysw.lay
     n = lay.n
     nsamp = t.size
+    kern = _kernel()
     # input rates for the outputs (they only matter through old' in the soil memory): computed once, if used
     rates = []
 
@@ -1331,25 +1342,44 @@ def _collect(struct, sysw, info, t, Us, X, RID, MODES, regs_by_id, n_events):
         if not rates:
             rates.append(np.gradient(Us, t, axis=1) if nsamp > 1 else np.zeros_like(Us))
         return rates[0]
-    qdd = np.empty((n, nsamp))
-    for rid, (key, reg) in regs_by_id.items():
-        sel = np.flatnonzero(RID == rid)
-        if sel.size == nsamp:
-            qdd[:] = _on_samples(reg["F"][n:2 * n], X, Us, Wd, lay)
-        elif sel.size:
-            qdd[:, sel] = _on_samples(reg["F"][n:2 * n], X[:, sel], Us[:, sel], lambda: Wd()[:, sel], lay)
+    if kern is not None:
+        # per-sample products in the compiled loops: a BLAS product of these small, long matrices
+        # runs multi-threaded and on a loaded machine costs ~10x more than the loop (issue 21)
+        Aq = np.zeros((max(regs_by_id) + 1, n, lay.N))
+        for rid, (key, reg) in regs_by_id.items():
+            Aq[rid] = reg["F"][n:2 * n]
+        qdd = _rows_compiled(kern, Aq, RID, X, Us, Wd, lay)
+    else:
+        qdd = np.empty((n, nsamp))
+        for rid, (key, reg) in regs_by_id.items():
+            sel = np.flatnonzero(RID == rid)
+            if sel.size == nsamp:
+                qdd[:] = _on_samples(reg["F"][n:2 * n], X, Us, Wd, lay)
+            elif sel.size:
+                qdd[:, sel] = _on_samples(reg["F"][n:2 * n], X[:, sel], Us[:, sel], lambda: Wd()[:, sel], lay)
     q, qd = X[:n], X[n:2 * n]
     tires = info["tires"]
     ntire = len(tires)
     sep = MODES[:ntire] != 0
-    tf = np.where(sep, 0.0, _on_samples(np.array([tc.force_row(lay) for tc in tires]), X, Us, Wd, lay))
+    F_tire = np.array([tc.force_row(lay) for tc in tires])
     S = np.asarray(struct.S, float)
+    out_rows = np.array([np.asarray(spec[0], float) for spec in struct.outputs.values()]).reshape(-1, n)
+    if kern is not None:
+        tf_all = _rows_compiled(kern, F_tire[None], np.zeros(0, np.int64), X, Us, Wd, lay)
+        Y = np.empty((out_rows.shape[0], nsamp))
+        kern.matmul(out_rows, qdd, Y)
+        susp = np.empty((S.shape[0], nsamp))
+        kern.matmul(np.ascontiguousarray(S), np.ascontiguousarray(q), susp)
+    else:
+        tf_all = _on_samples(F_tire, X, Us, Wd, lay)
+        Y = out_rows @ qdd
+        susp = S @ q
+    tf = np.where(sep, 0.0, tf_all)
     outputs = {}
-    for name, spec in struct.outputs.items():
-        row, unit, scale = spec
-        outputs[name] = float(scale) * (np.asarray(row, float) @ qdd)
+    for i, (name, spec) in enumerate(struct.outputs.items()):
+        outputs[name] = float(spec[2]) * Y[i]
     data = SimData(t_s=t, outputs=outputs, q=q, qd=qd, qdd=qdd, tire_force_lb=tf,
-                   susp_defl_in=S @ q, separated=sep, separation_fraction=sep.mean(axis=1),
+                   susp_defl_in=susp, separated=sep, separation_fraction=sep.mean(axis=1),
                    n_events=n_events, n_regimes=len(regs_by_id), states=X, modes=MODES,
                    old_in=Us[2 * len(struct.tires):])
     soils = info["soils"]
