@@ -405,6 +405,8 @@ class PWASystem:
         self._Fq_base = base
         self.K = K
         self._cache = {}
+        self._tables = {}                 # internal step -> the compiled kernel's regime tables (_RegimeTables)
+        self._static = OrderedDict()      # inputs -> static state (static_state, bounded)
         self._lock = threading.Lock()
 
     def generator(self, modes):
@@ -675,6 +677,20 @@ def static_state(sysw, u0, modes=None, max_iter=20):
     Solved per regime (least squares; reset maps make tied states consistent),
     iterating until the modes implied by the state and the guards agree.
     """
+    kept = getattr(sysw, "_static", None)
+    key = (np.asarray(u0, float).tobytes(), None if modes is None else tuple(modes), max_iter)
+    if kept is not None and key in kept:
+        xi, modes = kept[key]
+        return xi.copy(), list(modes)
+    xi, modes = _static_state(sysw, u0, modes, max_iter)
+    if kept is not None:
+        kept[key] = (xi.copy(), tuple(modes))
+        while len(kept) > 64:
+            kept.popitem(last=False)
+    return xi, modes
+
+
+def _static_state(sysw, u0, modes, max_iter):
     lay = sysw.lay
     modes = [0] * len(sysw.elements) if modes is None else list(modes)
     xi = np.zeros(lay.N)
@@ -1181,8 +1197,20 @@ def _modes_per_sample(RID, regs_by_id):
 class _RegimeTables:
     """The regimes of a batch's systems as the arrays of :func:`linveh.nonlinear._kernel.step` (grown on demand)."""
 
+    #: The arrays the kernel reads (shared, never written once kept on a system: copied before growing).
+    SHARED = ("EGt", "G", "NG", "TG_EL", "TG_MODE", "POWS", "keys", "key_ids")
+
     def __init__(self, systems, h, n_runs):
         s0 = systems[0]
+        self.n_runs = n_runs
+        kept = s0._tables.get(float(h)) if len(systems) == 1 else None
+        if kept is not None:
+            # the tables of earlier runs of this system: no regime to add, no table to build
+            self.__dict__.update(kept)
+            self.systems, self.table, self.shared = systems, list(kept["table"]), True
+            self.VISITED = np.zeros((n_runs, self.cap), np.int8)
+            return
+        self.shared = False
         lay = s0.lay
         self.systems, self.h, self.N = systems, h, lay.N
         self.K = s0.K
@@ -1203,8 +1231,17 @@ class _RegimeTables:
                         self.RS_IDX[si, ie, m, j] = idx
                         self.RS_ROW[si, ie, m, j] = row
         self.table = []
-        self.n_runs = n_runs
         self._alloc(16)
+
+    def keep(self):
+        """Keep these tables on their system (one-system batches) for its later runs (read-only from now)."""
+        if len(self.systems) != 1 or self.shared:
+            return
+        names = self.SHARED + ("RS_IDX", "RS_ROW", "radix", "stride", "ngmax", "K", "N", "h", "cap")
+        kept = {k: getattr(self, k) for k in names}
+        kept["table"] = tuple(self.table)
+        self.systems[0]._tables[float(self.h)] = kept
+        self.shared = True
 
     def fits(self):
         """The regime keys fit int64 (else the batch steps with the numpy loop)."""
@@ -1236,6 +1273,10 @@ class _RegimeTables:
         if at < n and self.keys[at] == key:
             return int(self.key_ids[at])
         reg = self.systems[si].regime([int(m) for m in modes], self.h)
+        if self.shared:                       # kept tables are read by other runs: grow a copy
+            for name in self.SHARED:
+                setattr(self, name, getattr(self, name).copy())
+            self.shared = False
         if n >= self.cap:
             self._alloc(2 * self.cap)
         g = n
@@ -1272,8 +1313,12 @@ def _step_compiled(runs, labels=None):
             _step_numpy(p)
         return
     n_samp, n_steps = p0.n_samp, p0.n_steps
-    U = np.stack([p.U for p in runs])
-    WdT = np.stack([p.WdT for p in runs])
+
+    def batch(name):
+        """The runs' arrays ``name`` stacked (one run: a view of its own, no copy)."""
+        arrays = [getattr(p, name) for p in runs]
+        return arrays[0][None] if B == 1 else np.stack(arrays)
+    U, WdT = batch("U"), batch("WdT")
     XI = np.stack([p.xi for p in runs]).astype(float)
     MODE = np.array([p.modes for p in runs], np.int64).reshape(B, len(p0.sysw.elements))
     REG = np.array([tab.find(SYS[b], p.modes) for b, p in enumerate(runs)], np.int64)
@@ -1284,7 +1329,7 @@ def _step_compiled(runs, labels=None):
     RID[:, 0] = REG
     zi = lambda dtype=np.int64: np.zeros(B, dtype)          # noqa: E731
     KK, PEND, PEND_POS, PEND_NEV, NEXT_FILL, LAST_CHECK, NEV = (zi() for _ in range(7))
-    mhist = np.stack([p.mhist for p in runs])
+    mhist = batch("mhist")
     m_static = np.stack([p.m_static for p in runs]).reshape(B, -1)
     ds_each = np.stack([p.dsteps_each for p in runs]).reshape(B, -1).astype(float)
     dsteps = np.array([p.dsteps for p in runs], float)
@@ -1304,6 +1349,7 @@ def _step_compiled(runs, labels=None):
             raise _diverged(runs[b].t[0] + (k + 1) * runs[b].h, XI[b, :nx], prefix)
         tab.find(SYS[b], MODE[b])
         b0 = b
+    tab.keep()
     for b, p in enumerate(runs):
         p.U, p.X, p.RID, p.n_events = U[b], X[b], RID[b], int(NEV[b])
         p.regs_by_id = {int(g): tab.table[g] for g in np.flatnonzero(tab.VISITED[b, :len(tab.table)])}
