@@ -808,8 +808,28 @@ _SYSTEM_FIELDS = ("M", "S", "k_susp", "c_susp", "T", "k_tire", "c_tire", "static
                   "tire_y_in")
 
 
+#: Keys of recent structures by object (kept with them, so the ids stay unique; at most 64).
+_STRUCTURE_KEYS = {}
+
+
 def _structure_key(struct):
-    """The structure by the values :func:`build_system` uses (equal parameter sets share a system)."""
+    """The structure by the values :func:`build_system` uses (equal parameter sets share a system).
+
+    A structure whose arrays are read-only (those of :mod:`linveh.vehicles`) has its key kept.
+    """
+    hit = _STRUCTURE_KEYS.get(id(struct))
+    if hit is not None and hit[0] is struct:
+        return hit[1]
+    key = _structure_values(struct)
+    if all(isinstance(getattr(struct, f, None), np.ndarray) and not getattr(struct, f).flags.writeable
+           for f in _SYSTEM_FIELDS):
+        if len(_STRUCTURE_KEYS) >= 64:
+            _STRUCTURE_KEYS.pop(next(iter(_STRUCTURE_KEYS)))
+        _STRUCTURE_KEYS[id(struct)] = (struct, key)
+    return key
+
+
+def _structure_values(struct):
     return (tuple(struct.dofs), tuple(struct.tires), tuple(struct.susp)) + tuple(
         _value_key(getattr(struct, f, None)) for f in _SYSTEM_FIELDS)
 

@@ -236,6 +236,8 @@ def _setup(vehicle, speed, surface, soil, duration_s, discard_s, dt_out, seed, m
         key = (id(veh), id(params))
         if structures is not None and key in structures:
             st = structures[key][1]
+        elif params is None:
+            st = _seed_structure(veh)
         else:
             st = veh.structure(params)
             if structures is not None:
@@ -264,6 +266,23 @@ def _setup(vehicle, speed, surface, soil, duration_s, discard_s, dt_out, seed, m
     return _Job(V=V, disc=disc, dur=dur, dto=dto, h=h, method=method, lift_off=lift_off, run_kwargs=run_kwargs,
                 st=st, vname=vname, sp=sp, surface=surface, t=t, rng=rng, stride=stride, idx=idx,
                 generator=generator)
+
+
+#: Structures of vehicles at their own parameters (``params=None``), by vehicle object (kept with it, so its
+#: id stays unique): read-only arrays, built once instead of on every run (~1 ms each).
+_SEED_STRUCTURES = {}
+
+
+def _seed_structure(veh):
+    """``veh.structure(None)``, kept (at most 32 vehicles)."""
+    hit = _SEED_STRUCTURES.get(id(veh))
+    if hit is not None and hit[0] is veh:
+        return hit[1]
+    st = veh.structure(None)
+    if len(_SEED_STRUCTURES) >= 32:
+        _SEED_STRUCTURES.pop(next(iter(_SEED_STRUCTURES)))
+    _SEED_STRUCTURES[id(veh)] = (veh, st)
+    return st
 
 
 def _road(job):
