@@ -145,26 +145,32 @@ def main(argv=None):
           f"({today * 1e3:.0f} ms; target <= 4x); {t64 / 64 * 1e3:.1f} ms per run")
 
     print("\n### How cost grows")
-    print("| trailer, simulated s | wall ms | ms per simulated s | load |")
-    print("|---|---|---|---|")
+    print("| trailer, simulated s | wall ms | CPU ms | CPU ms per simulated s | load |")
+    print("|---|---|---|---|---|")
     for dur in (25, 50, 100, 200) + (() if a.quick else (400,)):
-        _, tw, _ = best(lambda: linveh.simulate("trailer", 3.0, C_SOFT, soil="seed", duration_s=float(dur),
-                                                discard_s=5.0, seed=1), 3)
-        print(f"| {dur} | {tw * 1e3:.1f} | {tw / dur * 1e3:.3f} | {load()} |")
-    print("\n| batch of trailer 25 s runs | wall s | ms per run | load |")
-    print("|---|---|---|---|")
-    per_run = {}
+        _, tw, tc = best(lambda: linveh.simulate("trailer", 3.0, C_SOFT, soil="seed", duration_s=float(dur),
+                                                 discard_s=5.0, seed=1), 3)
+        print(f"| {dur} | {tw * 1e3:.1f} | {tc * 1e3:.1f} | {tc / dur * 1e3:.3f} | {load()} |")
+    print("\n| batch of trailer 25 s runs | wall s | wall ms per run | CPU ms per run | load |")
+    print("|---|---|---|---|---|")
+    per_run, per_run_cpu = {}, {}
     for n in (1, 4, 16, 64) + (() if a.quick else (256,)):
         rr = [{"seed": s} for s in range(n)]
-        _, tw, _ = best(lambda: simulate_many(rr, **common), 2 if n <= 64 else 1)
-        per_run[n] = tw / n
-        print(f"| {n} | {tw:.3f} | {tw / n * 1e3:.2f} | {load()} |")
+        _, tw, tc = best(lambda: simulate_many(rr, **common), 2 if n <= 64 else 1)
+        per_run[n], per_run_cpu[n] = tw / n, tc / n
+        print(f"| {n} | {tw:.3f} | {tw / n * 1e3:.2f} | {tc / n * 1e3:.2f} | {load()} |")
 
     cost = min(per_run.values())
-    print(f"\n### Study projection: 100,000 trailer 25 s runs in 10 minutes at {cost * 1e3:.1f} ms per run "
-          f"(best batch): {100_000 * cost / 600:.1f} worker cores (today: {100_000 * today / 600:.0f})")
+    cost_cpu = min(per_run_cpu.values())
+    print(f"\n### Study projection: 100,000 trailer 25 s runs in 10 minutes at {cost * 1e3:.1f} ms wall "
+          f"({cost_cpu * 1e3:.1f} ms CPU) per run (best batch): {100_000 * cost / 600:.1f} worker cores by wall "
+          f"time, {100_000 * cost_cpu / 600:.1f} by CPU time (today: {100_000 * today / 600:.0f})")
 
-    print("\n### Start-up (fresh interpreters, best of 3)")
+    # the bytecode of the tree compiled first (with PYTHONDONTWRITEBYTECODE set, as in some CI shells,
+    # every start would compile linveh's modules from source: ~0.3 s that an installed package never pays)
+    import compileall
+    compileall.compile_dir(str(ROOT / "linveh"), quiet=1)
+    print("\n### Start-up (fresh interpreters, best of 3; bytecode compiled)")
     codes = {"linveh predict --vehicle truck --C 0.000014 --speed 6":
              "from linveh.cli import main; main(['predict', '--vehicle', 'truck', '--C', '0.000014', '--speed', '6'])",
              "import linveh; linveh.predict_rms(0.000014, 6, vehicle='truck')":

@@ -275,7 +275,9 @@ def rows_on_samples(A, rid, X, Us, Wd, use_w, out):
 
     ``A`` (n_reg, m, N) rows over xi per regime id, ``rid`` (n_samp,) the regime id of each sample
     (an empty array: ``A[0]`` for all), ``X`` (nx, n_samp), ``Us`` (nu, n_samp), ``Wd`` (nu, n_samp)
-    read only when ``use_w``; ``out`` (m, n_samp). Summed in index order (as a dot product).
+    read only when ``use_w``; ``out`` (m, n_samp). Each sample's sum runs over the columns in order
+    (X, Us, Wd, then the constant), a zero coefficient skipped (which changes no sum of finite
+    numbers); the samples of a stretch in one regime are summed together (contiguous, vectorized).
     """
     nx = X.shape[0]
     nu = Us.shape[0]
@@ -283,28 +285,48 @@ def rows_on_samples(A, rid, X, Us, Wd, use_w, out):
     m = A.shape[1]
     one = A.shape[2] - 1
     whole = rid.shape[0] == 0
-    for s in range(ns):
-        r = 0 if whole else rid[s]
+    s0 = 0
+    while s0 < ns:
+        r = 0 if whole else rid[s0]
+        s1 = ns if whole else s0 + 1
+        while s1 < ns and rid[s1] == r:
+            s1 += 1
         for i in range(m):
-            acc = 0.0
+            for s in range(s0, s1):
+                out[i, s] = 0.0
             for j in range(nx):
-                acc += A[r, i, j] * X[j, s]
+                a = A[r, i, j]
+                if a != 0.0:
+                    for s in range(s0, s1):
+                        out[i, s] += a * X[j, s]
             for j in range(nu):
-                acc += A[r, i, nx + j] * Us[j, s]
+                a = A[r, i, nx + j]
+                if a != 0.0:
+                    for s in range(s0, s1):
+                        out[i, s] += a * Us[j, s]
             if use_w:
                 for j in range(nu):
-                    acc += A[r, i, nx + nu + j] * Wd[j, s]
-            out[i, s] = acc + A[r, i, one]
+                    a = A[r, i, nx + nu + j]
+                    if a != 0.0:
+                        for s in range(s0, s1):
+                            out[i, s] += a * Wd[j, s]
+            a = A[r, i, one]
+            for s in range(s0, s1):
+                out[i, s] += a
+        s0 = s1
 
 
 @_jit
 def matmul(A, B, out):
-    """``out = A @ B`` for a small ``A`` (m, n) and a long ``B`` (n, n_samp), without BLAS threads."""
+    """``out = A @ B`` for a small ``A`` (m, n) and a long ``B`` (n, n_samp), without BLAS threads
+    (each element summed over ``n`` in order, zero coefficients skipped)."""
     m, n = A.shape
     ns = B.shape[1]
-    for s in range(ns):
-        for i in range(m):
-            acc = 0.0
-            for j in range(n):
-                acc += A[i, j] * B[j, s]
-            out[i, s] = acc
+    for i in range(m):
+        for s in range(ns):
+            out[i, s] = 0.0
+        for j in range(n):
+            a = A[i, j]
+            if a != 0.0:
+                for s in range(ns):
+                    out[i, s] += a * B[j, s]
