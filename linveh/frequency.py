@@ -66,7 +66,7 @@ from linveh._validate import (ArgumentError, ArgumentTypeError, FREQ_HZ_LIMITS, 
                               C_FT_LIMITS, SPEED_MPH_LIMITS, fmt, positive_array, roughness_C, speed_mph as
                               _check_speed)
 
-from .spectral_inputs import coherence_function, tire_tracks
+from .spectral_inputs import coherence_function, sorted_unique, tire_tracks
 from .vehicles import get_vehicle
 from .weighting import weighted_rms
 from .units import IN_PER_FT, mph_to_ft_s
@@ -660,7 +660,7 @@ def default_grid(speed_mph, band_hz=SEED_BAND_HZ, wheelbase_in=0.0,
                                 f"{fmt(lo)}-{fmt(hi)} Hz would need {n_need:.3g} points, more than "
                                 f"{MAX_SAMPLES:,}; raise the speed or narrow the band")
         n_lin = int(np.ceil((hi - lo) / df)) + 1
-        f = np.union1d(f, np.linspace(lo, hi, n_lin))
+        f = sorted_unique(np.concatenate([f, np.linspace(lo, hi, n_lin)]))
     return f
 
 

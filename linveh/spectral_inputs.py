@@ -69,6 +69,16 @@ def elevation_psd_in2(C_ft, speed_mph, f_hz):
     return C * v / f ** 2 * IN_PER_FT ** 2
 
 
+def sorted_unique(a):
+    """The sorted distinct values of ``a`` (flattened; finite numbers), as ``np.unique(a)``.
+
+    ``np.unique`` imports ``numpy.ma`` on its first call (~30-50 ms of a cold ``linveh predict``);
+    this is its sort-and-mask without that import.
+    """
+    r = np.sort(np.asarray(a).ravel())
+    return r[np.concatenate(([True], r[1:] != r[:-1]))] if r.size else r
+
+
 def tire_tracks(tire_y_in):
     """Group tires into tracks by lateral position.
 
@@ -83,7 +93,7 @@ def tire_tracks(tire_y_in):
         Track index of each tire, 0 for the left-most track (largest y).
     """
     y = np.asarray(tire_y_in, dtype=float).ravel()
-    levels = np.unique(np.round(y, 6))[::-1]          # left (largest y) first
+    levels = sorted_unique(np.round(y, 6))[::-1]          # left (largest y) first
     return np.array([int(np.flatnonzero(levels == round(v, 6))[0]) for v in y])
 
 
