@@ -129,3 +129,29 @@ def test_no_numba_switch(monkeypatch):
     assert core.compiled()
     monkeypatch.setenv(core.NO_NUMBA_ENV, "1")
     assert not core.compiled()
+
+
+def test_kept_regime_tables_are_grown_by_copy(monkeypatch):
+    """A system keeps the kernel's regime tables between runs; a later run entering new regimes grows a
+    copy (the kept arrays, read by other runs, are never written) and equals the numpy loop."""
+    from collections import OrderedDict
+    monkeypatch.setattr(core, "_SYSTEMS", OrderedDict())
+    monkeypatch.delenv(core.NO_NUMBA_ENV, raising=False)
+    kw = dict(soil="seed", duration_s=2.0, discard_s=0.5)
+    first = simulate("trailer", 6.0, C, seed=1, **kw).sim
+    (sysw, _), = core._SYSTEMS.values()
+    (kept,) = sysw._tables.values()
+    before = {k: kept[k].copy() for k in core._RegimeTables.SHARED}
+    n_before = len(kept["table"])
+    # a rough road on the same system: lift-off, regimes the kept tables do not hold
+    fast, ref = _both(monkeypatch, lambda: simulate("trailer", 6.0, 16 * C, seed=2, **kw).sim)
+    _assert_same(fast, ref)
+    for k, a in before.items():
+        np.testing.assert_array_equal(kept[k], a)
+    (grown,) = sysw._tables.values()
+    assert len(grown["table"]) > n_before
+    # the first run again, on the grown tables: the same numbers
+    monkeypatch.delenv(core.NO_NUMBA_ENV, raising=False)
+    again = simulate("trailer", 6.0, C, seed=1, **kw).sim
+    np.testing.assert_array_equal(again.states, first.states)
+    np.testing.assert_array_equal(again.modes, first.modes)
