@@ -43,7 +43,7 @@ from ._validate import (ArgumentError, ArgumentTypeError, C_FT_LIMITS, FREQ_HZ_L
                         positive_array)
 from .units import IN_PER_FT, mph_to_ft_s
 
-__all__ = ["elevation_psd_in2", "tire_tracks", "coherence_function", "input_csd"]
+__all__ = ["elevation_psd_in2", "tire_tracks", "coherence_function", "input_csd", "sorted_unique"]
 
 
 def elevation_psd_in2(C_ft, speed_mph, f_hz):

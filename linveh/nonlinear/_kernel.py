@@ -54,12 +54,22 @@ def _matvec(A, x, out, n_rows):
 
 
 @_jit
-def _propagate(pows, K, xi, nfrac, tmp):
-    """``xi`` propagated in place by ``nfrac * dt / 2**K`` with the dyadic powers ``pows[j] = E(dt/2**j)``."""
+def _propagate(pows_t, K, xi, nfrac, tmp):
+    """``xi`` propagated in place by ``nfrac * dt / 2**K`` with the dyadic powers ``pows_t[j] = E(dt/2**j).T``.
+
+    Column by column over the transposed powers (contiguous, vectorized); each element is summed over
+    the columns in order, as the dot product of a row.
+    """
     N = xi.shape[0]
     for j in range(K, -1, -1):
         if nfrac & (1 << (K - j)):
-            _matvec(pows[j], xi, tmp, N)
+            A_t = pows_t[j]
+            for i in range(N):
+                tmp[i] = 0.0
+            for c in range(N):
+                xc = xi[c]
+                for i in range(N):
+                    tmp[i] += A_t[c, i] * xc
             for i in range(N):
                 xi[i] = tmp[i]
 
@@ -81,7 +91,7 @@ def step(b0, K, nsub, n_steps, h, tol, scale_lim, max_ev, nx, nu, io0,
     (n_follow, n_steps+1), ``m_static``, ``ds_each`` (delays in steps), ``dsteps`` (their minimum),
     ``front_idx`` (state index of each tire ahead's Y_max). Regimes: key ``SYS[b] * stride +
     sum(MODE * radix)`` in ``keys``/``key_ids``; per regime ``EGt`` ([E; G E] transposed),
-    ``G``, ``NG`` guards, their targets ``TG_EL``/``TG_MODE``, ``POWS`` (dyadic powers);
+    ``G``, ``NG`` guards, their targets ``TG_EL``/``TG_MODE``, ``POWS`` (dyadic powers, transposed);
     reset rows per system, element and mode ``RS_IDX`` (state index or -1), ``RS_ROW``.
 
     Returns

@@ -1306,7 +1306,7 @@ class _RegimeTables:
         self.NG[g] = ng
         for i, (ie, tgt) in enumerate(reg["targets"]):
             self.TG_EL[g, i], self.TG_MODE[g, i] = ie, tgt
-        self.POWS[g] = np.array(reg["pows"])
+        self.POWS[g] = np.array(reg["pows"]).transpose(0, 2, 1)       # transposed: the kernel's column order
         self.keys[at + 1:n + 1] = self.keys[at:n].copy()
         self.key_ids[at + 1:n + 1] = self.key_ids[at:n].copy()
         self.keys[at], self.key_ids[at] = key, g
