@@ -54,6 +54,18 @@ def _matvec(A, x, out, n_rows):
 
 
 @_jit
+def _matvec_t(A_t, x, out, n_out):
+    """``out[:n_out] = A_t[:, :n_out].T @ x`` column by column (contiguous rows of the transposed matrix,
+    vectorized); each element summed over the columns in order, as the dot product of a row."""
+    for i in range(n_out):
+        out[i] = 0.0
+    for j in range(x.shape[0]):
+        xj = x[j]
+        for i in range(n_out):
+            out[i] += A_t[j, i] * xj
+
+
+@_jit
 def _propagate(pows_t, K, xi, nfrac, tmp):
     """``xi`` propagated in place by ``nfrac * dt / 2**K`` with the dyadic powers ``pows_t[j] = E(dt/2**j).T``.
 
@@ -63,13 +75,7 @@ def _propagate(pows_t, K, xi, nfrac, tmp):
     N = xi.shape[0]
     for j in range(K, -1, -1):
         if nfrac & (1 << (K - j)):
-            A_t = pows_t[j]
-            for i in range(N):
-                tmp[i] = 0.0
-            for c in range(N):
-                xc = xi[c]
-                for i in range(N):
-                    tmp[i] += A_t[c, i] * xc
+            _matvec_t(pows_t[j], xi, tmp, N)
             for i in range(N):
                 xi[i] = tmp[i]
 
@@ -167,13 +173,7 @@ def step(b0, K, nsub, n_steps, h, tol, scale_lim, max_ev, nx, nu, io0,
                 # y = [E; G E] @ xi, column by column (contiguous columns of the transposed table)
                 ng = NG[r]
                 ny = N + ng
-                E_t = EGt[r]
-                for i in range(ny):
-                    y[i] = 0.0
-                for j in range(N):
-                    xj = xi[j]
-                    for i in range(ny):
-                        y[i] += E_t[j, i] * xj
+                _matvec_t(EGt[r], xi, y, ny)
                 crossed = False
                 for i in range(N, ny):
                     if y[i] < -tol:
