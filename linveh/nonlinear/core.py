@@ -679,9 +679,9 @@ def static_state(sysw, u0, modes=None, max_iter=20):
     """
     kept = getattr(sysw, "_static", None)
     key = (np.asarray(u0, float).tobytes(), None if modes is None else tuple(modes), max_iter)
-    if kept is not None and key in kept:
-        xi, modes = kept[key]
-        return xi.copy(), list(modes)
+    hit = None if kept is None else kept.get(key)       # get: safe beside another thread's eviction
+    if hit is not None:
+        return hit[0].copy(), list(hit[1])
     xi, modes = _static_state(sysw, u0, modes, max_iter)
     if kept is not None:
         kept[key] = (xi.copy(), tuple(modes))
