@@ -54,12 +54,28 @@ def _matvec(A, x, out, n_rows):
 
 
 @_jit
-def _propagate(pows, K, xi, nfrac, tmp):
-    """``xi`` propagated in place by ``nfrac * dt / 2**K`` with the dyadic powers ``pows[j] = E(dt/2**j)``."""
+def _matvec_t(A_t, x, out, n_out):
+    """``out[:n_out] = A_t[:, :n_out].T @ x`` column by column (contiguous rows of the transposed matrix,
+    vectorized); each element summed over the columns in order, as the dot product of a row."""
+    for i in range(n_out):
+        out[i] = 0.0
+    for j in range(x.shape[0]):
+        xj = x[j]
+        for i in range(n_out):
+            out[i] += A_t[j, i] * xj
+
+
+@_jit
+def _propagate(pows_t, K, xi, nfrac, tmp):
+    """``xi`` propagated in place by ``nfrac * dt / 2**K`` with the dyadic powers ``pows_t[j] = E(dt/2**j).T``.
+
+    Column by column over the transposed powers (contiguous, vectorized); each element is summed over
+    the columns in order, as the dot product of a row.
+    """
     N = xi.shape[0]
     for j in range(K, -1, -1):
         if nfrac & (1 << (K - j)):
-            _matvec(pows[j], xi, tmp, N)
+            _matvec_t(pows_t[j], xi, tmp, N)
             for i in range(N):
                 xi[i] = tmp[i]
 
@@ -81,7 +97,7 @@ def step(b0, K, nsub, n_steps, h, tol, scale_lim, max_ev, nx, nu, io0,
     (n_follow, n_steps+1), ``m_static``, ``ds_each`` (delays in steps), ``dsteps`` (their minimum),
     ``front_idx`` (state index of each tire ahead's Y_max). Regimes: key ``SYS[b] * stride +
     sum(MODE * radix)`` in ``keys``/``key_ids``; per regime ``EGt`` ([E; G E] transposed),
-    ``G``, ``NG`` guards, their targets ``TG_EL``/``TG_MODE``, ``POWS`` (dyadic powers);
+    ``G``, ``NG`` guards, their targets ``TG_EL``/``TG_MODE``, ``POWS`` (dyadic powers, transposed);
     reset rows per system, element and mode ``RS_IDX`` (state index or -1), ``RS_ROW``.
 
     Returns
@@ -157,13 +173,7 @@ def step(b0, K, nsub, n_steps, h, tol, scale_lim, max_ev, nx, nu, io0,
                 # y = [E; G E] @ xi, column by column (contiguous columns of the transposed table)
                 ng = NG[r]
                 ny = N + ng
-                E_t = EGt[r]
-                for i in range(ny):
-                    y[i] = 0.0
-                for j in range(N):
-                    xj = xi[j]
-                    for i in range(ny):
-                        y[i] += E_t[j, i] * xj
+                _matvec_t(EGt[r], xi, y, ny)
                 crossed = False
                 for i in range(N, ny):
                     if y[i] < -tol:
@@ -267,3 +277,66 @@ def step(b0, K, nsub, n_steps, h, tol, scale_lim, max_ev, nx, nu, io0,
         KK[b] = k
         REG[b] = r
     return DONE, B, 0
+
+
+@_jit
+def rows_on_samples(A, rid, X, Us, Wd, use_w, out):
+    """``out[:, s] = A[rid[s]] @ [X[:, s]; Us[:, s]; Wd[:, s]; 1]`` for every sample s (no BLAS).
+
+    ``A`` (n_reg, m, N) rows over xi per regime id, ``rid`` (n_samp,) the regime id of each sample
+    (an empty array: ``A[0]`` for all), ``X`` (nx, n_samp), ``Us`` (nu, n_samp), ``Wd`` (nu, n_samp)
+    read only when ``use_w``; ``out`` (m, n_samp). Each sample's sum runs over the columns in order
+    (X, Us, Wd, then the constant), a zero coefficient skipped (which changes no sum of finite
+    numbers); the samples of a stretch in one regime are summed together (contiguous, vectorized).
+    """
+    nx = X.shape[0]
+    nu = Us.shape[0]
+    ns = X.shape[1]
+    m = A.shape[1]
+    one = A.shape[2] - 1
+    whole = rid.shape[0] == 0
+    s0 = 0
+    while s0 < ns:
+        r = 0 if whole else rid[s0]
+        s1 = ns if whole else s0 + 1
+        while s1 < ns and rid[s1] == r:
+            s1 += 1
+        for i in range(m):
+            for s in range(s0, s1):
+                out[i, s] = 0.0
+            for j in range(nx):
+                a = A[r, i, j]
+                if a != 0.0:
+                    for s in range(s0, s1):
+                        out[i, s] += a * X[j, s]
+            for j in range(nu):
+                a = A[r, i, nx + j]
+                if a != 0.0:
+                    for s in range(s0, s1):
+                        out[i, s] += a * Us[j, s]
+            if use_w:
+                for j in range(nu):
+                    a = A[r, i, nx + nu + j]
+                    if a != 0.0:
+                        for s in range(s0, s1):
+                            out[i, s] += a * Wd[j, s]
+            a = A[r, i, one]
+            for s in range(s0, s1):
+                out[i, s] += a
+        s0 = s1
+
+
+@_jit
+def matmul(A, B, out):
+    """``out = A @ B`` for a small ``A`` (m, n) and a long ``B`` (n, n_samp), without BLAS threads
+    (each element summed over ``n`` in order, zero coefficients skipped)."""
+    m, n = A.shape
+    ns = B.shape[1]
+    for i in range(m):
+        for s in range(ns):
+            out[i, s] = 0.0
+        for j in range(n):
+            a = A[i, j]
+            if a != 0.0:
+                for s in range(ns):
+                    out[i, s] += a * B[j, s]

@@ -405,6 +405,8 @@ class PWASystem:
         self._Fq_base = base
         self.K = K
         self._cache = {}
+        self._tables = {}                 # internal step -> the compiled kernel's regime tables (_RegimeTables)
+        self._static = OrderedDict()      # inputs -> static state (static_state, bounded)
         self._lock = threading.Lock()
 
     def generator(self, modes):
@@ -675,6 +677,20 @@ def static_state(sysw, u0, modes=None, max_iter=20):
     Solved per regime (least squares; reset maps make tied states consistent),
     iterating until the modes implied by the state and the guards agree.
     """
+    kept = getattr(sysw, "_static", None)
+    key = (np.asarray(u0, float).tobytes(), None if modes is None else tuple(modes), max_iter)
+    hit = None if kept is None else kept.get(key)       # get: safe beside another thread's eviction
+    if hit is not None:
+        return hit[0].copy(), list(hit[1])
+    xi, modes = _static_state(sysw, u0, modes, max_iter)
+    if kept is not None:
+        kept[key] = (xi.copy(), tuple(modes))
+        while len(kept) > 64:
+            kept.popitem(last=False)
+    return xi, modes
+
+
+def _static_state(sysw, u0, modes, max_iter):
     lay = sysw.lay
     modes = [0] * len(sysw.elements) if modes is None else list(modes)
     xi = np.zeros(lay.N)
@@ -792,8 +808,28 @@ _SYSTEM_FIELDS = ("M", "S", "k_susp", "c_susp", "T", "k_tire", "c_tire", "static
                   "tire_y_in")
 
 
+#: Keys of recent structures by object (kept with them, so the ids stay unique; at most 64).
+_STRUCTURE_KEYS = {}
+
+
 def _structure_key(struct):
-    """The structure by the values :func:`build_system` uses (equal parameter sets share a system)."""
+    """The structure by the values :func:`build_system` uses (equal parameter sets share a system).
+
+    A structure whose arrays are read-only (those of :mod:`linveh.vehicles`) has its key kept.
+    """
+    hit = _STRUCTURE_KEYS.get(id(struct))
+    if hit is not None and hit[0] is struct:
+        return hit[1]
+    key = _structure_values(struct)
+    if all(isinstance(getattr(struct, f, None), np.ndarray) and not getattr(struct, f).flags.writeable
+           for f in _SYSTEM_FIELDS):
+        if len(_STRUCTURE_KEYS) >= 64:
+            _STRUCTURE_KEYS.pop(next(iter(_STRUCTURE_KEYS)))
+        _STRUCTURE_KEYS[id(struct)] = (struct, key)
+    return key
+
+
+def _structure_values(struct):
     return (tuple(struct.dofs), tuple(struct.tires), tuple(struct.susp)) + tuple(
         _value_key(getattr(struct, f, None)) for f in _SYSTEM_FIELDS)
 
@@ -1172,16 +1208,29 @@ def _diverged(t_s, x, prefix=""):
 
 def _modes_per_sample(RID, regs_by_id):
     """(n_el, n_samp) int8 modes of the regime ``RID`` of each sample."""
-    ids = np.array(sorted(regs_by_id))
-    table = np.array([regs_by_id[i][0] for i in ids], dtype=np.int8)
-    return table[np.searchsorted(ids, RID)].T.copy()
+    ids = sorted(regs_by_id)
+    table = np.zeros((len(regs_by_id[ids[0]][0]), ids[-1] + 1), dtype=np.int8)      # (n_el, id)
+    table[:, ids] = np.array([regs_by_id[i][0] for i in ids], dtype=np.int8).T
+    return np.take(table, RID, axis=1)
 
 
 class _RegimeTables:
     """The regimes of a batch's systems as the arrays of :func:`linveh.nonlinear._kernel.step` (grown on demand)."""
 
+    #: The arrays the kernel reads (shared, never written once kept on a system: copied before growing).
+    SHARED = ("EGt", "G", "NG", "TG_EL", "TG_MODE", "POWS", "keys", "key_ids")
+
     def __init__(self, systems, h, n_runs):
         s0 = systems[0]
+        self.n_runs = n_runs
+        kept = s0._tables.get(float(h)) if len(systems) == 1 else None
+        if kept is not None:
+            # the tables of earlier runs of this system: no regime to add, no table to build
+            self.__dict__.update(kept)
+            self.systems, self.table, self.shared = systems, list(kept["table"]), True
+            self.VISITED = np.zeros((n_runs, self.cap), np.int8)
+            return
+        self.shared = False
         lay = s0.lay
         self.systems, self.h, self.N = systems, h, lay.N
         self.K = s0.K
@@ -1202,8 +1251,17 @@ class _RegimeTables:
                         self.RS_IDX[si, ie, m, j] = idx
                         self.RS_ROW[si, ie, m, j] = row
         self.table = []
-        self.n_runs = n_runs
         self._alloc(16)
+
+    def keep(self):
+        """Keep these tables on their system (one-system batches) for its later runs (read-only from now)."""
+        if len(self.systems) != 1 or self.shared:
+            return
+        names = self.SHARED + ("RS_IDX", "RS_ROW", "radix", "stride", "ngmax", "K", "N", "h", "cap")
+        kept = {k: getattr(self, k) for k in names}
+        kept["table"] = tuple(self.table)
+        self.systems[0]._tables[float(self.h)] = kept
+        self.shared = True
 
     def fits(self):
         """The regime keys fit int64 (else the batch steps with the numpy loop)."""
@@ -1235,6 +1293,10 @@ class _RegimeTables:
         if at < n and self.keys[at] == key:
             return int(self.key_ids[at])
         reg = self.systems[si].regime([int(m) for m in modes], self.h)
+        if self.shared:                       # kept tables are read by other runs: grow a copy
+            for name in self.SHARED:
+                setattr(self, name, getattr(self, name).copy())
+            self.shared = False
         if n >= self.cap:
             self._alloc(2 * self.cap)
         g = n
@@ -1244,7 +1306,7 @@ class _RegimeTables:
         self.NG[g] = ng
         for i, (ie, tgt) in enumerate(reg["targets"]):
             self.TG_EL[g, i], self.TG_MODE[g, i] = ie, tgt
-        self.POWS[g] = np.array(reg["pows"])
+        self.POWS[g] = np.array(reg["pows"]).transpose(0, 2, 1)       # transposed: the kernel's column order
         self.keys[at + 1:n + 1] = self.keys[at:n].copy()
         self.key_ids[at + 1:n + 1] = self.key_ids[at:n].copy()
         self.keys[at], self.key_ids[at] = key, g
@@ -1271,8 +1333,12 @@ def _step_compiled(runs, labels=None):
             _step_numpy(p)
         return
     n_samp, n_steps = p0.n_samp, p0.n_steps
-    U = np.stack([p.U for p in runs])
-    WdT = np.stack([p.WdT for p in runs])
+
+    def batch(name):
+        """The runs' arrays ``name`` stacked (one run: a view of its own, no copy)."""
+        arrays = [getattr(p, name) for p in runs]
+        return arrays[0][None] if B == 1 else np.stack(arrays)
+    U, WdT = batch("U"), batch("WdT")
     XI = np.stack([p.xi for p in runs]).astype(float)
     MODE = np.array([p.modes for p in runs], np.int64).reshape(B, len(p0.sysw.elements))
     REG = np.array([tab.find(SYS[b], p.modes) for b, p in enumerate(runs)], np.int64)
@@ -1283,7 +1349,7 @@ def _step_compiled(runs, labels=None):
     RID[:, 0] = REG
     zi = lambda dtype=np.int64: np.zeros(B, dtype)          # noqa: E731
     KK, PEND, PEND_POS, PEND_NEV, NEXT_FILL, LAST_CHECK, NEV = (zi() for _ in range(7))
-    mhist = np.stack([p.mhist for p in runs])
+    mhist = batch("mhist")
     m_static = np.stack([p.m_static for p in runs]).reshape(B, -1)
     ds_each = np.stack([p.dsteps_each for p in runs]).reshape(B, -1).astype(float)
     dsteps = np.array([p.dsteps for p in runs], float)
@@ -1303,6 +1369,7 @@ def _step_compiled(runs, labels=None):
             raise _diverged(runs[b].t[0] + (k + 1) * runs[b].h, XI[b, :nx], prefix)
         tab.find(SYS[b], MODE[b])
         b0 = b
+    tab.keep()
     for b, p in enumerate(runs):
         p.U, p.X, p.RID, p.n_events = U[b], X[b], RID[b], int(NEV[b])
         p.regs_by_id = {int(g): tab.table[g] for g in np.flatnonzero(tab.VISITED[b, :len(tab.table)])}
@@ -1320,10 +1387,20 @@ def _on_samples(A, X, Us, Wd, lay):
     return y + A[:, lay.one][:, None]
 
 
+def _rows_compiled(kern, A, rid, X, Us, Wd, lay):
+    """Rows ``A`` (n_reg, m, N) of each sample's regime ``rid`` on the samples, in the compiled loop."""
+    nx, nu = lay.nx, lay.nu
+    use_w = bool(np.any(A[:, :, nx + nu:nx + 2 * nu]))
+    out = np.empty((A.shape[1], X.shape[1]))
+    kern.rows_on_samples(A, rid, X, Us, Wd() if use_w else np.zeros((nu, 1)), use_w, out)
+    return out
+
+
 def _collect(struct, sysw, info, t, Us, X, RID, MODES, regs_by_id, n_events):
     lay = sysw.lay
     n = lay.n
     nsamp = t.size
+    kern = _kernel()
     # input rates for the outputs (they only matter through old' in the soil memory): computed once, if used
     rates = []
 
@@ -1331,25 +1408,44 @@ def _collect(struct, sysw, info, t, Us, X, RID, MODES, regs_by_id, n_events):
         if not rates:
             rates.append(np.gradient(Us, t, axis=1) if nsamp > 1 else np.zeros_like(Us))
         return rates[0]
-    qdd = np.empty((n, nsamp))
-    for rid, (key, reg) in regs_by_id.items():
-        sel = np.flatnonzero(RID == rid)
-        if sel.size == nsamp:
-            qdd[:] = _on_samples(reg["F"][n:2 * n], X, Us, Wd, lay)
-        elif sel.size:
-            qdd[:, sel] = _on_samples(reg["F"][n:2 * n], X[:, sel], Us[:, sel], lambda: Wd()[:, sel], lay)
+    if kern is not None:
+        # per-sample products in the compiled loops: a BLAS product of these small, long matrices
+        # runs multi-threaded and on a loaded machine costs ~10x more than the loop (issue 21)
+        Aq = np.zeros((max(regs_by_id) + 1, n, lay.N))
+        for rid, (key, reg) in regs_by_id.items():
+            Aq[rid] = reg["F"][n:2 * n]
+        qdd = _rows_compiled(kern, Aq, RID, X, Us, Wd, lay)
+    else:
+        qdd = np.empty((n, nsamp))
+        for rid, (key, reg) in regs_by_id.items():
+            sel = np.flatnonzero(RID == rid)
+            if sel.size == nsamp:
+                qdd[:] = _on_samples(reg["F"][n:2 * n], X, Us, Wd, lay)
+            elif sel.size:
+                qdd[:, sel] = _on_samples(reg["F"][n:2 * n], X[:, sel], Us[:, sel], lambda: Wd()[:, sel], lay)
     q, qd = X[:n], X[n:2 * n]
     tires = info["tires"]
     ntire = len(tires)
     sep = MODES[:ntire] != 0
-    tf = np.where(sep, 0.0, _on_samples(np.array([tc.force_row(lay) for tc in tires]), X, Us, Wd, lay))
+    F_tire = np.array([tc.force_row(lay) for tc in tires])
     S = np.asarray(struct.S, float)
+    out_rows = np.array([np.asarray(spec[0], float) for spec in struct.outputs.values()]).reshape(-1, n)
+    if kern is not None:
+        tf_all = _rows_compiled(kern, F_tire[None], np.zeros(0, np.int64), X, Us, Wd, lay)
+        Y = np.empty((out_rows.shape[0], nsamp))
+        kern.matmul(out_rows, qdd, Y)
+        susp = np.empty((S.shape[0], nsamp))
+        kern.matmul(np.ascontiguousarray(S), np.ascontiguousarray(q), susp)
+    else:
+        tf_all = _on_samples(F_tire, X, Us, Wd, lay)
+        Y = out_rows @ qdd
+        susp = S @ q
+    tf = np.where(sep, 0.0, tf_all)
     outputs = {}
-    for name, spec in struct.outputs.items():
-        row, unit, scale = spec
-        outputs[name] = float(scale) * (np.asarray(row, float) @ qdd)
+    for i, (name, spec) in enumerate(struct.outputs.items()):
+        outputs[name] = float(spec[2]) * Y[i]
     data = SimData(t_s=t, outputs=outputs, q=q, qd=qd, qdd=qdd, tire_force_lb=tf,
-                   susp_defl_in=S @ q, separated=sep, separation_fraction=sep.mean(axis=1),
+                   susp_defl_in=susp, separated=sep, separation_fraction=sep.mean(axis=1),
                    n_events=n_events, n_regimes=len(regs_by_id), states=X, modes=MODES,
                    old_in=Us[2 * len(struct.tires):])
     soils = info["soils"]
