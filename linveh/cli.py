@@ -287,7 +287,7 @@ def _cmd_simulate(args):
         written["time_history_csv"] = str(write_time_history(resp, args.out, overwrite=args.force))
     if args.into is not None:
         from linveh.io.runs import save_run
-        written["run_id"] = save_run(resp, args.into, surface=args.surface, id=args.run_id)
+        written["run_id"] = save_run(resp, args.into, surface=args.surface, id=args.run_id, seed=args.seed)
         written["set_dir"] = str(args.into)
     if args.json:
         units = veh.channel_units

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -153,13 +154,81 @@ def _soil_entry(soil, vehicle):
                      "expected None, the seed's soil or a SoilParams (the same under every tire)")
 
 
-def _surface_of(result, name, vehicle, profile):
-    """The Surface a ride result ran on (C from the result; a profile from the result or ``profile``)."""
+#: Finest spacing of a realized road written by :func:`save_run` (ft): the manifest's lower limit.
+_MIN_SPACING_FT = 0.001
+#: Most rows of a realized road's profile CSV (a stride keeps it below the CSV reader's limit).
+_MAX_ROAD_ROWS = 1_000_000
+
+
+def _realized_road(result, vehicle):
+    """The road a random-road run was driven on, one Profile per track of the vehicle (its track order).
+
+    The elevation each track's lead tire received (``result.road_input``: after the
+    generator's 200 rad/s lag for "mimic" and "random_profile", none for "spectral"), on the
+    simulation's internal time grid, as a profile in space (x = V·t, ft), over the stretch under
+    the wheels while the record was kept: from the record's first time minus the front-to-rear
+    delay to its end. The simulation's linear interpolation between these samples is
+    :class:`~linveh.terrain.ProfileSpectrum`'s (spacing V·dt_int, ~0.004 ft at 3 mph and 1 ms,
+    sinc⁴ droop < 1 % in the analysis band). None when the result carries no road input.
+    """
+    from linveh.spectral_inputs import tire_tracks
+    from linveh.terrain import Profile
+    from linveh.units import mph_to_ft_s
+    ri = getattr(result, "road_input", None)
+    if not ri:
+        return None
+    t, zr = np.asarray(ri["t_s"], float), np.atleast_2d(np.asarray(ri["zr_in"], float))
+    x_in, track_of = np.asarray(ri["tire_x_in"], float), tire_tracks(ri["tire_y_in"])
+    v = _vehicle(vehicle)
+    n_tr = int(track_of.max()) + 1
+    if n_tr != v.n_tracks:
+        raise ValueError(f"result: its road has {n_tr} track(s), the {v.name} {v.n_tracks}")
+    V = mph_to_ft_s(float(result.speed_mph))
+    h = float(t[1] - t[0])
+    span_s = float(x_in.max() - x_in.min()) / (V * 12.0)
+    i0 = max(0, int(math.floor((float(result.time[0]) - span_s) / h)))
+    stride = max(1, int(math.ceil(_MIN_SPACING_FT / (V * h) - 1e-9)),
+                 int(math.ceil((t.size - i0) / _MAX_ROAD_ROWS)))
+    sel = slice(i0, None, stride)
+    out = []
+    for j in range(n_tr):                        # track 0 = the left-most, as the vehicle's track order
+        on = np.flatnonzero(track_of == j)
+        lead = on[np.argmin(x_in[on])]
+        out.append(Profile(zr[lead, sel] / 12.0, spacing_ft=V * h * stride, x0_ft=V * float(t[i0]),
+                           name=f"{v.tracks[j]} (realized)"))
+    return tuple(out) if len(out) > 1 else out[0]
+
+
+def _road_notes(info, seed):
+    """The surface's notes of a realized random road: what made it (generator, C, seed)."""
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer, list, tuple)):
+        seed = None                                  # a Generator or SeedSequence has no JSON spelling
+    elif isinstance(seed, (list, tuple)):
+        seed = [int(x) for x in seed]
+    else:
+        seed = int(seed)
+    road = {"made_by": "linveh.simulate", "generator": info.get("generator"),
+            "roughness_C_ft": float(info["C_ft"]), "seed": seed,
+            "profile": "the elevation each track's lead tire was driven by (after the generator's 200 rad/s "
+                       "lag for mimic and random_profile), over the stretch under the wheels while the record "
+                       "was kept; x_ft from the run's start"}
+    if "f_max_hz" in info:
+        road["f_max_hz"] = float(info["f_max_hz"])
+    return {"road": road}
+
+
+def _surface_of(result, name, vehicle, profile, realized=True, seed=None):
+    """The Surface a ride result ran on (C from the result, or the realized random road; a profile from
+    the result or ``profile``)."""
     info = getattr(result, "surface_info", None) or {}
     soil = _soil_entry(getattr(result, "soil", None), vehicle)
     if "C_ft" in info:
         if profile is not None:
             raise ValueError("profile: the result ran on a random road of roughness C; give no profile")
+        road = _realized_road(result, vehicle) if realized else None
+        if road is not None:
+            return Surface(name, profile=road, soil=soil, profile_csv=f"profile_{_safe_name(name)}.csv",
+                           notes=_road_notes(info, seed))
         return Surface(name, C_ft=float(info["C_ft"]), soil=soil)
     pr = profile if profile is not None else getattr(result, "road", None)
     if pr is None:
@@ -207,7 +276,8 @@ def _same_surface(entry, surface, folder):
 
 
 # ----------------------------------------------------------------------------- save_run
-def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, vehicle=None) -> str:
+def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, vehicle=None, realized_road=True,
+             seed=None) -> str:
     """Add a simulation result to a measurement set as one run.
 
     Parameters
@@ -221,10 +291,12 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
         result; a non-shipped vehicle's description written as ``vehicle.json``), if it
         has no manifest.
     surface : str
-        Ride runs: name of the surface in the set. Added when absent (``roughness_C_ft``
-        from the result's random road, or ``profile_csv`` for a measured profile, with
-        the result's soil); when present it must agree with the result (same C or
-        profile, same soil). Shake runs take none.
+        Ride runs: name of the surface in the set. Added when absent (a random road: the
+        road the run was realized on, ``profile_csv`` with the generator, C and seed in the
+        surface's ``notes["road"]``, see ``realized_road``; ``profile_csv`` for a measured
+        profile; with the result's soil); when present it must agree with the result (same C
+        or profile, same soil). A realized random road is a road of its own: when the name is
+        taken, the surface is named ``<surface>-2``, ``-3``, ... Shake runs take none.
     id : str, optional
         Run id (default ``<surface>-<speed>mph`` for ride runs, ``shake`` for shake
         runs, with ``-2``, ``-3``, ... appended when taken).
@@ -237,6 +309,16 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
     vehicle : optional
         The result's vehicle when it is not a shipped one and the set does not exist yet
         (a description path, VehicleDescription or Vehicle).
+    realized_road : bool
+        A random-road run (``linveh.simulate`` on a roughness C): write the road it was driven
+        on (default True; the elevation under each track's lead tire over the stretch driven
+        while the record was kept, after the generator's input lag), so that the comparison
+        uses that road's own spectrum (:class:`linveh.terrain.ProfileSpectrum`) and not the
+        idealized C·Ω⁻², which the seed's MIMIC generator does not deliver (it loses short
+        waves). False: the surface states only ``roughness_C_ft`` (the run is then compared
+        with C·Ω⁻²).
+    seed : optional
+        The random road's seed, recorded in the surface's notes (JSON: an int or a list of ints).
 
     Returns
     -------
@@ -271,8 +353,13 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
         if not isinstance(surface, str) or not surface.strip():
             raise ValueError(f"surface: expected the name of the run's surface (text), got {surface!r}")
         speed = float(result.speed_mph)
+        surf = _surface_of(result, surface, vehicle, profile, bool(realized_road), seed)
+        if surf.notes is not None and mset is not None:        # a realized road: a surface of its own
+            surface, k = surf.name, 2
+            while surface in mset.surfaces or (folder / f"profile_{_safe_name(surface)}.csv").exists():
+                surface, k = f"{surf.name}-{k}", k + 1
+            surf = replace(surf, name=surface, profile_csv=f"profile_{_safe_name(surface)}.csv")
         base_id = f"{surface}-{speed:g}mph"
-        surf = _surface_of(result, surface, vehicle, profile)
     if id is not None and (not isinstance(id, str) or not id.strip()):
         raise ValueError(f"id: expected a non-empty text, got {id!r}")
 
@@ -317,6 +404,8 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
             se = {"roughness_C_ft": surf.C_ft} if surf.C_ft is not None else {"profile_csv": surf.profile_csv}
             if surf.soil is not None:
                 se["soil"] = surf.soil
+            if surf.notes is not None:
+                se["notes"] = surf.notes
             if surf.profile is not None:
                 pfile = folder / surf.profile_csv
                 if pfile.exists():

@@ -181,7 +181,9 @@ def simulate(vehicle, speed, surface, soil=None, duration_s=25.0, discard_s=5.0,
         (:class:`SimData` on the full run), ``structure`` (the simulated VehicleStructure),
         ``residual_profile`` (dict with ``x_ft``, ``profile_ft``, ``residual_ft``,
         ``sinkage_in`` along the first tire's track, with soil),
-        ``road`` (the ``surface`` argument, for :func:`linveh.io.save_run`), ``notes``.
+        ``road`` (the ``surface`` argument, for :func:`linveh.io.save_run`), ``road_input`` (dict: ``t_s``
+        the internal time grid, ``zr_in`` (n_tire, n) the elevation each tire was driven by, after the
+        generator's lag, ``tire_x_in``, ``tire_y_in``; :func:`linveh.io.save_run` writes it), ``notes``.
 
     Raises
     ------
@@ -318,6 +320,8 @@ def _result(job, sim):
     out.soil = sp
     out.surface_info = info
     out.road = surface              # the road input as given (C or profile(s)), e.g. for linveh.io.save_run
+    out.road_input = dict(t_s=t, zr_in=zr, tire_x_in=np.asarray(st.tire_x_in, float),   # what the tires got
+                          tire_y_in=np.asarray(getattr(st, "tire_y_in", np.zeros(zr.shape[0])), float))
     out.notes = notes
     out.separation_fraction = {tn: float(sim.separated[i, idx].mean()) for i, tn in enumerate(st.tires)}
     rmsd = {k: float(np.sqrt(np.mean(outputs[k][idx] ** 2))) for k in names}
