@@ -603,8 +603,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "(no roll input)")
     s.add_argument("--soil", choices=tuple(_SOILS), default="rigid",
                    help="ground: rigid, or the seed's soft-course soil")
-    s.add_argument("--generator", choices=("mimic", "spectral", "random_profile"), default="mimic",
-                   help="random-road generator (--C): the seed's MIMIC one, or C·Ω⁻² through the band")
+    s.add_argument("--generator", choices=("mimic", "spectral", "random_profile"), default="spectral",
+                   help="random-road generator (--C): C·Ω⁻² through the band (default), or the seed's MIMIC one "
+                        "(for the seed's numbers; it loses short waves)")
     s.add_argument("--duration", type=_positive("--duration", "s"), default=25.0, help="simulated time, s")
     s.add_argument("--discard", type=_number("--discard", lo=0.0), default=5.0, help="start-up time dropped, s")
     s.add_argument("--seed", type=_whole("--seed", lo=0), default=None, help="random seed of the random road")

@@ -225,11 +225,14 @@ def _surface_of(result, name, vehicle, profile, realized=True, seed=None):
     if "C_ft" in info:
         if profile is not None:
             raise ValueError("profile: the result ran on a random road of roughness C; give no profile")
-        road = _realized_road(result, vehicle) if realized else None
+        notes = _road_notes(info, seed) if realized else None
+        # "spectral" delivers C·Ω⁻² line by line (one period per record): C is the input it had, and the
+        # Welch estimate of its realized trace would only add scatter and low-wavenumber leakage
+        road = _realized_road(result, vehicle) if realized and info.get("generator") != "spectral" else None
         if road is not None:
             return Surface(name, profile=road, soil=soil, profile_csv=f"profile_{_safe_name(name)}.csv",
-                           notes=_road_notes(info, seed))
-        return Surface(name, C_ft=float(info["C_ft"]), soil=soil)
+                           notes=notes)
+        return Surface(name, C_ft=float(info["C_ft"]), soil=soil, notes=notes)
     pr = profile if profile is not None else getattr(result, "road", None)
     if pr is None:
         raise ValueError("profile: the result ran on a measured profile that it does not carry; "
@@ -270,6 +273,9 @@ def _same_surface(entry, surface, folder):
             if za.shape != zb.shape or not np.allclose(za, zb, rtol=1e-8, atol=1e-12) or \
                     not math.isclose(a.spacing_ft, b.spacing_ft, rel_tol=1e-8):
                 return f"the set's profile {entry.get('profile_csv') or entry.get('crg')} is not the run's profile"
+    if surface.C_ft is not None and (entry.get("notes") or {}).get("road", {}).get("generator") != \
+            ((surface.notes or {}).get("road") or {}).get("generator"):
+        return "the set's surface was made by another random-road generator than the run's"
     if entry.get("soil") != surface.soil:
         return f"the set's soil is {entry.get('soil')!r}, the run's {surface.soil!r}"
     return ""
@@ -311,12 +317,14 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
         (a description path, VehicleDescription or Vehicle).
     realized_road : bool
         A random-road run (``linveh.simulate`` on a roughness C): write the road it was driven
-        on (default True; the elevation under each track's lead tire over the stretch driven
-        while the record was kept, after the generator's input lag), so that the comparison
-        uses that road's own spectrum (:class:`linveh.terrain.ProfileSpectrum`) and not the
-        idealized C·Ω⁻², which the seed's MIMIC generator does not deliver (it loses short
-        waves). False: the surface states only ``roughness_C_ft`` (the run is then compared
-        with C·Ω⁻²).
+        on (default True): the generator, C and seed in the surface's ``notes["road"]``; for
+        the "mimic" and "random_profile" generators also the realized road as the surface's
+        ``profile_csv`` (the elevation under each track's lead tire over the stretch driven
+        while the record was kept, after the generator's 200 rad/s input lag), so that the
+        comparison uses that road's own spectrum (:class:`linveh.terrain.ProfileSpectrum`) and
+        not the idealized C·Ω⁻², which these generators do not deliver (they lose short
+        waves); a "spectral" road is C·Ω⁻² line by line and keeps ``roughness_C_ft``. False:
+        the surface states only ``roughness_C_ft`` (the run is compared with C·Ω⁻²).
     seed : optional
         The random road's seed, recorded in the surface's notes (JSON: an int or a list of ints).
 
@@ -354,7 +362,7 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
             raise ValueError(f"surface: expected the name of the run's surface (text), got {surface!r}")
         speed = float(result.speed_mph)
         surf = _surface_of(result, surface, vehicle, profile, bool(realized_road), seed)
-        if surf.notes is not None and mset is not None:        # a realized road: a surface of its own
+        if surf.profile is not None and surf.notes is not None and mset is not None:   # a realized road: its own
             surface, k = surf.name, 2
             while surface in mset.surfaces or (folder / f"profile_{_safe_name(surface)}.csv").exists():
                 surface, k = f"{surf.name}-{k}", k + 1
