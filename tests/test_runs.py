@@ -46,7 +46,7 @@ def test_save_run_files_names_and_refusals(tmp_path, runs):
     (folder / "taken.csv").write_text("x\n")
     with pytest.raises(RunExistsError, match="taken.csv: file exists"):
         save_run(runs[1], folder, surface="hard", id="taken")
-    with pytest.raises(ValueError, match="surface: 'hard' differs .* C = 1.4e-05 ft, the run C = 0.000232 ft"):
+    with pytest.raises(ValueError, match="surface: 'hard' differs .* C = 1.4e-05 ft.*, the run C = 0.000232 ft"):
         save_run(simulate("trailer", 5.0, 2.32e-4, seed=1, duration_s=6, discard_s=1), folder, surface="hard")
     with pytest.raises(ValueError, match="a truck result cannot go into"):
         save_run(simulate("truck", 5.0, C_HARD, seed=1, duration_s=6, discard_s=1), folder, surface="hard")

@@ -33,6 +33,9 @@ from .manifest import MeasurementSet, RideData, Run, Surface, _vehicle, load_mea
 from .writer import _safe_name, _write_columns, save_measurements
 from linveh.shake.result import ShakeResult
 from linveh._validate import ArgumentError
+from linveh.spectral_inputs import tire_tracks
+from linveh.terrain.profile import Profile
+from linveh.units import mph_to_ft_s
 
 __all__ = ["save_run", "write_time_history", "RunExistsError"]
 
@@ -171,9 +174,6 @@ def _realized_road(result, vehicle):
     :class:`~linveh.terrain.ProfileSpectrum`'s (spacing V·dt_int, ~0.004 ft at 3 mph and 1 ms,
     sinc⁴ droop < 1 % in the analysis band). None when the result carries no road input.
     """
-    from linveh.spectral_inputs import tire_tracks
-    from linveh.terrain import Profile
-    from linveh.units import mph_to_ft_s
     ri = getattr(result, "road_input", None)
     if not ri:
         return None
@@ -281,6 +281,33 @@ def _same_surface(entry, surface, folder):
     return ""
 
 
+def _realized_surface_name(surf, entries, folder):
+    """A realized road's Surface named after ``surf.name``: that name if free, else ``<name>-2``, ``-3``, ...
+    when the set's surface of that name is a random road of the same C, generator and soil (another
+    stretch of the same kind of road); any other surface of that name is an error."""
+    have = entries.get(surf.name)
+    if have is not None:
+        mine = surf.notes["road"]
+        road = (have.get("notes") or {}).get("road") if isinstance(have.get("notes"), dict) else None
+        c = have.get("roughness_C_ft", road.get("roughness_C_ft") if isinstance(road, dict) else None)
+        same = (c is not None and math.isclose(float(c), mine["roughness_C_ft"], rel_tol=1e-9)
+                and have.get("soil") == surf.soil and (not isinstance(road, dict)
+                                                       or road.get("generator") == mine["generator"]))
+        if not same:
+            what = f"C = {c} ft" if c is not None else f"profile {have.get('profile_csv') or have.get('crg')}"
+            if isinstance(road, dict) and road.get("generator"):
+                what += f" ({road['generator']} road)"
+            soils = "" if have.get("soil") == surf.soil else \
+                f"; the set's soil is {have.get('soil')!r}, the run's {surf.soil!r}"
+            raise ValueError(f"surface: {surf.name!r} differs from the set's surface of that name: the set has "
+                             f"{what}, the run C = {mine['roughness_C_ft']:g} ft ({mine['generator']} road){soils}; "
+                             "give another surface name")
+    name, k = surf.name, 2
+    while name in entries or (folder / f"profile_{_safe_name(name)}.csv").exists():
+        name, k = f"{surf.name}-{k}", k + 1
+    return replace(surf, name=name, profile_csv=f"profile_{_safe_name(name)}.csv")
+
+
 # ----------------------------------------------------------------------------- save_run
 def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, vehicle=None, realized_road=True,
              seed=None) -> str:
@@ -362,12 +389,7 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
             raise ValueError(f"surface: expected the name of the run's surface (text), got {surface!r}")
         speed = float(result.speed_mph)
         surf = _surface_of(result, surface, vehicle, profile, bool(realized_road), seed)
-        if surf.profile is not None and surf.notes is not None and mset is not None:   # a realized road: its own
-            surface, k = surf.name, 2
-            while surface in mset.surfaces or (folder / f"profile_{_safe_name(surface)}.csv").exists():
-                surface, k = f"{surf.name}-{k}", k + 1
-            surf = replace(surf, name=surface, profile_csv=f"profile_{_safe_name(surface)}.csv")
-        base_id = f"{surface}-{speed:g}mph"
+
     if id is not None and (not isinstance(id, str) or not id.strip()):
         raise ValueError(f"id: expected a non-empty text, got {id!r}")
 
@@ -377,6 +399,11 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
         if (_vehicle(mset.vehicle).key, _vehicle(mset.vehicle).name) != (_vehicle(vehicle).key, _vehicle(vehicle).name):
             raise ValueError(f"result: a {_vehicle(vehicle).name} result cannot go into {folder}, a set of the "
                              f"{mset.vehicle_name}")
+    if not shake:
+        if surf.profile is not None and surf.notes is not None and manifest is not None:   # a realized road
+            surf = _realized_surface_name(surf, manifest["surfaces"], folder)
+            surface = surf.name
+        base_id = f"{surface}-{speed:g}mph"
     taken = {r["id"] for r in (manifest or {}).get("runs", [])}
     if id is None:
         id, k = base_id, 2
