@@ -38,7 +38,7 @@ def test_every_help_shows_its_defaults_and_one_default_vehicle(capsys):
     assert set(vehicles.values()) == {DEFAULT_VEHICLE} and {"predict", "modes", "simulate"} <= set(vehicles)
     assert main(["simulate", "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
-    assert "(default: 25.0)" in text and "(default: rigid)" in text and "(default: mimic)" in text
+    assert "(default: 25.0)" in text and "(default: rigid)" in text and "(default: spectral)" in text
 
 
 def test_plain_numbers():
