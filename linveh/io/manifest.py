@@ -42,7 +42,9 @@ Manifest rules
   ``left_ft,right_ft``; ``x_ft`` uniform; any of them may be in another length unit,
   ``x_m``, ``z_mm``, converted to ft), optionally ``soil`` ("seed" or an object of
   soil parameter values, numbers; absent = rigid; it applies under every tire) and
-  ``notes``.
+  ``notes`` (any JSON; :func:`linveh.io.save_run` writes ``notes["road"]``: the generator, C and
+  seed of a random road a linveh run was driven on -- a record for the reader, the comparison uses
+  only ``roughness_C_ft`` / ``profile_csv`` / ``crg``).
 * A run has ``id`` (unique text), ``kind`` (ride, psd, shake, rms), ``csv``
   (path relative to the folder) and, for ride and psd runs, ``surface`` (a
   surface of the manifest) and ``speed_mph`` (> 0); optional ``notes``.
