@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +33,9 @@ from .manifest import MeasurementSet, RideData, Run, Surface, _vehicle, load_mea
 from .writer import _safe_name, _write_columns, save_measurements
 from linveh.shake.result import ShakeResult
 from linveh._validate import ArgumentError
+from linveh.spectral_inputs import tire_tracks
+from linveh.terrain.profile import Profile
+from linveh.units import mph_to_ft_s
 
 __all__ = ["save_run", "write_time_history", "RunExistsError"]
 
@@ -153,14 +157,82 @@ def _soil_entry(soil, vehicle):
                      "expected None, the seed's soil or a SoilParams (the same under every tire)")
 
 
-def _surface_of(result, name, vehicle, profile):
-    """The Surface a ride result ran on (C from the result; a profile from the result or ``profile``)."""
+#: Finest spacing of a realized road written by :func:`save_run` (ft): the manifest's lower limit.
+_MIN_SPACING_FT = 0.001
+#: Most rows of a realized road's profile CSV (a stride keeps it below the CSV reader's limit).
+_MAX_ROAD_ROWS = 1_000_000
+
+
+def _realized_road(result, vehicle):
+    """The road a random-road run was driven on, one Profile per track of the vehicle (its track order).
+
+    The elevation each track's lead tire received (``result.road_input``: after the
+    generator's 200 rad/s lag for "mimic" and "random_profile", none for "spectral"), on the
+    simulation's internal time grid, as a profile in space (x = V·t, ft), over the stretch under
+    the wheels while the record was kept: from the record's first time minus the front-to-rear
+    delay to its end. The simulation's linear interpolation between these samples is
+    :class:`~linveh.terrain.ProfileSpectrum`'s (spacing V·dt_int, ~0.004 ft at 3 mph and 1 ms,
+    sinc⁴ droop < 1 % in the analysis band). None when the result carries no road input.
+    """
+    ri = getattr(result, "road_input", None)
+    if not ri:
+        return None
+    t, zr = np.asarray(ri["t_s"], float), np.atleast_2d(np.asarray(ri["zr_in"], float))
+    x_in, track_of = np.asarray(ri["tire_x_in"], float), tire_tracks(ri["tire_y_in"])
+    v = _vehicle(vehicle)
+    n_tr = int(track_of.max()) + 1
+    if n_tr != v.n_tracks:
+        raise ValueError(f"result: its road has {n_tr} track(s), the {v.name} {v.n_tracks}")
+    V = mph_to_ft_s(float(result.speed_mph))
+    h = float(t[1] - t[0])
+    span_s = float(x_in.max() - x_in.min()) / (V * 12.0)
+    i0 = max(0, int(math.floor((float(result.time[0]) - span_s) / h)))
+    stride = max(1, int(math.ceil(_MIN_SPACING_FT / (V * h) - 1e-9)),
+                 int(math.ceil((t.size - i0) / _MAX_ROAD_ROWS)))
+    sel = slice(i0, None, stride)
+    out = []
+    for j in range(n_tr):                        # track 0 = the left-most, as the vehicle's track order
+        on = np.flatnonzero(track_of == j)
+        lead = on[np.argmin(x_in[on])]
+        out.append(Profile(zr[lead, sel] / 12.0, spacing_ft=V * h * stride, x0_ft=V * float(t[i0]),
+                           name=f"{v.tracks[j]} (realized)"))
+    return tuple(out) if len(out) > 1 else out[0]
+
+
+def _road_notes(info, seed):
+    """The surface's notes of a realized random road: what made it (generator, C, seed)."""
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer, list, tuple)):
+        seed = None                                  # a Generator or SeedSequence has no JSON spelling
+    elif isinstance(seed, (list, tuple)):
+        seed = [int(x) for x in seed]
+    else:
+        seed = int(seed)
+    road = {"made_by": "linveh.simulate", "generator": info.get("generator"),
+            "roughness_C_ft": float(info["C_ft"]), "seed": seed,
+            "profile": "the elevation each track's lead tire was driven by (after the generator's 200 rad/s "
+                       "lag for mimic and random_profile), over the stretch under the wheels while the record "
+                       "was kept; x_ft from the run's start"}
+    if "f_max_hz" in info:
+        road["f_max_hz"] = float(info["f_max_hz"])
+    return {"road": road}
+
+
+def _surface_of(result, name, vehicle, profile, realized=True, seed=None):
+    """The Surface a ride result ran on (C from the result, or the realized random road; a profile from
+    the result or ``profile``)."""
     info = getattr(result, "surface_info", None) or {}
     soil = _soil_entry(getattr(result, "soil", None), vehicle)
     if "C_ft" in info:
         if profile is not None:
             raise ValueError("profile: the result ran on a random road of roughness C; give no profile")
-        return Surface(name, C_ft=float(info["C_ft"]), soil=soil)
+        notes = _road_notes(info, seed) if realized else None
+        # "spectral" delivers C·Ω⁻² line by line (one period per record): C is the input it had, and the
+        # Welch estimate of its realized trace would only add scatter and low-wavenumber leakage
+        road = _realized_road(result, vehicle) if realized and info.get("generator") != "spectral" else None
+        if road is not None:
+            return Surface(name, profile=road, soil=soil, profile_csv=f"profile_{_safe_name(name)}.csv",
+                           notes=notes)
+        return Surface(name, C_ft=float(info["C_ft"]), soil=soil, notes=notes)
     pr = profile if profile is not None else getattr(result, "road", None)
     if pr is None:
         raise ValueError("profile: the result ran on a measured profile that it does not carry; "
@@ -201,13 +273,44 @@ def _same_surface(entry, surface, folder):
             if za.shape != zb.shape or not np.allclose(za, zb, rtol=1e-8, atol=1e-12) or \
                     not math.isclose(a.spacing_ft, b.spacing_ft, rel_tol=1e-8):
                 return f"the set's profile {entry.get('profile_csv') or entry.get('crg')} is not the run's profile"
+    if surface.C_ft is not None and (entry.get("notes") or {}).get("road", {}).get("generator") != \
+            ((surface.notes or {}).get("road") or {}).get("generator"):
+        return "the set's surface was made by another random-road generator than the run's"
     if entry.get("soil") != surface.soil:
         return f"the set's soil is {entry.get('soil')!r}, the run's {surface.soil!r}"
     return ""
 
 
+def _realized_surface_name(surf, entries, folder):
+    """A realized road's Surface named after ``surf.name``: that name if free, else ``<name>-2``, ``-3``, ...
+    when the set's surface of that name is a random road of the same C, generator and soil (another
+    stretch of the same kind of road); any other surface of that name is an error."""
+    have = entries.get(surf.name)
+    if have is not None:
+        mine = surf.notes["road"]
+        road = (have.get("notes") or {}).get("road") if isinstance(have.get("notes"), dict) else None
+        c = have.get("roughness_C_ft", road.get("roughness_C_ft") if isinstance(road, dict) else None)
+        same = (c is not None and math.isclose(float(c), mine["roughness_C_ft"], rel_tol=1e-9)
+                and have.get("soil") == surf.soil and (not isinstance(road, dict)
+                                                       or road.get("generator") == mine["generator"]))
+        if not same:
+            what = f"C = {c} ft" if c is not None else f"profile {have.get('profile_csv') or have.get('crg')}"
+            if isinstance(road, dict) and road.get("generator"):
+                what += f" ({road['generator']} road)"
+            soils = "" if have.get("soil") == surf.soil else \
+                f"; the set's soil is {have.get('soil')!r}, the run's {surf.soil!r}"
+            raise ValueError(f"surface: {surf.name!r} differs from the set's surface of that name: the set has "
+                             f"{what}, the run C = {mine['roughness_C_ft']:g} ft ({mine['generator']} road){soils}; "
+                             "give another surface name")
+    name, k = surf.name, 2
+    while name in entries or (folder / f"profile_{_safe_name(name)}.csv").exists():
+        name, k = f"{surf.name}-{k}", k + 1
+    return replace(surf, name=name, profile_csv=f"profile_{_safe_name(name)}.csv")
+
+
 # ----------------------------------------------------------------------------- save_run
-def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, vehicle=None) -> str:
+def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, vehicle=None, realized_road=True,
+             seed=None) -> str:
     """Add a simulation result to a measurement set as one run.
 
     Parameters
@@ -221,10 +324,12 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
         result; a non-shipped vehicle's description written as ``vehicle.json``), if it
         has no manifest.
     surface : str
-        Ride runs: name of the surface in the set. Added when absent (``roughness_C_ft``
-        from the result's random road, or ``profile_csv`` for a measured profile, with
-        the result's soil); when present it must agree with the result (same C or
-        profile, same soil). Shake runs take none.
+        Ride runs: name of the surface in the set. Added when absent (a random road: the
+        road the run was realized on, ``profile_csv`` with the generator, C and seed in the
+        surface's ``notes["road"]``, see ``realized_road``; ``profile_csv`` for a measured
+        profile; with the result's soil); when present it must agree with the result (same C
+        or profile, same soil). A realized random road is a road of its own: when the name is
+        taken, the surface is named ``<surface>-2``, ``-3``, ... Shake runs take none.
     id : str, optional
         Run id (default ``<surface>-<speed>mph`` for ride runs, ``shake`` for shake
         runs, with ``-2``, ``-3``, ... appended when taken).
@@ -237,6 +342,18 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
     vehicle : optional
         The result's vehicle when it is not a shipped one and the set does not exist yet
         (a description path, VehicleDescription or Vehicle).
+    realized_road : bool
+        A random-road run (``linveh.simulate`` on a roughness C): write the road it was driven
+        on (default True): the generator, C and seed in the surface's ``notes["road"]``; for
+        the "mimic" and "random_profile" generators also the realized road as the surface's
+        ``profile_csv`` (the elevation under each track's lead tire over the stretch driven
+        while the record was kept, after the generator's 200 rad/s input lag), so that the
+        comparison uses that road's own spectrum (:class:`linveh.terrain.ProfileSpectrum`) and
+        not the idealized C·Ω⁻², which these generators do not deliver (they lose short
+        waves); a "spectral" road is C·Ω⁻² line by line and keeps ``roughness_C_ft``. False:
+        the surface states only ``roughness_C_ft`` (the run is compared with C·Ω⁻²).
+    seed : optional
+        The random road's seed, recorded in the surface's notes (JSON: an int or a list of ints).
 
     Returns
     -------
@@ -271,8 +388,8 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
         if not isinstance(surface, str) or not surface.strip():
             raise ValueError(f"surface: expected the name of the run's surface (text), got {surface!r}")
         speed = float(result.speed_mph)
-        base_id = f"{surface}-{speed:g}mph"
-        surf = _surface_of(result, surface, vehicle, profile)
+        surf = _surface_of(result, surface, vehicle, profile, bool(realized_road), seed)
+
     if id is not None and (not isinstance(id, str) or not id.strip()):
         raise ValueError(f"id: expected a non-empty text, got {id!r}")
 
@@ -282,6 +399,11 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
         if (_vehicle(mset.vehicle).key, _vehicle(mset.vehicle).name) != (_vehicle(vehicle).key, _vehicle(vehicle).name):
             raise ValueError(f"result: a {_vehicle(vehicle).name} result cannot go into {folder}, a set of the "
                              f"{mset.vehicle_name}")
+    if not shake:
+        if surf.profile is not None and surf.notes is not None and manifest is not None:   # a realized road
+            surf = _realized_surface_name(surf, manifest["surfaces"], folder)
+            surface = surf.name
+        base_id = f"{surface}-{speed:g}mph"
     taken = {r["id"] for r in (manifest or {}).get("runs", [])}
     if id is None:
         id, k = base_id, 2
@@ -317,6 +439,8 @@ def save_run(result, set_dir, surface=None, id=None, profile=None, notes=None, v
             se = {"roughness_C_ft": surf.C_ft} if surf.C_ft is not None else {"profile_csv": surf.profile_csv}
             if surf.soil is not None:
                 se["soil"] = surf.soil
+            if surf.notes is not None:
+                se["notes"] = surf.notes
             if surf.profile is not None:
                 pfile = folder / surf.profile_csv
                 if pfile.exists():
