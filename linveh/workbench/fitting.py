@@ -48,6 +48,15 @@ FIT_ERRORS = (ValueError, ArithmeticError, np.linalg.LinAlgError, NotImplemented
 #: Residual (dB) given to every cell when a model cannot be evaluated at a trial point.
 BAD_RESIDUAL_DB = 60.0
 
+#: Finite-difference step of the Jacobians, in scaled units (1 % of a parameter's range).
+FD_STEP = 1e-2
+
+#: A Jacobian column whose norm is below this fraction of the largest is round-off (set to 0).
+JAC_COLUMN_RTOL = 1e-8
+
+#: Costs (sums of squared residuals) within this relative difference tie (the first start wins).
+TIE_RTOL = 1e-9
+
 
 def specs_of(model, names):
     """``(full name, Parameter, log)`` for the parameters of the named hypotheses of ``model``."""
@@ -171,15 +180,19 @@ class Fitter:
         def fun(u):
             return full_at(u)[sel]
 
-        best, best_c = starts[0], np.inf
-        for s in starts:
-            c = float(np.sum(fun(s) ** 2))
-            if c < best_c:
-                best, best_c = s, c
-        res = least_squares(fun, best, bounds=(np.zeros(k), np.ones(k)), diff_step=1e-2,
+        costs = [float(np.sum(fun(s) ** 2)) for s in starts]
+        best_c = min(costs)
+        # the first start within a relative TIE_RTOL of the best: starts whose costs tie on a flat
+        # objective are not chosen by round-off (which differs between BLAS kernels)
+        best = starts[next(i for i, c in enumerate(costs) if c <= best_c * (1.0 + TIE_RTOL))]
+
+        def jac(u):
+            return _forward_jacobian(fun, u, fun(u))
+
+        res = least_squares(fun, best, jac=jac, bounds=(np.zeros(k), np.ones(k)),
                             xtol=1e-3, ftol=1e-5, gtol=1e-8, max_nfev=max_nfev or 30 * k + 20)
         u = res.x
-        if float(np.sum(res.fun ** 2)) > best_c:
+        if float(np.sum(res.fun ** 2)) > best_c * (1.0 + TIE_RTOL):
             u = best
         vals = to_values(u, specs)
         full = full_at(u)
@@ -193,13 +206,31 @@ class Fitter:
 
     def jacobian(self, model, specs, u, r0):
         """Forward-difference Jacobian ∂ρ/∂u on all cells (steps 1 % of the range, inward at a bound)."""
-        J = np.empty((self.n, len(specs)))
-        for i in range(len(specs)):
-            h = 1e-2 if u[i] + 1e-2 <= 1.0 else -1e-2
-            uu = np.array(u, float)
-            uu[i] += h
-            J[:, i] = (self.residuals(model.with_values(to_values(uu, specs))) - r0) / h
-        return J
+        return _forward_jacobian(lambda uu: self.residuals(model.with_values(to_values(uu, specs))), u, r0)
+
+
+def _forward_jacobian(fun, u, r0):
+    """Forward-difference Jacobian of ``fun`` at scaled ``u``: absolute steps :data:`FD_STEP`, inward at a
+    bound; a column below :data:`JAC_COLUMN_RTOL` of the largest is set to 0.
+
+    The steps are absolute, not relative to u (scipy's ``diff_step`` is relative: at a parameter pinned
+    at its bound 0 it takes steps of 1e-12 and returns the model's round-off, 1e-6 solver tolerance
+    included, as its slope). A column that small is round-off too (a parameter the cells fitted do not
+    see): zero, the trust-region step then leaves that parameter where it is instead of moving it in a
+    direction set by round-off.
+    """
+    u = np.asarray(u, float)
+    r0 = np.asarray(r0, float)
+    J = np.empty((r0.size, u.size))
+    for i in range(u.size):
+        h = FD_STEP if u[i] + FD_STEP <= 1.0 else -FD_STEP
+        uu = u.copy()
+        uu[i] += h
+        J[:, i] = (np.asarray(fun(uu), float) - r0) / h
+    norms = np.sqrt(np.sum(J ** 2, axis=0))
+    if norms.size and norms.max() > 0:
+        J[:, norms <= JAC_COLUMN_RTOL * norms.max()] = 0.0
+    return J
 
 
 def heldout_linearized(u, full, jac, folds, fold_ids, ridge=1e-6):
