@@ -70,7 +70,7 @@ from linveh.workbench.fitting import (FIT_ERRORS, Fitter, heldout_exact, heldout
 from linveh.workbench.hypothesis import catalog
 from linveh.workbench.model import VehicleModel, fresh_warm_starts, merge_warm
 from linveh.workbench.parameters import ParameterHypothesis, is_parameter, parameter_names
-from linveh.workbench.selection import acceptance, stepwise
+from linveh.workbench.selection import acceptance, score_key, stepwise
 from linveh.workbench.timecheck import is_amplitude_dependent, time_domain_check
 from linveh.workbench.uncertainty import parameter_uncertainty
 from linveh.workbench.verdict import (ALPHA, RMS_UNCERTAINTY_DB, cell_sigma, decide, describe_failures,
@@ -840,7 +840,7 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
         ranking.append(r)
         say(f"  {name}: D fit {r.error:.3f}, held-out {r.heldout_error:.3f}, score {r.score:.3f} dB "
             f"({r.improvement:+.0%}), {r.nfev} evaluations, {r.time_s:.1f} s")
-    ranking.sort(key=lambda r: r.score)
+    ranking.sort(key=lambda r: score_key(r.score, r.effect))
     comps = {"baseline": comp0}
     for r in ranking:
         try:
@@ -866,7 +866,7 @@ def diagnose(mset_or_path, candidates=None, progress=True, base_model=None, proc
         # step 1 ranked every single hypothesis by a quick (linearized) held-out estimate and confirmed the
         # leaders exactly: the ranking shows the exact scores where they exist
         exact1 = {t["hypothesis"] for t in steps[0]["trials"] if t.get("heldout") == "exact"} if steps else set()
-        ranking = sorted((confirm(r) if r.new in exact1 else r for r in ranking), key=lambda r: r.score)
+        ranking = sorted((confirm(r) if r.new in exact1 else r for r in ranking), key=lambda r: score_key(r.score, r.effect))
     else:
         selected, current, history = [], None, []
         steps = [{"step": 1, "action": "add", "candidate": ranking[0].new if ranking else None,

@@ -8,8 +8,14 @@ by :func:`scipy.optimize.least_squares` (trust region reflective) from the best 
 coarse start grid over the *new* hypothesis's parameters (the others start where they were
 fitted): 16 points for one parameter of an effect, 7 for a parameter hypothesis (its response
 is monotone or unimodal over ×0.5 … ×2), 5 × 5 for two parameters. The grid guards against
-local minima (the envelopment's sinc has zeros). Finite-difference steps are 1 % of the range
-(the equivalent-linear fixed points are solved to 1e-6).
+local minima (the envelopment's sinc has zeros). Finite-difference steps are 1 % of the range,
+absolute (inward at a bound; the equivalent-linear fixed points are solved to 1e-6), in the least
+squares too: scipy's relative ``diff_step`` steps 1e-12 at a parameter at its bound 0 and returns
+round-off as the slope, a different one under each BLAS kernel.
+
+Decisions on round-off (issue 18: the same answer on every CPU): a Jacobian column below 1e-8 of the
+largest is zero (the parameter stays where it is), starts whose costs tie within 1e-9 relative give
+the first, a fitted value within 1e-8 (scaled) of a bound is put on it.
 
 Held-out errors (:func:`heldout_exact`, :func:`heldout_linearized`). Each fold (a run, a
 condition of an rms run or a shake level) is predicted by a fit that did not see it. *Exact*:
@@ -53,6 +59,9 @@ FD_STEP = 1e-2
 
 #: A Jacobian column whose norm is below this fraction of the largest is round-off (set to 0).
 JAC_COLUMN_RTOL = 1e-8
+
+#: A fitted scaled parameter this close to a bound is put on it.
+BOUND_SNAP = 1e-8
 
 #: Costs (sums of squared residuals) within this relative difference tie (the first start wins).
 TIE_RTOL = 1e-9
@@ -186,19 +195,21 @@ class Fitter:
         # objective are not chosen by round-off (which differs between BLAS kernels)
         best = starts[next(i for i, c in enumerate(costs) if c <= best_c * (1.0 + TIE_RTOL))]
 
-        def jac(u):
-            return _forward_jacobian(fun, u, fun(u))
-
-        res = least_squares(fun, best, jac=jac, bounds=(np.zeros(k), np.ones(k)),
-                            xtol=1e-3, ftol=1e-5, gtol=1e-8, max_nfev=max_nfev or 30 * k + 20)
-        u = res.x
+        res = least_squares(fun, best, jac=lambda uu: _forward_jacobian(fun, uu, fun(uu)),
+                            bounds=(np.zeros(k), np.ones(k)), xtol=1e-3, ftol=1e-5, gtol=1e-8,
+                            max_nfev=max_nfev or 30 * k + 20)
+        u, at_res = res.x, True
         if float(np.sum(res.fun ** 2)) > best_c * (1.0 + TIE_RTOL):
-            u = best
+            u, at_res = best, False
+        # scipy's trust region keeps its iterates strictly inside the bounds (about 1e-10 from a bound,
+        # the last digits set by round-off): a parameter that close is at its bound, to far below xtol.
+        # res.jac stays that point's (absolute steps of FD_STEP, inward at a bound: a change ~1e-8 relative)
+        u = np.where(u < BOUND_SNAP, 0.0, np.where(u > 1.0 - BOUND_SNAP, 1.0, u))
         vals = to_values(u, specs)
         full = full_at(u)
         if not want_jac:
             jac = None
-        elif mask is None and u is res.x:
+        elif mask is None and at_res:
             jac = np.asarray(res.jac, float)
         else:
             jac = self.jacobian(model, specs, u, full)

@@ -24,10 +24,24 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["acceptance", "stepwise", "MAX_CONFIRM"]
+__all__ = ["acceptance", "stepwise", "score_key", "MAX_CONFIRM", "SCORE_DIGITS"]
 
 #: At most this many trials besides the best are confirmed by exact held-out folds at a step.
 MAX_CONFIRM = 3
+
+#: Scores are ordered at this many significant digits, ties by name (:func:`score_key`).
+SCORE_DIGITS = 9
+
+
+def score_key(score, name):
+    """Sort key of a hypothesis: its score at :data:`SCORE_DIGITS` significant digits, then its name.
+
+    Hypotheses that change nothing (an effect fitted to "off") tie with each other at the baseline's
+    score up to round-off, which differs between BLAS kernels; compared at 9 digits (far below what the
+    fits resolve, far above round-off) they are ordered by name, on every machine alike.
+    """
+    s = float(score)
+    return (float(f"{s:.{SCORE_DIGITS}g}") if math.isfinite(s) else s, str(name))
 
 
 def acceptance(score_before, score_after, sigma_n, margin):
@@ -91,7 +105,7 @@ def stepwise(singles, fit_on_top, confirm, base_score, sigma_n, margin, max_sele
     step = 0
     while trials and len(selected) < max_selected:
         step += 1
-        trials.sort(key=lambda r: r.score)
+        trials.sort(key=lambda r: score_key(r.score, r.effect))
         best = confirm(trials[0])
         confirmed = {0: best}
         # the linearized held-out can overstate the error of a strongly nonlinear fit (bump stops): any trial
@@ -111,7 +125,7 @@ def stepwise(singles, fit_on_top, confirm, base_score, sigma_n, margin, max_sele
         rows = [_row(t) for t in trials]
         for i, c in confirmed.items():
             rows[i].update(score=c.score, heldout_error=c.heldout_error, heldout="exact")
-        rows.sort(key=lambda r: r["score"])
+        rows.sort(key=lambda r: score_key(r["score"], r["hypothesis"]))
         steps.append({"step": step, "action": "add", "candidate": best.new, "score_before": cur_score,
                       "score_after": best.score, "accepted": ok, "why": why, "trials": rows})
         say(f"step {step}: best {best.new} score {best.score:.3f} dB ({'accepted' if ok else 'rejected'}: {why})")
