@@ -28,6 +28,7 @@ import numpy as np
 from linveh.stats import third_octave_bands
 from linveh.shake.sequence import tire_name
 from linveh.workbench.comparison import SEED_BAND_HZ, band_matrix
+from linveh.workbench.fitting import TIE_RTOL
 from linveh.workbench.verdict import MODEL_ACCURACY_DB, RMS_UNCERTAINTY_DB, SHAKE_ACCURACY_DB
 
 __all__ = ["about_as_well", "separating_measurement", "describe_measurement", "measurement_run", "SPEEDS_MPH",
@@ -56,6 +57,13 @@ def about_as_well(score_alt, score_sel, sigma_n, margin):
 def _median_sigma(comp, sigma, kind):
     s = [sigma[i] for i, c in enumerate(comp.cells) if c["kind"] == kind]
     return float(np.median(s)) if s else None
+
+
+def _first_max(x):
+    """Index of the first element within a relative :data:`TIE_RTOL` of the largest (symmetric inputs, the
+    left and right shaker, tie up to round-off, which differs between BLAS kernels)."""
+    x = np.asarray(x, float)
+    return int(np.flatnonzero(x >= np.max(x) * (1.0 - TIE_RTOL))[0])
 
 
 def separating_measurement(model_a, model_b, mset, comp=None, sigma=None, rms_uncertainty_db=RMS_UNCERTAINTY_DB):
@@ -94,7 +102,7 @@ def separating_measurement(model_a, model_b, mset, comp=None, sigma=None, rms_un
 
     def consider(cand):
         nonlocal best
-        if best is None or cand["ratio"] > best["ratio"]:
+        if best is None or cand["ratio"] > best["ratio"] * (1.0 + TIE_RTOL):
             best = cand
 
     for sname, surf in mset.surfaces.items():
@@ -113,7 +121,7 @@ def separating_measurement(model_a, model_b, mset, comp=None, sigma=None, rms_un
                     continue
                 d = 10.0 * np.log10(Ba / Bb)
                 noise = np.maximum(10 / math.log(10) / np.sqrt((bands[:, 2] - bands[:, 0]) * T), base_sig)
-                j = int(np.argmax(np.abs(d) / noise))
+                j = _first_max(np.abs(d) / noise)
                 consider({"kind": "ride", "channel": ch, "surface": sname,
                           "roughness_C_ft": None if C is None else float(C), "speed_mph": float(v),
                           "band_hz": [float(bands[j, 0]), float(bands[j, 2])], "difference_db": float(d[j]),
@@ -150,7 +158,7 @@ def separating_measurement(model_a, model_b, mset, comp=None, sigma=None, rms_un
             gb = np.asarray(model_b.shake_gains(rows), float)
             ok = (ga > 0) & (gb > 0)
             d = np.where(ok, 20.0 * np.log10(np.where(ok, ga, 1.0) / np.where(ok, gb, 1.0)), 0.0)
-            j = int(np.argmax(np.abs(d)))
+            j = _first_max(np.abs(d))
             consider({"kind": "shake", "channel": rows["channel"][j], "input": rows["input"][j],
                       "level_pp_in": rows["input_disp_pp_in"][j], "freq_hz": rows["freq_hz"][j],
                       "difference_db": float(d[j]), "noise_db": float(shake_sig),
