@@ -193,7 +193,7 @@ class Fitter:
         best_c = min(costs)
         # the first start within a relative TIE_RTOL of the best: starts whose costs tie on a flat
         # objective are not chosen by round-off (which differs between BLAS kernels)
-        best = starts[next(i for i, c in enumerate(costs) if c <= best_c * (1.0 + TIE_RTOL))]
+        best = starts[_first_min(costs)]
 
         res = least_squares(fun, best, jac=lambda uu: _forward_jacobian(fun, uu, fun(uu)),
                             bounds=(np.zeros(k), np.ones(k)), xtol=1e-3, ftol=1e-5, gtol=1e-8,
@@ -218,6 +218,12 @@ class Fitter:
     def jacobian(self, model, specs, u, r0):
         """Forward-difference Jacobian ∂ρ/∂u on all cells (steps 1 % of the range, inward at a bound)."""
         return _forward_jacobian(lambda uu: self.residuals(model.with_values(to_values(uu, specs))), u, r0)
+
+
+def _first_min(costs):
+    """Index of the first of ``costs`` (>= 0) within a relative :data:`TIE_RTOL` of the smallest."""
+    c = np.asarray(costs, float)
+    return int(np.flatnonzero(c <= np.min(c) * (1.0 + TIE_RTOL))[0])
 
 
 def _forward_jacobian(fun, u, r0):
