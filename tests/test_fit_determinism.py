@@ -65,3 +65,19 @@ def test_fit_start_tie_is_the_first_start():
     assert _first_min([3.0, 1.0 - 1e-15, 1.0, 1.0 + 1e-15, 2.0]) == 1
     assert _first_min([3.0, 1.0 + 1e-6, 1.0, 2.0]) == 2          # a real difference wins
     assert _first_min([0.0, 0.0]) == 0
+
+
+def test_relative_steps_have_a_floor_at_a_bound():
+    # the least squares' steps are relative to u (as scipy's diff_step) but not below FD_STEP x FD_REL_FLOOR:
+    # at u = 1e-10 (scipy's interior point next to the bound 0) the slope is the response's, not round-off
+    from linveh.workbench.fitting import FD_REL_FLOOR
+    pts = []
+
+    def f(u):
+        pts.append(np.array(u, float))
+        return _noisy(u, 1e-9)
+    u = np.array([1e-10, 0.5])
+    J = _forward_jacobian(f, u, f(u), relative=True)
+    steps = [p - u for p in pts[1:]]
+    assert steps[0][0] == pytest.approx(FD_STEP * FD_REL_FLOOR) and steps[1][1] == pytest.approx(FD_STEP * 0.5)
+    np.testing.assert_allclose(J[:, 0], [2.0, -1.0], atol=4e-9 / (FD_STEP * FD_REL_FLOOR))

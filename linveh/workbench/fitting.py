@@ -8,10 +8,10 @@ by :func:`scipy.optimize.least_squares` (trust region reflective) from the best 
 coarse start grid over the *new* hypothesis's parameters (the others start where they were
 fitted): 16 points for one parameter of an effect, 7 for a parameter hypothesis (its response
 is monotone or unimodal over ×0.5 … ×2), 5 × 5 for two parameters. The grid guards against
-local minima (the envelopment's sinc has zeros). Finite-difference steps are 1 % of the range,
-absolute (inward at a bound; the equivalent-linear fixed points are solved to 1e-6), in the least
-squares too: scipy's relative ``diff_step`` steps 1e-12 at a parameter at its bound 0 and returns
-round-off as the slope, a different one under each BLAS kernel.
+local minima (the envelopment's sinc has zeros). Finite-difference steps are 1 % of the range
+(inward at a bound; the equivalent-linear fixed points are solved to 1e-6); in the least squares 1 % of
+the scaled value as scipy's ``diff_step``, but at least 1e-3: scipy's alone steps 1e-12 at a parameter
+at its bound 0 and returns round-off as the slope, a different one under each BLAS kernel.
 
 Decisions on round-off (issue 18: the same answer on every CPU): a Jacobian column below 1e-8 of the
 largest is zero (the parameter stays where it is), starts whose costs tie within 1e-9 relative give
@@ -56,6 +56,9 @@ BAD_RESIDUAL_DB = 60.0
 
 #: Finite-difference step of the Jacobians, in scaled units (1 % of a parameter's range).
 FD_STEP = 1e-2
+
+#: Smallest scaled value the least squares' relative steps scale with (steps >= FD_STEP × this).
+FD_REL_FLOOR = 0.1
 
 #: A Jacobian column whose norm is below this fraction of the largest is round-off (set to 0).
 JAC_COLUMN_RTOL = 1e-8
@@ -195,7 +198,7 @@ class Fitter:
         # objective are not chosen by round-off (which differs between BLAS kernels)
         best = starts[_first_min(costs)]
 
-        res = least_squares(fun, best, jac=lambda uu: _forward_jacobian(fun, uu, fun(uu)),
+        res = least_squares(fun, best, jac=lambda uu: _forward_jacobian(fun, uu, fun(uu), relative=True),
                             bounds=(np.zeros(k), np.ones(k)), xtol=1e-3, ftol=1e-5, gtol=1e-8,
                             max_nfev=max_nfev or 30 * k + 20)
         u, at_res = res.x, True
@@ -226,21 +229,23 @@ def _first_min(costs):
     return int(np.flatnonzero(c <= np.min(c) * (1.0 + TIE_RTOL))[0])
 
 
-def _forward_jacobian(fun, u, r0):
-    """Forward-difference Jacobian of ``fun`` at scaled ``u``: absolute steps :data:`FD_STEP`, inward at a
-    bound; a column below :data:`JAC_COLUMN_RTOL` of the largest is set to 0.
+def _forward_jacobian(fun, u, r0, relative=False):
+    """Forward-difference Jacobian of ``fun`` at scaled ``u``, inward at a bound; a column below
+    :data:`JAC_COLUMN_RTOL` of the largest is set to 0.
 
-    The steps are absolute, not relative to u (scipy's ``diff_step`` is relative: at a parameter pinned
-    at its bound 0 it takes steps of 1e-12 and returns the model's round-off, 1e-6 solver tolerance
-    included, as its slope). A column that small is round-off too (a parameter the cells fitted do not
-    see): zero, the trust-region step then leaves that parameter where it is instead of moving it in a
-    direction set by round-off.
+    Steps: :data:`FD_STEP` (absolute), or with ``relative`` (the least squares' own Jacobian) FD_STEP × |u|
+    as scipy's ``diff_step`` but at least FD_STEP × :data:`FD_REL_FLOOR`: scipy's relative step alone, at a
+    parameter pinned at its bound 0 (u ~ 1e-10), is 1e-12 and returns the model's round-off (the 1e-6
+    solver tolerance included) as its slope, a different one under each BLAS kernel. A column below
+    JAC_COLUMN_RTOL is round-off too (a parameter the cells fitted do not see): zero, the trust-region step
+    then leaves that parameter where it is instead of moving it in a direction set by round-off.
     """
     u = np.asarray(u, float)
     r0 = np.asarray(r0, float)
     J = np.empty((r0.size, u.size))
     for i in range(u.size):
-        h = FD_STEP if u[i] + FD_STEP <= 1.0 else -FD_STEP
+        step = FD_STEP * max(abs(u[i]), FD_REL_FLOOR) if relative else FD_STEP
+        h = step if u[i] + step <= 1.0 else -step
         uu = u.copy()
         uu[i] += h
         J[:, i] = (np.asarray(fun(uu), float) - r0) / h
