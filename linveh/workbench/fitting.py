@@ -15,7 +15,7 @@ at its bound 0 and returns round-off as the slope, a different one under each BL
 
 Decisions on round-off (issue 18: the same answer on every CPU): a Jacobian column below 1e-8 of the
 largest is zero (the parameter stays where it is), starts whose costs tie within 1e-9 relative give
-the first, a fitted value within 1e-8 (scaled) of a bound is put on it.
+the first, a fitted value within 1e-6 (scaled) of a bound is put on it.
 
 Held-out errors (:func:`heldout_exact`, :func:`heldout_linearized`). Each fold (a run, a
 condition of an rms run or a shake level) is predicted by a fit that did not see it. *Exact*:
@@ -64,7 +64,7 @@ FD_REL_FLOOR = 0.1
 JAC_COLUMN_RTOL = 1e-8
 
 #: A fitted scaled parameter this close to a bound is put on it.
-BOUND_SNAP = 1e-8
+BOUND_SNAP = 1e-6
 
 #: Costs (sums of squared residuals) within this relative difference tie (the first start wins).
 TIE_RTOL = 1e-9
@@ -204,7 +204,7 @@ class Fitter:
         u, at_res = res.x, True
         if float(np.sum(res.fun ** 2)) > best_c * (1.0 + TIE_RTOL):
             u, at_res = best, False
-        # scipy's trust region keeps its iterates strictly inside the bounds (about 1e-10 from a bound,
+        # scipy's trust region keeps its iterates strictly inside the bounds (1e-10 to 1e-7 from a bound,
         # the last digits set by round-off): a parameter that close is at its bound, to far below xtol.
         # res.jac stays that point's (absolute steps of FD_STEP, inward at a bound: a change ~1e-8 relative)
         u = np.where(u < BOUND_SNAP, 0.0, np.where(u > 1.0 - BOUND_SNAP, 1.0, u))
