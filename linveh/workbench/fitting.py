@@ -9,7 +9,13 @@ coarse start grid over the *new* hypothesis's parameters (the others start where
 fitted): 16 points for one parameter of an effect, 7 for a parameter hypothesis (its response
 is monotone or unimodal over ×0.5 … ×2), 5 × 5 for two parameters. The grid guards against
 local minima (the envelopment's sinc has zeros). Finite-difference steps are 1 % of the range
-(the equivalent-linear fixed points are solved to 1e-6).
+(inward at a bound; the equivalent-linear fixed points are solved to 1e-6); in the least squares 1 % of
+the scaled value as scipy's ``diff_step``, but at least 1e-3: scipy's alone steps 1e-12 at a parameter
+at its bound 0 and returns round-off as the slope, a different one under each BLAS kernel.
+
+Decisions on round-off (issue 18: the same answer on every CPU): a Jacobian column below 1e-8 of the
+largest is zero (the parameter stays where it is), starts whose costs tie within 1e-9 relative give
+the first, a fitted value within 1e-6 (scaled) of a bound is put on it.
 
 Held-out errors (:func:`heldout_exact`, :func:`heldout_linearized`). Each fold (a run, a
 condition of an rms run or a shake level) is predicted by a fit that did not see it. *Exact*:
@@ -47,6 +53,21 @@ FIT_ERRORS = (ValueError, ArithmeticError, np.linalg.LinAlgError, NotImplemented
 
 #: Residual (dB) given to every cell when a model cannot be evaluated at a trial point.
 BAD_RESIDUAL_DB = 60.0
+
+#: Finite-difference step of the Jacobians, in scaled units (1 % of a parameter's range).
+FD_STEP = 1e-2
+
+#: Smallest scaled value the least squares' relative steps scale with (steps >= FD_STEP × this).
+FD_REL_FLOOR = 0.1
+
+#: A Jacobian column whose norm is below this fraction of the largest is round-off (set to 0).
+JAC_COLUMN_RTOL = 1e-8
+
+#: A fitted scaled parameter this close to a bound is put on it.
+BOUND_SNAP = 1e-6
+
+#: Costs (sums of squared residuals) within this relative difference tie (the first start wins).
+TIE_RTOL = 1e-9
 
 
 def specs_of(model, names):
@@ -171,21 +192,27 @@ class Fitter:
         def fun(u):
             return full_at(u)[sel]
 
-        best, best_c = starts[0], np.inf
-        for s in starts:
-            c = float(np.sum(fun(s) ** 2))
-            if c < best_c:
-                best, best_c = s, c
-        res = least_squares(fun, best, bounds=(np.zeros(k), np.ones(k)), diff_step=1e-2,
-                            xtol=1e-3, ftol=1e-5, gtol=1e-8, max_nfev=max_nfev or 30 * k + 20)
-        u = res.x
-        if float(np.sum(res.fun ** 2)) > best_c:
-            u = best
+        costs = [float(np.sum(fun(s) ** 2)) for s in starts]
+        best_c = min(costs)
+        # the first start within a relative TIE_RTOL of the best: starts whose costs tie on a flat
+        # objective are not chosen by round-off (which differs between BLAS kernels)
+        best = starts[_first_min(costs)]
+
+        res = least_squares(fun, best, jac=lambda uu: _forward_jacobian(fun, uu, fun(uu), relative=True),
+                            bounds=(np.zeros(k), np.ones(k)), xtol=1e-3, ftol=1e-5, gtol=1e-8,
+                            max_nfev=max_nfev or 30 * k + 20)
+        u, at_res = res.x, True
+        if float(np.sum(res.fun ** 2)) > best_c * (1.0 + TIE_RTOL):
+            u, at_res = best, False
+        # scipy's trust region keeps its iterates strictly inside the bounds (1e-10 to 1e-7 from a bound,
+        # the last digits set by round-off): a parameter that close is at its bound, to far below xtol.
+        # res.jac stays that point's (absolute steps of FD_STEP, inward at a bound: a change ~1e-8 relative)
+        u = np.where(u < BOUND_SNAP, 0.0, np.where(u > 1.0 - BOUND_SNAP, 1.0, u))
         vals = to_values(u, specs)
         full = full_at(u)
         if not want_jac:
             jac = None
-        elif mask is None and u is res.x:
+        elif mask is None and at_res:
             jac = np.asarray(res.jac, float)
         else:
             jac = self.jacobian(model, specs, u, full)
@@ -193,13 +220,39 @@ class Fitter:
 
     def jacobian(self, model, specs, u, r0):
         """Forward-difference Jacobian ∂ρ/∂u on all cells (steps 1 % of the range, inward at a bound)."""
-        J = np.empty((self.n, len(specs)))
-        for i in range(len(specs)):
-            h = 1e-2 if u[i] + 1e-2 <= 1.0 else -1e-2
-            uu = np.array(u, float)
-            uu[i] += h
-            J[:, i] = (self.residuals(model.with_values(to_values(uu, specs))) - r0) / h
-        return J
+        return _forward_jacobian(lambda uu: self.residuals(model.with_values(to_values(uu, specs))), u, r0)
+
+
+def _first_min(costs):
+    """Index of the first of ``costs`` (>= 0) within a relative :data:`TIE_RTOL` of the smallest."""
+    c = np.asarray(costs, float)
+    return int(np.flatnonzero(c <= np.min(c) * (1.0 + TIE_RTOL))[0])
+
+
+def _forward_jacobian(fun, u, r0, relative=False):
+    """Forward-difference Jacobian of ``fun`` at scaled ``u``, inward at a bound; a column below
+    :data:`JAC_COLUMN_RTOL` of the largest is set to 0.
+
+    Steps: :data:`FD_STEP` (absolute), or with ``relative`` (the least squares' own Jacobian) FD_STEP × |u|
+    as scipy's ``diff_step`` but at least FD_STEP × :data:`FD_REL_FLOOR`: scipy's relative step alone, at a
+    parameter pinned at its bound 0 (u ~ 1e-10), is 1e-12 and returns the model's round-off (the 1e-6
+    solver tolerance included) as its slope, a different one under each BLAS kernel. A column below
+    JAC_COLUMN_RTOL is round-off too (a parameter the cells fitted do not see): zero, the trust-region step
+    then leaves that parameter where it is instead of moving it in a direction set by round-off.
+    """
+    u = np.asarray(u, float)
+    r0 = np.asarray(r0, float)
+    J = np.empty((r0.size, u.size))
+    for i in range(u.size):
+        step = FD_STEP * max(abs(u[i]), FD_REL_FLOOR) if relative else FD_STEP
+        h = step if u[i] + step <= 1.0 else -step
+        uu = u.copy()
+        uu[i] += h
+        J[:, i] = (np.asarray(fun(uu), float) - r0) / h
+    norms = np.sqrt(np.sum(J ** 2, axis=0))
+    if norms.size and norms.max() > 0:
+        J[:, norms <= JAC_COLUMN_RTOL * norms.max()] = 0.0
+    return J
 
 
 def heldout_linearized(u, full, jac, folds, fold_ids, ridge=1e-6):
