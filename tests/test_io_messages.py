@@ -76,8 +76,8 @@ def test_a_wrong_first_column_names_the_file(tmp_path):
     (lambda m: m.__setitem__("surfaces", [1]),
      "manifest.json, top level, key 'surfaces': expected an object of surfaces (may be empty), got a list"),
     (lambda m: m["surfaces"].__setitem__("hard", {"notes": "x"}),
-     "manifest.json, surfaces.hard, key 'roughness_C_ft/profile_csv': a surface needs exactly one of "
-     "roughness_C_ft or profile_csv, got neither"),
+     "manifest.json, surfaces.hard, key 'roughness_C_ft/profile_csv/crg': a surface needs exactly one of "
+     "roughness_C_ft, profile_csv or crg, got none"),
     (lambda m: m["runs"][2].__setitem__("surface", "hard"),
      "manifest.json, runs[2] (id 'lab'), key 'surface': a shake run takes no surface"),
     (lambda m: m["runs"][3].__setitem__("surface", "hard"),

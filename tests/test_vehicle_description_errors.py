@@ -28,12 +28,12 @@ def _error(tmp_path, text, name="v.toml"):
     ('name = "trailer"\n', "", 'name: missing: every vehicle description has a name (e.g. name = "my_car")'),
     ("value = 915.0", "value = 0.0",
      "parameters[5] ('k_tire').value: must be > 0 (positive = true), got 0.0 (line {line})"),
-    ('I_pitch = "I_body"', 'I_pitch = "-1 - I_body"',
-     "bodies[0] ('body').I_pitch: inertia '-1 - I_body' = -1.0 lb*s^2*in; a inertia must be >= 0 (line {line})"),
-    ('k = "k_susp"', 'k = "0 - k_susp"',
-     "suspensions[0] ('susp').k: spring rate '0 - k_susp' = -320.0 lb/in; a spring rate must be >= 0 (line {line})"),
-    ('c = "c_susp"', 'c = "0 - c_susp"',
-     "suspensions[0] ('susp').c: damping '0 - c_susp' = -16.0 lb*s/in; a damping must be >= 0 (line {line})"),
+    ('I_pitch = "I_body"', 'I_pitch = "I_body - m_body * hitch_arm * hitch_arm"',
+     "bodies[0] ('body').I_pitch: inertia 'I_body - m_body * hitch_arm * hitch_arm' = -52811.99999999999 lb*s^2*in; a inertia must be >= 0 (line {line})"),
+    ('k = "k_susp"', 'k = "k_susp - 2 * k_susp"',
+     "suspensions[0] ('susp').k: spring rate 'k_susp - 2 * k_susp' = -320.0 lb/in; a spring rate must be >= 0 (line {line})"),
+    ('c = "c_susp"', 'c = "c_susp - 2 * c_susp"',
+     "suspensions[0] ('susp').c: damping 'c_susp - 2 * c_susp' = -16.0 lb*s/in; a damping must be >= 0 (line {line})"),
     ('k = "k_tire"', 'k = "0 * k_tire"',
      "tires[0] ('tire').k: tire spring rate '0 * k_tire' = 0.0 lb/in; a tire spring rate must be > 0 (line {line})"),
     ('mass = "m_body"', 'mass = "m_body +"',
@@ -66,16 +66,16 @@ def test_a_tires_lateral_position_survives_to_dict(tmp_path):
 
 @pytest.mark.parametrize("old, new, expected", [
     # the second entry of a section: its own line, not the first entry's with the same key
-    ('[[suspensions]]\nname = "fr"\nk = "k_susp_front"', '[[suspensions]]\nname = "fr"\nk = "0 - k_susp_front"',
-     "suspensions[1] ('fr').k: spring rate '0 - k_susp_front' = -370.0 lb/in; a spring rate must be >= 0 "
+    ('[[suspensions]]\nname = "fr"\nk = "k_susp_front"', '[[suspensions]]\nname = "fr"\nk = "k_susp_front - 2 * k_susp_front"',
+     "suspensions[1] ('fr').k: spring rate 'k_susp_front - 2 * k_susp_front' = -370.0 lb/in; a spring rate must be >= 0 "
      "(line {line})"),
     ('[[suspensions]]\nname = "fr"\nk = "k_susp_front"\nc = "c_susp_front"',
-     '[[suspensions]]\nname = "fr"\nk = "k_susp_front"\nc = "0 - c_susp_front"',
-     "suspensions[1] ('fr').c: damping '0 - c_susp_front' = -7.0 lb*s/in; a damping must be >= 0 (line {line})"),
+     '[[suspensions]]\nname = "fr"\nk = "k_susp_front"\nc = "c_susp_front - 2 * c_susp_front"',
+     "suspensions[1] ('fr').c: damping 'c_susp_front - 2 * c_susp_front' = -7.0 lb*s/in; a damping must be >= 0 (line {line})"),
     ('name = "front_axle"\nmass = "m_axle_front"', 'name = "front_axle"\nmass = "m_axle_front *"',
      "bodies[1] ('front_axle').mass: bad expression 'm_axle_front *': unexpected end of the expression (line {line})"),
-    ('name = "front_axle"\nmass = "m_axle_front"', 'name = "front_axle"\nmass = "m_axle_front / (a - a)"',
-     "bodies[1] ('front_axle').mass: 'm_axle_front / (a - a)' divides by zero at the parameters' values "
+    ('name = "front_axle"\nmass = "m_axle_front"', 'name = "front_axle"\nmass = "m_axle_front / (1 - 1)"',
+     "bodies[1] ('front_axle').mass: 'm_axle_front / (1 - 1)' divides by zero at the parameters' values "
      "(line {line})"),
 ])
 def test_an_error_in_a_later_entry_names_its_own_line(tmp_path, old, new, expected):
