@@ -31,8 +31,9 @@ def test_a_users_vehicle_given_as_vehicle_goes_into_a_new_set(tmp_path, my_trail
     ms = load_measurements(tmp_path / "b")
     assert ms.vehicle_name == "my_trailer" and ms.runs[0].notes == {"driver": "me"}
     assert json.loads((tmp_path / "b" / "manifest.json").read_text())["runs"][0]["notes"] == {"driver": "me"}
-    # into the existing set: its own vehicle, the run's notes, a new surface's profile file
-    assert save_run(out, tmp_path / "b", surface="hard", notes=[1, 2]) == "hard-5mph-2"
+    # into the existing set: its own vehicle, the run's notes; a realized (mimic) road is a surface of its
+    # own, hard-2, beside hard (linveh.io.runs: a set records the road that drove each run)
+    assert save_run(out, tmp_path / "b", surface="hard", notes=[1, 2]) == "hard-2-5mph"
     assert json.loads((tmp_path / "b" / "manifest.json").read_text())["runs"][1]["notes"] == [1, 2]
     other = simulate("trailer", 5.0, 1.4e-5, seed=1, duration_s=6.0, discard_s=1.0)
     with pytest.raises(ValueError, match="result: a trailer result cannot go into .*, a set of the my_trailer"):

@@ -26,6 +26,11 @@ class Fit:
     error: float
     exact: bool = False
 
+    @property
+    def effect(self):
+        """The hypothesis this trial adds (``CandidateResult.effect``: ties are ordered by it)."""
+        return str(self.new)
+
 
 class World:
     """Scores of hypothesis sets: S(set) = √(base² − Σ explained²), floored at ``floor``.
